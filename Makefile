@@ -1,0 +1,34 @@
+# The README's commands. Each first makes sure .venv matches environment.txt.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+# Numbered notebooks in order; the overview (00_) reads the others' results, so it runs last.
+NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipynb))) \
+             $(wildcard notebooks/00_*.ipynb)
+NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
+
+.PHONY: reproduce test lab bench venv
+
+venv: $(STAMP)
+
+# (Re)create the environment when it is missing or older than its pins.
+$(STAMP): environment.txt pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "Python 3.11 or newer is needed")'
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet -r environment.txt
+	@# Build matplotlib's font cache now, so that no notebook prints the notice.
+	$(BIN)/python -c 'import matplotlib.pyplot'
+	touch $(STAMP)
+
+reproduce: $(STAMP)
+	$(BIN)/python tools/run_notebooks.py $(NOTEBOOKS)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest --doctest-modules src/flexpanel
+	$(BIN)/python -m pytest $(NBVAL) $(NOTEBOOKS)
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab notebooks

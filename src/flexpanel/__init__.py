@@ -1,0 +1,14 @@
+"""flexpanel: models of the flexible panel continuum robot of Wang et al. (2023).
+
+Wang, W.; Yu, X.; Zhao, Y.; Li, L.; Li, Y.; Tian, Y.; Xi, F. "A Simplified Method for
+Inverse Kinematics of a Flexible Panel Continuum Robot for Real-Time Shape Morphing",
+Machines 2023, 11, 104.
+
+Lengths are in mm and angles in radians throughout; degrees appear only in tables
+and plot labels, as the paper prints them.
+"""
+
+from .data import PAPER_L_D, load_table1
+
+__all__ = ["PAPER_L_D", "load_table1"]
+__version__ = "0.1.0"
