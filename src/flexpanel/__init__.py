@@ -9,6 +9,7 @@ and plot labels, as the paper prints them.
 """
 
 from .data import PAPER_L_D, load_table1
+from .forward import ForwardResult, forward_kinematics
 
-__all__ = ["PAPER_L_D", "load_table1"]
+__all__ = ["PAPER_L_D", "load_table1", "forward_kinematics", "ForwardResult"]
 __version__ = "0.1.0"

@@ -1,0 +1,490 @@
+"""Forward kinematics: the static equilibrium of the two panels and the platform (Section 2).
+
+The model of the paper's Section 2 (Eqs 1–10), solved as one boundary-value problem
+rather than through the paper's elliptic-integral optimisation:
+
+- Frame of Figure 2 and Table 1: X along the undeformed panels, Z up. Panel A (length
+  L_a) leaves its rollers at C = (0, 0), panel B (length L_b) at D = (0, -L_d), both
+  horizontally: the tangent angle phi(s), measured from +X counter-clockwise, is 0 at
+  s = 0 (the rollers clamp the panels).
+- Each panel is an elastica (Eq 1, here with a general end force, not only along X_1):
+  phi'' = p_x sin(phi) - p_z cos(phi) for panel A, where p is the force the platform
+  applies on A's tip per unit EI, and the same with -p for panel B (see
+  :mod:`flexpanel.elastica`). Both panels have the same EI, which cancels.
+- The platform AB is rigid, |AB| = L_d, and both panel ends are clamped perpendicular
+  to it: phi_A(L_a) = phi_B(L_b) = -beta and A - B = L_d (sin beta, cos beta) (Eq 10).
+- The platform carries no load: the forces balance by construction (+p and -p), and
+  the moments give phi_A'(L_a) + phi_B'(L_b) + (A - B) x p = 0.
+
+With L_a > L_b the robot bends toward -Z with beta > 0, as in Table 1.
+
+Discretisation: Chebyshev–Lobatto collocation of each panel (:mod:`flexpanel.collocation`),
+tip positions by Clenshaw–Curtis quadrature; Newton's method with the analytic
+Jacobian, each panel's block eliminated so that only a 3 x 3 system in (beta, p_x, p_z)
+remains; a batch of poses is solved at once with stacked linear algebra. Internally
+lengths are in units of L_d (forces in units of EI / L_d^2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .collocation import chebyshev_grid
+from .elastica import elastica_rows
+
+__all__ = ["forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES"]
+
+#: Collocation nodes per panel. The convergence study (tests/test_forward.py and
+#: notebook 05) shows the pose converged to about 2e-11 mm over Table 1's inputs with
+#: this many nodes (19 nodes: 2e-10 mm; 17: 3e-9 mm).
+DEFAULT_NODES = 21
+
+#: Meaning of ``ForwardResult.status``.
+STATUS_MESSAGES = {
+    0: "converged",
+    1: "not converged: maximum number of Newton iterations reached",
+    2: "diverged: the Newton iteration produced a non-finite or runaway state",
+    3: "not converged: the Newton step vanished but the equations are not satisfied",
+}
+
+# The force on panel B is minus the force on A; the closure A - B enters with the same signs.
+_PANEL_SIGN = np.array([1.0, -1.0])
+# Base points in units of L_d: C = (0, 0), D = (0, -1).
+_BASE_Z = np.array([0.0, -1.0])
+# A state beyond this (radians, or units of L_d) is a runaway Newton iteration.
+_RUNAWAY = 50.0
+# The equations hold to round-off at a solution; more than this after the step has
+# vanished means Newton stalled away from one.
+_RESIDUAL_LIMIT = 1e-8
+_SHAPE_POINTS = 101
+
+
+@dataclass(frozen=True)
+class PanelShape:
+    """One panel's deformed curve, sampled uniformly in arc length.
+
+    Attributes
+    ----------
+    s, x, z : ndarray, shape (..., n_points)
+        Arc length from the rollers and position, mm.
+    phi : ndarray, shape (..., n_points)
+        Tangent angle, radians.
+    """
+
+    s: np.ndarray
+    x: np.ndarray
+    z: np.ndarray
+    phi: np.ndarray
+
+
+@dataclass(frozen=True)
+class ForwardResult:
+    """The equilibrium pose for each pair of panel lengths (see :func:`forward_kinematics`).
+
+    Pose quantities are nan where ``success`` is False. Arrays have the broadcast shape
+    of the inputs (numpy scalars for scalar inputs), with trailing axes where noted.
+
+    Attributes
+    ----------
+    x_M, z_M : ndarray
+        Platform midpoint, mm (Eq 9).
+    beta : ndarray
+        Tip angle, radians (Eq 10), beta = arctan((x_1 - x_2) / (z_1 - z_2)).
+    success : ndarray of bool
+    status : ndarray of int
+        Key of :data:`STATUS_MESSAGES`.
+    message : str
+        Summary over the batch.
+    residual : ndarray
+        Largest absolute equation residual at the returned state (dimensionless:
+        angles in radians, lengths in units of L_d).
+    nit : ndarray of int
+        Newton iterations.
+    force : ndarray, shape (..., 2)
+        (p_x, p_z): force of the platform on panel A's tip per unit EI, 1/mm^2 (on
+        panel B it is the opposite).
+    moment_A, moment_B : ndarray
+        Moments of the platform on each panel's tip per unit EI, phi'(L), 1/mm.
+    A, B : ndarray, shape (..., 2)
+        Tip points (x, z) of panels A and B, mm: (x_1, z_1) and (x_2, z_2) of Eqs 9–10.
+    shape_A, shape_B : PanelShape or None
+        The panel curves, when requested.
+    phi_nodes : ndarray, shape (..., 2, n_nodes)
+        Tangent angles of panels A and B at the collocation nodes (for warm starts).
+    """
+
+    x_M: np.ndarray
+    z_M: np.ndarray
+    beta: np.ndarray
+    success: np.ndarray
+    status: np.ndarray
+    message: str
+    residual: np.ndarray
+    nit: np.ndarray
+    force: np.ndarray
+    moment_A: np.ndarray
+    moment_B: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    shape_A: PanelShape | None
+    shape_B: PanelShape | None
+    phi_nodes: np.ndarray
+
+
+def _positive_lengths(name, value):
+    """``value`` as a float array, refusing non-finite or non-positive entries by name."""
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or an array of numbers, got {name}={value!r}") from None
+    bad = ~np.isfinite(array) | (array <= 0)
+    if bad.any():
+        if array.ndim == 0:
+            where = name
+        else:
+            where = f"{name}[{', '.join(str(int(i)) for i in np.argwhere(bad)[0])}]"
+        raise ValueError(f"{name} must be finite and positive (mm), got {where}={array[bad][0]!r}")
+    return array
+
+
+def _equations(phi, globals_, lam, grid, with_jacobian):
+    """Residuals (and, if asked, the Jacobian blocks) of the collocation equations.
+
+    The boundary conditions are imposed exactly: phi[..., 0] = 0 at the rollers and
+    phi[..., -1] = -beta (ends perpendicular to AB), so the unknowns are the interior
+    nodal angles of both panels and (beta, p_x, p_z).
+
+    Shapes: phi (M, 2, n), globals_ (M, 3) = (beta, p_x, p_z) in units of L_d,
+    lam (M, 2) = (L_a, L_b) / L_d. Returns F (M, 2, n - 2), Eq 1 at the interior nodes,
+    and G (M, 3), closure and moment balance; with the Jacobian also the stacked
+    right-hand sides [F, dF/dglobals] (M, 2, n - 2, 4), dF/dphi (M, 2, n - 2, n - 2),
+    dG/dphi (M, 2, 3, n - 2) and dG/dglobals (M, 3, 3).
+    """
+    beta, force_x, force_z = globals_[:, 0], globals_[:, 1:2], globals_[:, 2:3]
+    scale = lam * lam * _PANEL_SIGN                            # L^2 and the sign of the force
+    sin, cos = np.sin(phi), np.cos(phi)
+    sin_i, cos_i = sin[..., 1:-1], cos[..., 1:-1]
+    F, d_phi, _, _ = elastica_rows(phi, scale * force_x, scale * force_z, grid, sin_i, cos_i)
+
+    weighted = (lam * _PANEL_SIGN)[..., None] * grid.weights   # closure: + for A, - for B
+    slope = phi @ grid.D[-1]                                   # phi_sigma(1) = L phi'(L)
+    sin_b, cos_b = np.sin(beta), np.cos(beta)
+    fx, fz = force_x[:, 0], force_z[:, 0]
+    G = np.empty((phi.shape[0], 3))
+    # A - B = L_d (sin beta, cos beta), with x = int cos(phi) ds, z = z_base + int sin(phi) ds
+    # (C at z = 0, D at z = -L_d).
+    G[:, 0] = np.einsum("mpn,mpn->m", weighted, cos) - sin_b
+    G[:, 1] = np.einsum("mpn,mpn->m", weighted, sin) + 1.0 - cos_b
+    # Platform moments: phi_A'(L_a) + phi_B'(L_b) + (A - B) x p = 0, phi'(L) = phi_sigma(1) / L.
+    G[:, 2] = (slope / lam).sum(axis=1) + sin_b * fz - cos_b * fx
+    if not with_jacobian:
+        return F, G
+
+    n = grid.n_nodes
+    rhs = np.empty(F.shape + (4,))
+    rhs[..., 0] = F
+    rhs[..., 1] = _tip_column(grid)                             # through phi(L) = -beta
+    rhs[..., 2] = -scale[..., None] * sin_i
+    rhs[..., 3] = scale[..., None] * cos_i
+    dF = np.empty(F.shape + (n - 2,))
+    dF[...] = grid.D2[1:-1, 1:-1]
+    dF.reshape(F.shape[:2] + (-1,))[..., :: n - 1] += d_phi    # the diagonal
+
+    weighted_i = weighted[..., 1:-1]
+    dG = np.empty(phi.shape[:2] + (3, n - 2))
+    dG[:, :, 0] = -weighted_i * sin_i
+    dG[:, :, 1] = weighted_i * cos_i
+    dG[:, :, 2] = grid.D[-1, 1:-1] / lam[..., None]
+    # d/d beta includes the tip node phi(L) = -beta of both panels.
+    tip_w = weighted[..., -1]
+    dG_globals = np.zeros((phi.shape[0], 3, 3))
+    dG_globals[:, 0, 0] = (tip_w * sin[..., -1]).sum(axis=1) - cos_b
+    dG_globals[:, 1, 0] = sin_b - (tip_w * cos[..., -1]).sum(axis=1)
+    dG_globals[:, 2, 0] = cos_b * fz + sin_b * fx - grid.D[-1, -1] * (1 / lam).sum(axis=1)
+    dG_globals[:, 2, 1] = -cos_b
+    dG_globals[:, 2, 2] = sin_b
+    return F, G, rhs, dF, dG, dG_globals
+
+
+def _tip_column(grid):
+    """d(Eq 1 rows)/d beta through phi(L) = -beta: minus the last column of D2 (cached)."""
+    column = getattr(grid, "_tip_column", None)
+    if column is None:
+        column = -np.array(grid.D2[1:-1, -1])
+        object.__setattr__(grid, "_tip_column", column)
+    return column
+
+
+def _newton(phi, globals_, lam, grid, tol, max_iter):
+    """Newton's method on a batch, each pose iterated until its own error is below ``tol``.
+
+    Newton's method converges quadratically: after an update of size s the error left
+    is about C s^2. C is estimated from the last two updates (C = s_k / s_{k-1}^2, at
+    least 1; it is about 0.5 for this problem), and a pose has converged when
+    C s^2 <= tol. An iteration that is not contracting (s_k > s_{k-1} / 2) is not
+    trusted with this estimate: it must reach s_k <= tol itself. Updates at round-off
+    level (1e-14) always end the iteration.
+
+    ``phi`` and ``globals_`` are updated in place. Returns status (0 converged, 1 out
+    of iterations, 2 runaway) and the iteration count per pose.
+    """
+    n_poses = phi.shape[0]
+    status = np.ones(n_poses, dtype=int)
+    nit = np.zeros(n_poses, dtype=int)
+    # Working copies of the poses still iterating; finished poses are written back.
+    index, ph, gl, lm = np.arange(n_poses), phi, globals_, lam
+    previous = np.full(n_poses, np.inf)
+    for iteration in range(1, max_iter + 1):
+        _, G, rhs, dF, dG, dG_globals = _equations(ph, gl, lm, grid, with_jacobian=True)
+        with np.errstate(all="ignore"):
+            # Eliminate each panel's block: solve for [F, dF/dglobals], then the 3 x 3
+            # Schur complement in (beta, p_x, p_z).
+            eliminated = _solve(dF, rhs)
+            reduced = np.einsum("mpkn,mpnj->mkj", dG, eliminated)
+            d_globals = _solve(dG_globals - reduced[..., 1:], (reduced[..., 0] - G)[..., None])[..., 0]
+            d_phi = -eliminated[..., 0] - (eliminated[..., 1:] @ d_globals[:, None, :, None])[..., 0]
+            ph[..., 1:-1] += d_phi
+            gl += d_globals
+            ph[..., -1] = -gl[:, :1]
+            step = np.maximum(np.abs(d_phi).max(axis=(1, 2)), np.abs(d_globals).max(axis=1))
+            runaway = ~(step < _RUNAWAY) | ~(np.abs(gl).max(axis=1) < _RUNAWAY)
+            contraction = np.maximum(1.0, step / previous**2)    # the C of C s^2 (1 at first)
+            done = ((step <= 0.5 * previous) & (contraction * step**2 <= tol)) | (step <= tol)
+            done |= step <= 1e-14
+        nit[index] = iteration
+        finished = done | runaway
+        if finished.any():
+            phi[index[finished]], globals_[index[finished]] = ph[finished], gl[finished]
+            status[index[done & ~runaway]] = 0
+            status[index[runaway]] = 2
+            keep = ~finished
+            index, ph, gl, lm, previous = index[keep], ph[keep], gl[keep], lm[keep], step[keep]
+            if index.size == 0:
+                break
+        else:
+            previous = step
+    if index.size:
+        phi[index], globals_[index] = ph, gl
+    return status, nit
+
+
+def _solve(matrices, rhs):
+    """Stacked linear solves; singular systems (rare) are solved one by one, nan if singular."""
+    try:
+        return np.linalg.solve(matrices, rhs)
+    except np.linalg.LinAlgError:
+        return _solve_each(matrices, rhs)
+
+
+def _solve_each(matrices, rhs):
+    """Solve stacked systems one by one, giving nan for the singular ones."""
+    out = np.full(rhs.shape, np.nan)
+    for index in np.ndindex(matrices.shape[:-2]):
+        try:
+            out[index] = np.linalg.solve(matrices[index], rhs[index])
+        except np.linalg.LinAlgError:
+            pass
+    return out
+
+
+def _initial_state(lam, width, grid, initial, shape):
+    """Constant-curvature guess, or the state of a previous result (warm start).
+
+    Poses of ``initial`` that failed (nan) start from the constant-curvature guess.
+    """
+    n_poses = lam.shape[0]
+    # Constant curvature: both panels bent by theta = (L_a - L_b) / L_d. The panels'
+    # end moments, -theta / L each, are balanced by a force perpendicular to AB
+    # (moment balance of the platform; in units of L_d).
+    theta = lam[:, 0] - lam[:, 1]
+    phi = -theta[:, None, None] * grid.nodes * np.ones((1, 2, 1))
+    globals_ = np.empty((n_poses, 3))
+    globals_[:, 0] = theta
+    couple = -theta * (1 / lam).sum(axis=1)
+    globals_[:, 1] = couple * np.cos(theta)
+    globals_[:, 2] = -couple * np.sin(theta)
+    if initial is None:
+        return phi, globals_
+    if not isinstance(initial, ForwardResult):
+        raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
+    previous = np.asarray(initial.phi_nodes, dtype=float)
+    n_previous = previous.shape[-1]
+    if n_previous != grid.n_nodes:
+        previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
+    try:
+        previous = np.broadcast_to(previous, shape + (2, grid.n_nodes)).reshape(n_poses, 2, -1)
+        beta = np.broadcast_to(initial.beta, shape).reshape(n_poses)
+        force = np.broadcast_to(initial.force, shape + (2,)).reshape(n_poses, 2)
+    except ValueError:
+        raise ValueError(
+            f"initial has pose shape {np.shape(initial.beta)}, which does not broadcast to the "
+            f"input shape {shape}"
+        ) from None
+    usable = np.isfinite(previous).all(axis=(1, 2)) & np.isfinite(beta) & np.isfinite(force).all(axis=1)
+    phi[usable] = previous[usable]
+    globals_[usable, 0] = beta[usable]
+    globals_[usable, 1:] = force[usable] * width[usable, None] ** 2   # units of EI / L_d^2
+    # The boundary conditions hold exactly in every iterate.
+    phi[..., 0] = 0.0
+    phi[..., -1] = -globals_[:, :1]
+    return phi, globals_
+
+
+def forward_kinematics(
+    L_a, L_b, *, L_d, n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30
+):
+    """The platform pose (x_M, z_M, beta) for given panel lengths: Eqs 1–10 as equilibrium.
+
+    Solves the static equilibrium of the two elastic panels clamped at their rollers
+    and to the rigid platform (see the module docstring): each panel obeys Eq 1 with
+    the force the platform applies on it, the platform's width closes the loop, and the
+    platform's moments balance. EI cancels, so the pose depends on the lengths alone.
+
+    Parameters
+    ----------
+    L_a, L_b : float or array_like
+        Lengths of the top panel A and the bottom panel B, mm; broadcast together.
+    L_d : float or array_like
+        Distance C–D between the rollers, equal to the platform width |AB|, mm
+        (:data:`flexpanel.PAPER_L_D` for the paper's robot).
+    n_nodes : int
+        Chebyshev–Lobatto nodes per panel.
+    initial : ForwardResult, optional
+        A previous solution to start Newton's method from (its poses must broadcast to
+        the inputs); otherwise the constant-curvature guess: both panels bent
+        uniformly by (L_a - L_b) / L_d, no force.
+    shapes : bool or int
+        Also return the panel curves, at 101 points per panel (or this many points).
+    tol : float
+        A pose has converged when the error left after the last Newton update,
+        estimated from the quadratic convergence, is below ``tol`` (dimensionless:
+        radians, and lengths in units of L_d; 1e-12 is 2e-10 mm for L_d = 210 mm).
+    max_iter : int
+        Newton iterations at most.
+
+    Returns
+    -------
+    ForwardResult
+        ``x_M``, ``z_M`` (mm, Eq 9), ``beta`` (rad, Eq 10), ``success``, ``status``,
+        ``message``, ``residual``, ``nit``, ``force`` (1/mm^2 per unit EI),
+        ``moment_A``, ``moment_B`` (1/mm per unit EI), tip points ``A``, ``B`` (mm),
+        ``shape_A``, ``shape_B`` and ``phi_nodes``.
+
+    Raises
+    ------
+    ValueError
+        If a length is not finite or not positive, naming it and its value; or for an
+        ``initial`` that does not fit.
+
+    Notes
+    -----
+    A pose that does not converge (or whose iteration runs away, e.g. far outside the
+    paper's range) has ``success`` False, a nonzero ``status`` and nan pose values; the
+    other poses of the batch are unaffected.
+
+    Examples
+    --------
+    >>> r = forward_kinematics(250.0, 200.0, L_d=210.0)
+    >>> print(f"x_M = {r.x_M:.2f} mm, z_M = {r.z_M:.2f} mm, beta = {np.degrees(r.beta):.2f} deg, {r.message}")
+    x_M = 222.88 mm, z_M = -131.65 mm, beta = 13.64 deg, converged
+    >>> batch = forward_kinematics([200.0, 250.0, 300.0], 200.0, L_d=210.0)
+    >>> print(" ".join(f"{b:.4f}" for b in np.degrees(batch.beta)), batch.success.all())
+    0.0000 13.6366 27.2243 True
+    >>> far = forward_kinematics(1500.0, 100.0, L_d=210.0)
+    >>> print(far.success, far.x_M, far.message)
+    False nan diverged: the Newton iteration produced a non-finite or runaway state
+    """
+    L_a = _positive_lengths("L_a", L_a)
+    L_b = _positive_lengths("L_b", L_b)
+    L_d = _positive_lengths("L_d", L_d)
+    if not (np.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol must be finite and positive, got tol={tol!r}")
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        raise ValueError(f"max_iter must be a positive integer, got max_iter={max_iter!r}")
+    grid = chebyshev_grid(n_nodes)
+    shape = np.broadcast_shapes(L_a.shape, L_b.shape, L_d.shape)
+    width = np.broadcast_to(L_d, shape).reshape(-1)
+    lam = np.stack(
+        [np.broadcast_to(L_a, shape).reshape(-1), np.broadcast_to(L_b, shape).reshape(-1)], axis=1
+    ) / width[:, None]
+
+    phi, globals_ = _initial_state(lam, width, grid, initial, shape)
+    status, nit = _newton(phi, globals_, lam, grid, tol, max_iter)
+    with np.errstate(all="ignore"):
+        F, G = _equations(phi, globals_, lam, grid, with_jacobian=False)
+        residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
+    residual = np.where(np.isfinite(residual), residual, np.nan)
+    status[(status == 0) & ~(residual <= _RESIDUAL_LIMIT)] = 3
+    success = status == 0
+    return _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes)
+
+
+def _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes):
+    """Turn the dimensionless solution into a ForwardResult in mm, nan where it failed."""
+    phi = np.where(success[:, None, None], phi, np.nan)
+    globals_ = np.where(success[:, None], globals_, np.nan)
+    length = lam * width[:, None]                             # (L_a, L_b) in mm
+    tip_x = length * (np.cos(phi) @ grid.weights)
+    tip_z = length * (np.sin(phi) @ grid.weights) + _BASE_Z * width[:, None]
+    A = np.stack([tip_x[:, 0], tip_z[:, 0]], axis=-1)
+    B = np.stack([tip_x[:, 1], tip_z[:, 1]], axis=-1)
+    x_M, z_M = (A[:, 0] + B[:, 0]) / 2, (A[:, 1] + B[:, 1]) / 2           # Eq 9
+    beta = np.arctan2(A[:, 0] - B[:, 0], A[:, 1] - B[:, 1])             # Eq 10
+    moments = (phi @ grid.D[-1]) / length                     # phi'(L) = phi_sigma(1) / L
+    force = globals_[:, 1:] / width[:, None] ** 2
+
+    shape_A = shape_B = None
+    if shapes:
+        n_points = _SHAPE_POINTS if shapes is True else int(shapes)
+        sigma = np.linspace(0.0, 1.0, n_points)
+        cumulative, interpolation = grid.cumulative(sigma), grid.interpolation(sigma)
+        panels = []
+        for panel in range(2):
+            L = length[:, panel, None]
+            panels.append(
+                PanelShape(
+                    s=_shaped(L * sigma, shape),
+                    x=_shaped(L * (np.cos(phi[:, panel]) @ cumulative.T), shape),
+                    z=_shaped(L * (np.sin(phi[:, panel]) @ cumulative.T) + _BASE_Z[panel] * width[:, None], shape),
+                    phi=_shaped(phi[:, panel] @ interpolation.T, shape),
+                )
+            )
+        shape_A, shape_B = panels
+
+    n_failed = int((~success).sum())
+    if n_failed == 0:
+        message = STATUS_MESSAGES[0]
+    elif success.size == 1:
+        message = STATUS_MESSAGES[int(status[0])]
+    else:
+        kinds = "; ".join(
+            f"{int((status == code).sum())} {STATUS_MESSAGES[code].split(':')[0]}"
+            for code in sorted(set(status[~success].tolist()))
+        )
+        message = f"{n_failed} of {success.size} poses failed ({kinds}); see status"
+    return ForwardResult(
+        x_M=_shaped(x_M, shape),
+        z_M=_shaped(z_M, shape),
+        beta=_shaped(beta, shape),
+        success=_shaped(success, shape),
+        status=_shaped(status, shape),
+        message=message,
+        residual=_shaped(residual, shape),
+        nit=_shaped(nit, shape),
+        force=_shaped(force, shape),
+        moment_A=_shaped(moments[:, 0], shape),
+        moment_B=_shaped(moments[:, 1], shape),
+        A=_shaped(A, shape),
+        B=_shaped(B, shape),
+        shape_A=shape_A,
+        shape_B=shape_B,
+        phi_nodes=_shaped(phi, shape),
+    )
+
+
+def _shaped(values, shape):
+    """Reshape a flat batch (with trailing axes) to the input shape; 0-d becomes a scalar."""
+    out = values.reshape(shape + values.shape[1:])
+    return out[()] if out.ndim == 0 else out
