@@ -32,3 +32,8 @@ test: $(STAMP)
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
+
+# Every benchmarks/bench_*.py in order (timings, not tests: medians on this machine).
+BENCHMARKS := $(sort $(wildcard benchmarks/bench_*.py))
+bench: $(STAMP)
+	@for script in $(BENCHMARKS); do echo "== $$script"; $(BIN)/python $$script || exit 1; done

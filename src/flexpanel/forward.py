@@ -145,7 +145,7 @@ def _positive_lengths(name, value):
             where = name
         else:
             where = f"{name}[{', '.join(str(int(i)) for i in np.argwhere(bad)[0])}]"
-        raise ValueError(f"{name} must be finite and positive (mm), got {where}={array[bad][0]!r}")
+        raise ValueError(f"{name} must be finite and positive (mm), got {where}={float(array[bad][0])!r}")
     return array
 
 
@@ -289,43 +289,48 @@ def _solve_each(matrices, rhs):
     return out
 
 
+def _constant_curvature(lam, grid):
+    """Starting state: both panels bent uniformly by theta = (L_a - L_b) / L_d.
+
+    The panels' end moments, -theta / L each, are balanced by a force perpendicular
+    to AB (moment balance of the platform; in units of L_d).
+    """
+    theta = lam[:, 0] - lam[:, 1]
+    phi = np.empty(lam.shape + (grid.n_nodes,))
+    phi[...] = (-theta[:, None] * grid.nodes)[:, None, :]
+    couple = -theta * (1 / lam).sum(axis=1)
+    return phi, np.stack([theta, couple * np.cos(theta), -couple * np.sin(theta)], axis=1)
+
+
 def _initial_state(lam, width, grid, initial, shape):
     """Constant-curvature guess, or the state of a previous result (warm start).
 
     Poses of ``initial`` that failed (nan) start from the constant-curvature guess.
     """
-    n_poses = lam.shape[0]
-    # Constant curvature: both panels bent by theta = (L_a - L_b) / L_d. The panels'
-    # end moments, -theta / L each, are balanced by a force perpendicular to AB
-    # (moment balance of the platform; in units of L_d).
-    theta = lam[:, 0] - lam[:, 1]
-    phi = -theta[:, None, None] * grid.nodes * np.ones((1, 2, 1))
-    globals_ = np.empty((n_poses, 3))
-    globals_[:, 0] = theta
-    couple = -theta * (1 / lam).sum(axis=1)
-    globals_[:, 1] = couple * np.cos(theta)
-    globals_[:, 2] = -couple * np.sin(theta)
     if initial is None:
-        return phi, globals_
+        return _constant_curvature(lam, grid)
     if not isinstance(initial, ForwardResult):
         raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
+    n_poses = lam.shape[0]
     previous = np.asarray(initial.phi_nodes, dtype=float)
     n_previous = previous.shape[-1]
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
-        previous = np.broadcast_to(previous, shape + (2, grid.n_nodes)).reshape(n_poses, 2, -1)
-        beta = np.broadcast_to(initial.beta, shape).reshape(n_poses)
-        force = np.broadcast_to(initial.force, shape + (2,)).reshape(n_poses, 2)
+        phi = np.broadcast_to(previous, shape + (2, grid.n_nodes)).reshape(n_poses, 2, -1).copy()
+        globals_ = np.empty((n_poses, 3))
+        globals_[:, 0] = np.broadcast_to(initial.beta, shape).reshape(n_poses)
+        globals_[:, 1:] = np.broadcast_to(initial.force, shape + (2,)).reshape(n_poses, 2)
     except ValueError:
         raise ValueError(
             f"initial has pose shape {np.shape(initial.beta)}, which does not broadcast to the "
             f"input shape {shape}"
         ) from None
-    usable = np.isfinite(previous).all(axis=(1, 2)) & np.isfinite(beta) & np.isfinite(force).all(axis=1)
-    phi[usable] = previous[usable]
-    globals_[usable, 0] = beta[usable]
-    globals_[usable, 1:] = force[usable] * width[usable, None] ** 2   # units of EI / L_d^2
+    globals_[:, 1:] *= width[:, None] ** 2                    # to units of EI / L_d^2
+    unusable = ~(np.isfinite(phi).all(axis=(1, 2)) & np.isfinite(globals_).all(axis=1))
+    if unusable.any():
+        cold_phi, cold_globals = _constant_curvature(lam[unusable], grid)
+        phi[unusable], globals_[unusable] = cold_phi, cold_globals
     # The boundary conditions hold exactly in every iterate.
     phi[..., 0] = 0.0
     phi[..., -1] = -globals_[:, :1]
@@ -423,13 +428,14 @@ def forward_kinematics(
 
 def _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes):
     """Turn the dimensionless solution into a ForwardResult in mm, nan where it failed."""
-    phi = np.where(success[:, None, None], phi, np.nan)
-    globals_ = np.where(success[:, None], globals_, np.nan)
+    if not success.all():
+        phi = np.where(success[:, None, None], phi, np.nan)
+        globals_ = np.where(success[:, None], globals_, np.nan)
     length = lam * width[:, None]                             # (L_a, L_b) in mm
-    tip_x = length * (np.cos(phi) @ grid.weights)
-    tip_z = length * (np.sin(phi) @ grid.weights) + _BASE_Z * width[:, None]
-    A = np.stack([tip_x[:, 0], tip_z[:, 0]], axis=-1)
-    B = np.stack([tip_x[:, 1], tip_z[:, 1]], axis=-1)
+    tips = np.empty(lam.shape + (2,))                         # (pose, panel, x/z)
+    tips[..., 0] = length * (np.cos(phi) @ grid.weights)
+    tips[..., 1] = length * (np.sin(phi) @ grid.weights) + _BASE_Z * width[:, None]
+    A, B = tips[:, 0], tips[:, 1]
     x_M, z_M = (A[:, 0] + B[:, 0]) / 2, (A[:, 1] + B[:, 1]) / 2           # Eq 9
     beta = np.arctan2(A[:, 0] - B[:, 0], A[:, 1] - B[:, 1])             # Eq 10
     moments = (phi @ grid.D[-1]) / length                     # phi'(L) = phi_sigma(1) / L
