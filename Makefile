@@ -8,7 +8,7 @@ NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipyn
              $(wildcard notebooks/00_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
-.PHONY: reproduce test lab bench venv
+.PHONY: reproduce test lab html venv
 
 venv: $(STAMP)
 
@@ -32,3 +32,7 @@ test: $(STAMP)
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab notebooks
+
+# Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).
+html: $(STAMP)
+	$(BIN)/jupyter nbconvert --to html --output-dir html $(NOTEBOOKS)
