@@ -8,7 +8,8 @@ Lengths are in mm and angles in radians throughout; degrees appear only in table
 and plot labels, as the paper prints them.
 """
 
+from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
 
-__all__ = ["PAPER_L_D", "load_table1"]
+__all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose"]
 __version__ = "0.1.0"
