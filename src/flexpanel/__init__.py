@@ -10,6 +10,8 @@ and plot labels, as the paper prints them.
 
 from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
+from .ik import fit_k, inverse_kinematics
 
-__all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose"]
+__all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
+           "fit_k", "inverse_kinematics"]
 __version__ = "0.1.0"
