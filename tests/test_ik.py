@@ -143,3 +143,21 @@ def test_straight_pose():
 def test_inverse_kinematics_bad_input(kwargs, message):
     with pytest.raises(ValueError, match=message):
         inverse_kinematics(**kwargs)
+
+
+def test_percent_errors():
+    from flexpanel.ik import ik_percent_errors
+
+    k = 205.0
+    x_M, z_M = TABLE1.x_M.to_numpy(), TABLE1.z_M.to_numpy()
+    L_a, L_b = TABLE1.L_a.to_numpy(), TABLE1.L_b.to_numpy()
+    ik_a, ik_b = lengths_by_eqs_13_to_17(x_M, z_M, BETA, k)
+    e_a, e_b = ik_percent_errors(x_M, z_M, BETA, L_a, L_b, k=k, L_d=L_D)
+    np.testing.assert_allclose(e_a, 100 * (ik_a / L_a - 1), rtol=1e-9)
+    np.testing.assert_allclose(e_b, 100 * (ik_b / L_b - 1), rtol=1e-9)
+    # Exact constant-curvature poses give zero error at k = L_d.
+    cc = constant_curvature_pose(L_a, L_b, L_d=L_D)
+    zero_a, zero_b = ik_percent_errors(*cc, L_a, L_b, k=L_D, L_d=L_D)
+    assert np.max(np.abs(zero_a)) < 1e-12 and np.max(np.abs(zero_b)) < 1e-12
+    with pytest.raises(ValueError, match="L_b must be > 0"):
+        ik_percent_errors(200.0, -150.0, 0.2, 200.0, 0.0, k=k, L_d=L_D)

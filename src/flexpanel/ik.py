@@ -30,6 +30,7 @@ __all__ = [
     "fit_k_reversed",
     "leave_one_out_k",
     "inverse_kinematics",
+    "ik_percent_errors",
 ]
 
 
@@ -230,3 +231,31 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
                 "the tip angle is too large for this position"
             )
     return _out(np.asarray(L_a)), _out(np.asarray(L_b))
+
+
+def ik_percent_errors(x_M, z_M, beta, L_a, L_b, *, k, L_d):
+    """Percent errors of the inverse kinematics against known panel lengths (the paper's Figure 6).
+
+    Parameters
+    ----------
+    x_M, z_M, beta : array_like
+        Measured poses (mm, mm, rad).
+    L_a, L_b : array_like
+        The panel lengths that produced them (mm), > 0.
+    k, L_d : float, keyword-only
+        As for :func:`inverse_kinematics`.
+
+    Returns
+    -------
+    (error_a, error_b) : tuple of float or ndarray
+        100 (L_IK - L) / L for each panel, signed, in percent.
+
+    Examples
+    --------
+    >>> e_a, e_b = ik_percent_errors(174.06, -120.79, np.radians(13.38), 200.0, 150.0, k=210.0, L_d=210.0)
+    >>> print(f"{e_a:+.2f} %, {e_b:+.2f} %")
+    -0.23 %, +0.33 %
+    """
+    L_a, L_b = _positive("L_a", L_a), _positive("L_b", L_b)
+    ik_a, ik_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
+    return _out(100 * (ik_a - L_a) / L_a), _out(100 * (ik_b - L_b) / L_b)
