@@ -219,16 +219,16 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
     beta = _finite("beta", beta)
     k = float(_positive("k", k))
     L_m = backbone_arc(x_M, z_M, L_d).L_m  # Eqs 13-18; Eq 19 reads it as (L_a + L_b)/2
+    L_m, beta = np.broadcast_arrays(L_m, beta)
     half_difference = k * beta / 2  # Eq 20, halved
     L_a = L_m + half_difference  # Eq 21
     L_b = L_m - half_difference  # Eq 22
     for name, length in (("L_a", L_a), ("L_b", L_b)):
         if np.any(length <= 0):
-            where = np.flatnonzero(np.ravel(np.broadcast_to(length, np.broadcast(L_a, L_b).shape) <= 0))[0]
+            where = np.flatnonzero(np.ravel(length <= 0))[0]
             raise ValueError(
                 f"{name} = {float(np.ravel(length)[where]):.6g} mm <= 0 for beta = "
-                f"{float(np.ravel(np.broadcast_to(beta, np.shape(length)))[where])!r} rad with k = {k!r}: "
-                "the tip angle is too large for this position"
+                f"{float(np.ravel(beta)[where])!r} rad with k = {k!r}: the tip angle is too large for this position"
             )
     return _out(np.asarray(L_a)), _out(np.asarray(L_b))
 
