@@ -21,6 +21,7 @@ def execute(path: Path) -> None:
         timeout=1800,
         kernel_name="python3",
         record_timing=False,
+        coalesce_streams=True,  # one stream output per cell, however the kernel chunked it
         resources={"metadata": {"path": str(path.parent)}},
     )
     client.execute()
