@@ -8,7 +8,7 @@ NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipyn
              $(wildcard notebooks/00_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
-.PHONY: reproduce test lab bench venv
+.PHONY: reproduce test lab html venv
 
 venv: $(STAMP)
 
@@ -37,3 +37,7 @@ lab: $(STAMP)
 BENCHMARKS := $(sort $(wildcard benchmarks/bench_*.py))
 bench: $(STAMP)
 	@for script in $(BENCHMARKS); do echo "== $$script"; $(BIN)/python $$script || exit 1; done
+
+# Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).
+html: $(STAMP)
+	$(BIN)/jupyter nbconvert --to html --output-dir html $(NOTEBOOKS)
