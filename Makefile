@@ -8,7 +8,7 @@ NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipyn
              $(wildcard notebooks/00_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
-.PHONY: reproduce test lab html venv
+.PHONY: reproduce test lab html bench venv
 
 venv: $(STAMP)
 
