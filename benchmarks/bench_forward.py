@@ -27,13 +27,18 @@ L_D = PAPER_L_D
 
 
 def median_time(function, repeats):
-    """Median wall time of ``function()`` over ``repeats`` calls, seconds."""
-    times = []
+    """Median wall time and median CPU time of ``function()`` over ``repeats`` calls, seconds.
+
+    On a machine shared with other work the wall time includes waiting for a core; the
+    CPU time of this process is what the solver itself costs.
+    """
+    wall, cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.process_time()
         function()
-        times.append(time.perf_counter() - start)
-    return float(np.median(times))
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - start_cpu)
+    return float(np.median(wall)), float(np.median(cpu))
 
 
 def cold_solve():
@@ -95,49 +100,45 @@ def main(quick=False):
     rows = []
     forward_kinematics(300.0, 200.0, L_d=L_D)  # warm up caches (grids, imports)
 
-    cold = median_time(cold_solve, max(20, int(300 * scale)))
-    rows.append(("(a) one cold solve", f"{cold * 1e3:.3f} ms", "<= 2 ms", cold <= 2e-3))
+    cold, cold_cpu = median_time(cold_solve, max(20, int(300 * scale)))
+    rows.append(("(a) one cold solve", f"{cold * 1e3:.3f} ms", f"{cold_cpu * 1e3:.3f} ms", "<= 2 ms", cold <= 2e-3))
 
     for step, label in ((0.1, "fine path, 0.1 mm steps"), (1.5, "coarse path, 1.5 mm steps")):
         L_a, L_b = path(step)
         iterations = warm_path(L_a, L_b)
-        per_pose = median_time(lambda: warm_path(L_a, L_b), 3 if quick else 7) / (len(L_a) - 1)
+        per_pose, per_pose_cpu = (
+            t / (len(L_a) - 1) for t in median_time(lambda: warm_path(L_a, L_b), 3 if quick else 7)
+        )
         rows.append((
             f"(b) warm start, {label} ({iterations:.1f} iterations/pose)",
-            f"{per_pose * 1e3:.3f} ms/pose", "<= 0.5 ms", per_pose <= 0.5e-3,
+            f"{per_pose * 1e3:.3f} ms/pose", f"{per_pose_cpu * 1e3:.3f} ms/pose", "<= 0.5 ms", per_pose <= 0.5e-3,
         ))
 
     L_a, L_b = batch_poses()
     result = forward_kinematics(L_a, L_b, L_d=L_D)
     failed = int((~result.success).sum())
-    batch = median_time(lambda: forward_kinematics(L_a, L_b, L_d=L_D), 3 if quick else 7)
+    batch, batch_cpu = median_time(lambda: forward_kinematics(L_a, L_b, L_d=L_D), 3 if quick else 7)
     rate = len(L_a) / batch
     rows.append((
         f"(c) batch of {len(L_a)} poses ({failed} failed, mean {result.nit.mean():.2f} iterations)",
-        f"{rate:,.0f} poses/s", ">= 20,000 /s", rate >= 2e4,
+        f"{rate:,.0f} poses/s", f"{len(L_a) / batch_cpu:,.0f} poses/s", ">= 20,000 /s", rate >= 2e4,
     ))
 
-    start = time.perf_counter()
     reference = forward_kinematics(300.0, 200.0, L_d=L_D)
     solution = shooting(300.0, 200.0)
-    times = [time.perf_counter() - start]
-    if not quick:
-        start = time.perf_counter()
-        shooting(300.0, 200.0)
-        times.append(time.perf_counter() - start)
-    shot = float(np.median(times))
+    shot, shot_cpu = median_time(lambda: shooting(300.0, 200.0), 1 if quick else 2)
     beta_gap = abs(solution.x[2] - reference.beta)
     rows.append((
         f"(d) scipy shooting (solve_ivp in least_squares), one pose; |beta - FK| = {beta_gap:.1e} rad",
-        f"{shot:.2f} s", "(for scale)", None,
+        f"{shot:.3f} s", f"{shot_cpu:.3f} s", "(for scale)", None,
     ))
 
     width = max(len(r[0]) for r in rows)
-    print(f"{'benchmark':<{width}}  {'median':>16}  {'target':>12}  met")
-    for name, value, target, met in rows:
+    print(f"{'benchmark':<{width}}  {'median wall':>16}  {'median CPU':>16}  {'target (wall)':>13}  met")
+    for name, value, cpu, target, met in rows:
         verdict = "" if met is None else ("yes" if met else "NO")
-        print(f"{name:<{width}}  {value:>16}  {target:>12}  {verdict}")
-    print(f"speed-up of (a) over (d): {shot / cold:,.0f}x")
+        print(f"{name:<{width}}  {value:>16}  {cpu:>16}  {target:>13}  {verdict}")
+    print(f"speed-up of (a) over (d): {shot / cold:,.0f}x (wall)")
 
 
 if __name__ == "__main__":
