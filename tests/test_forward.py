@@ -159,6 +159,30 @@ def test_warm_start_reaches_the_same_solution_in_fewer_iterations():
     assert abs(other.x_M - cold.x_M) < 1e-10
 
 
+def test_warm_starts_along_a_path_predict_to_first_order():
+    """A warm-started result carries the solution's derivative with respect to the lengths;
+    the next warm start extrapolates with it (predictor) and needs fewer iterations still."""
+    first = forward_kinematics(300.0, 200.0, L_d=L_D)
+    second = forward_kinematics(301.5, 200.5, L_d=L_D, initial=first)       # plain warm start
+    third = forward_kinematics(303.0, 201.0, L_d=L_D, initial=second)       # with the predictor
+    assert first.continuation is None and second.continuation is not None
+    assert third.nit < second.nit
+    cold = forward_kinematics(303.0, 201.0, L_d=L_D)
+    assert abs(third.x_M - cold.x_M) < 1e-10 and abs(third.z_M - cold.z_M) < 1e-10
+    assert abs(third.beta - cold.beta) < 1e-13
+    # The derivative is that of the solution: compare with a central difference of cold solves.
+    step = 1e-3
+    plus = forward_kinematics(301.5 + step, 200.5, L_d=L_D)
+    minus = forward_kinematics(301.5 - step, 200.5, L_d=L_D)
+    d_beta = second.continuation[3][0, 0] / L_D                                # d beta / d L_a
+    assert abs(d_beta - (plus.beta - minus.beta) / (2 * step)) < 1e-8
+    # Big jumps or another L_d skip the predictor and still converge to the right pose.
+    for L_a, L_b, L_d in ((380.0, 160.0, L_D), (303.0, 201.0, 200.0)):
+        jumped = forward_kinematics(L_a, L_b, L_d=L_d, initial=second)
+        assert jumped.success
+        assert abs(jumped.beta - forward_kinematics(L_a, L_b, L_d=L_d).beta) < 1e-13
+
+
 def test_failure_is_reported_not_hidden():
     far = forward_kinematics(1500.0, 100.0, L_d=L_D)          # L_a = 15 L_b, far outside the paper
     assert not far.success and far.status != 0

@@ -27,7 +27,7 @@ lengths are in units of L_d (forces in units of EI / L_d^2).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -114,6 +114,10 @@ class ForwardResult:
         The panel curves, when requested.
     phi_nodes : ndarray, shape (..., 2, n_nodes)
         Tangent angles of panels A and B at the collocation nodes (for warm starts).
+    continuation : tuple or None
+        For a warm-started solve: the lengths solved for and the derivatives of the
+        solution with respect to them (dimensionless, internal), with which the next warm
+        start predicts its starting state to first order.
     """
 
     x_M: np.ndarray
@@ -132,6 +136,7 @@ class ForwardResult:
     shape_A: PanelShape | None
     shape_B: PanelShape | None
     phi_nodes: np.ndarray
+    continuation: tuple | None = field(default=None, repr=False)
 
 
 def _positive_lengths(name, value):
@@ -150,7 +155,7 @@ def _positive_lengths(name, value):
     return array
 
 
-def _equations(phi, globals_, lam, grid, with_jacobian):
+def _equations(phi, globals_, lam, grid, with_jacobian, tangent=False):
     """Residuals (and, if asked, the Jacobian blocks) of the collocation equations.
 
     The boundary conditions are imposed exactly: phi[..., 0] = 0 at the rollers and
@@ -161,7 +166,9 @@ def _equations(phi, globals_, lam, grid, with_jacobian):
     lam (M, 2) = (L_a, L_b) / L_d. Returns F (M, 2, n - 2), Eq 1 at the interior nodes,
     and G (M, 3), closure and moment balance; with the Jacobian also the stacked
     right-hand sides [F, dF/dglobals] (M, 2, n - 2, 4), dF/dphi (M, 2, n - 2, n - 2),
-    dG/dphi (M, 2, 3, n - 2) and dG/dglobals (M, 3, 3).
+    dG/dphi (M, 2, 3, n - 2) and dG/dglobals (M, 3, 3). With ``tangent`` the right-hand
+    sides have a fifth column, each panel's dF/d(its own L / L_d), and dG/d(L_a, L_b)/L_d
+    (M, 3, 2) is returned last.
     """
     beta, force_x, force_z = globals_[:, 0], globals_[:, 1:2], globals_[:, 2:3]
     scale = lam * lam * _PANEL_SIGN                            # L^2 and the sign of the force
@@ -184,7 +191,7 @@ def _equations(phi, globals_, lam, grid, with_jacobian):
         return F, G
 
     n = grid.n_nodes
-    rhs = np.empty(F.shape + (4,))
+    rhs = np.empty(F.shape + ((5,) if tangent else (4,)))
     rhs[..., 0] = F
     rhs[..., 1] = _tip_column(grid)                             # through phi(L) = -beta
     rhs[..., 2] = -scale[..., None] * sin_i
@@ -206,7 +213,15 @@ def _equations(phi, globals_, lam, grid, with_jacobian):
     dG_globals[:, 2, 0] = cos_b * fz + sin_b * fx - grid.D[-1, -1] * (1 / lam).sum(axis=1)
     dG_globals[:, 2, 1] = -cos_b
     dG_globals[:, 2, 2] = sin_b
-    return F, G, rhs, dF, dG, dG_globals
+    if not tangent:
+        return F, G, rhs, dF, dG, dG_globals
+    # Sensitivity to the lengths (for the predictor of warm starts along a path).
+    rhs[..., 4] = -2 * (lam * _PANEL_SIGN)[..., None] * (force_x[:, :, None] * sin_i - force_z[:, :, None] * cos_i)
+    dG_lengths = np.empty((phi.shape[0], 3, 2))
+    dG_lengths[:, 0] = _PANEL_SIGN * (cos @ grid.weights)
+    dG_lengths[:, 1] = _PANEL_SIGN * (sin @ grid.weights)
+    dG_lengths[:, 2] = -slope / lam**2
+    return F, G, rhs, dF, dG, dG_globals, dG_lengths
 
 
 def _tip_column(grid):
@@ -218,7 +233,7 @@ def _tip_column(grid):
     return column
 
 
-def _newton(phi, globals_, lam, grid, tol, max_iter):
+def _newton(phi, globals_, lam, grid, tol, max_iter, tangent=False):
     """Newton's method on a batch, each pose iterated until its own error is below ``tol``.
 
     Newton's method converges quadratically: after an update of size s the error left
@@ -229,7 +244,9 @@ def _newton(phi, globals_, lam, grid, tol, max_iter):
     level (1e-14) always end the iteration.
 
     ``phi`` and ``globals_`` are updated in place. Returns status (0 converged, 1 out
-    of iterations, 2 runaway) and the iteration count per pose.
+    of iterations, 2 runaway) and the iteration count per pose; with ``tangent`` also
+    the derivatives of the solution with respect to (L_a, L_b) / L_d, from the Jacobian
+    of each pose's last iteration: d phi (M, 2, n, 2) and d globals (M, 3, 2).
     """
     n_poses = phi.shape[0]
     status = np.ones(n_poses, dtype=int)
@@ -238,15 +255,36 @@ def _newton(phi, globals_, lam, grid, tol, max_iter):
     index, ph, gl, lm = np.arange(n_poses), phi, globals_, lam
     previous = np.full(n_poses, np.inf)
     floor = max(tol, 1e-14)                                    # round-off level ends it anyway
+    if tangent:
+        tangent_phi = np.zeros(phi.shape + (2,))
+        tangent_globals = np.full((n_poses, 3, 2), np.nan)
     for iteration in range(1, max_iter + 1):
-        _, G, rhs, dF, dG, dG_globals = _equations(ph, gl, lm, grid, with_jacobian=True)
+        equations = _equations(ph, gl, lm, grid, with_jacobian=True, tangent=tangent)
+        _, G, rhs, dF, dG, dG_globals = equations[:6]
         with np.errstate(all="ignore"):
             # Eliminate each panel's block: solve for [F, dF/dglobals], then the 3 x 3
             # Schur complement in (beta, p_x, p_z).
             eliminated = _solve(dF, rhs)
-            reduced = np.einsum("mpkn,mpnj->mkj", dG, eliminated)
-            d_globals = _solve(dG_globals - reduced[..., 1:], (reduced[..., 0] - G)[..., None])[..., 0]
-            d_phi = -eliminated[..., 0] - (eliminated[..., 1:] @ d_globals[:, None, :, None])[..., 0]
+            if tangent:
+                by_panel = np.einsum("mpkn,mpnj->mpkj", dG, eliminated)
+                reduced = by_panel[..., :4].sum(axis=1)
+                right = np.empty(G.shape + (3,))
+                right[..., 0] = reduced[..., 0] - G
+                right[..., 1:] = by_panel[..., 4].transpose(0, 2, 1) - equations[6]
+            else:
+                reduced = np.einsum("mpkn,mpnj->mkj", dG, eliminated)
+                right = (reduced[..., 0] - G)[..., None]
+            solved = _solve(dG_globals - reduced[..., 1:4], right)
+            d_globals = solved[..., 0]
+            d_phi = -eliminated[..., 0] - (eliminated[..., 1:4] @ d_globals[:, None, :, None])[..., 0]
+            if tangent:
+                d_lengths = solved[..., 1:]                      # d globals / d (L_a, L_b)/L_d
+                tangent_globals[index] = d_lengths
+                interior = -(eliminated[..., 1:4] @ d_lengths[:, None])
+                interior[:, 0, :, 0] -= eliminated[:, 0, :, 4]
+                interior[:, 1, :, 1] -= eliminated[:, 1, :, 4]
+                tangent_phi[index, :, 1:-1] = interior
+                tangent_phi[index, :, -1] = -d_lengths[:, None, 0]  # phi(L) = -beta
             ph[..., 1:-1] += d_phi
             gl += d_globals
             ph[..., -1] = -gl[:, :1]
@@ -274,6 +312,8 @@ def _newton(phi, globals_, lam, grid, tol, max_iter):
             previous = step
     if index.size and ph is not phi:
         phi[index], globals_[index] = ph, gl
+    if tangent:
+        return status, nit, tangent_phi, tangent_globals
     return status, nit
 
 
@@ -324,16 +364,18 @@ def _initial_state(lam, width, grid, initial, shape):
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
-        phi = np.broadcast_to(previous, shape + (2, grid.n_nodes)).reshape(n_poses, 2, -1).copy()
+        phi = _as_batch(previous, shape, 2).copy()
         globals_ = np.empty((n_poses, 3))
-        globals_[:, 0] = np.broadcast_to(initial.beta, shape).reshape(n_poses)
-        globals_[:, 1:] = np.broadcast_to(initial.force, shape + (2,)).reshape(n_poses, 2)
+        globals_[:, 0] = _as_batch(initial.beta, shape, 0)
+        globals_[:, 1:] = _as_batch(initial.force, shape, 1)
     except ValueError:
         raise ValueError(
             f"initial has pose shape {np.shape(initial.beta)}, which does not broadcast to the "
             f"input shape {shape}"
         ) from None
     globals_[:, 1:] *= width[:, None] ** 2                    # to units of EI / L_d^2
+    if initial.continuation is not None and n_previous == grid.n_nodes:
+        _predict(phi, globals_, lam, width, initial.continuation, shape)
     unusable = ~(np.isfinite(phi).all(axis=(1, 2)) & np.isfinite(globals_).all(axis=1))
     if unusable.any():
         cold_phi, cold_globals = _constant_curvature(lam[unusable], grid)
@@ -342,6 +384,35 @@ def _initial_state(lam, width, grid, initial, shape):
     phi[..., 0] = 0.0
     phi[..., -1] = -globals_[:, :1]
     return phi, globals_
+
+
+def _as_batch(values, shape, trailing):
+    """``values`` with pose axes broadcast to ``shape`` and flattened; ``trailing`` axes kept."""
+    values = np.asarray(values)
+    tail = values.shape[values.ndim - trailing:] if trailing else ()
+    if values.shape[: values.ndim - trailing] != shape:
+        values = np.broadcast_to(values, shape + tail)
+    return values.reshape((-1,) + tail)
+
+
+def _predict(phi, globals_, lam, width, continuation, shape):
+    """First-order predictor along a path: previous state + derivative x change of lengths.
+
+    Applied only where the previous solve used the same L_d and the lengths moved by less
+    than a quarter of L_d (beyond that the plain previous state is the safer start).
+    """
+    try:
+        previous_width, previous_lam, d_phi, d_globals = (
+            _as_batch(a, shape, trailing) for a, trailing in zip(continuation, (0, 1, 3, 2))
+        )
+    except ValueError:
+        return
+    change = lam - previous_lam
+    usable = (previous_width == width) & (np.abs(change).max(axis=1) <= 0.25)
+    usable &= np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
+    if usable.any():
+        phi[usable] += (d_phi[usable] @ change[usable, None, :, None])[..., 0]
+        globals_[usable] += (d_globals[usable] @ change[usable, :, None])[..., 0]
 
 
 def forward_kinematics(
@@ -366,7 +437,10 @@ def forward_kinematics(
     initial : ForwardResult, optional
         A previous solution to start Newton's method from (its poses must broadcast to
         the inputs); otherwise the constant-curvature guess: both panels bent
-        uniformly by (L_a - L_b) / L_d, no force.
+        uniformly by (L_a - L_b) / L_d, with the force that balances their end moments.
+        A warm-started result also carries the derivative of the solution with respect
+        to the lengths, so that along a path of warm starts each start is predicted to
+        first order from the previous one (a predictor–corrector continuation).
     shapes : bool or int
         Also return the panel curves, at 101 points per panel (or this many points).
     tol : float
@@ -417,26 +491,44 @@ def forward_kinematics(
         raise ValueError(f"max_iter must be a positive integer, got max_iter={max_iter!r}")
     grid = chebyshev_grid(n_nodes)
     shape = np.broadcast_shapes(L_a.shape, L_b.shape, L_d.shape)
-    width = np.broadcast_to(L_d, shape).reshape(-1)
-    lam = np.stack(
-        [np.broadcast_to(L_a, shape).reshape(-1), np.broadcast_to(L_b, shape).reshape(-1)], axis=1
-    ) / width[:, None]
+    width = _as_batch(L_d, shape, 0)
+    lam = np.empty((width.size, 2))
+    lam[:, 0], lam[:, 1] = _as_batch(L_a, shape, 0), _as_batch(L_b, shape, 0)
+    lam /= width[:, None]
 
     phi, globals_ = _initial_state(lam, width, grid, initial, shape)
     # Newton's method is vectorised over the poses; large batches go in chunks, so that
     # the stacked Jacobians of a chunk stay in cache (about 1.5x faster for 10,000 poses).
     n_poses = lam.shape[0]
     status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
+    # A warm-started solve is taken to be a step along a path: it also returns the
+    # solution's derivative with respect to the lengths, for the next step's predictor.
+    path = initial is not None
+    if path:
+        tangent_phi = np.empty(phi.shape + (2,))
+        tangent_globals = np.empty((n_poses, 3, 2))
     for start in range(0, n_poses, _CHUNK):
         part = slice(start, start + _CHUNK)
-        status[part], nit[part] = _newton(phi[part], globals_[part], lam[part], grid, tol, max_iter)
+        out = _newton(phi[part], globals_[part], lam[part], grid, tol, max_iter, tangent=path)
+        status[part], nit[part] = out[:2]
+        if path:
+            tangent_phi[part], tangent_globals[part] = out[2:]
     with np.errstate(all="ignore"):
         F, G = _equations(phi, globals_, lam, grid, with_jacobian=False)
         residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
     residual = np.where(np.isfinite(residual), residual, np.nan)
     status[(status == 0) & ~(residual <= _RESIDUAL_LIMIT)] = 3
     success = status == 0
-    return _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes)
+    result = _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes)
+    if path:
+        ok = success[:, None, None]
+        continuation = (
+            width.reshape(shape), lam.reshape(shape + (2,)),
+            np.where(ok[..., None], tangent_phi, np.nan).reshape(shape + phi.shape[1:] + (2,)),
+            np.where(ok, tangent_globals, np.nan).reshape(shape + (3, 2)),
+        )
+        result = replace(result, continuation=continuation)
+    return result
 
 
 def _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes):
