@@ -56,8 +56,10 @@ _BASE_Z = np.array([0.0, -1.0])
 # A state beyond this (radians, or units of L_d) is a runaway Newton iteration.
 _RUNAWAY = 50.0
 # The equations hold to round-off at a solution; more than this after the step has
-# vanished means Newton stalled away from one.
+# vanished means Newton stalled away from one. The round-off of the collocated second
+# derivative grows with the largest entry of D2 (~ n^4), hence the second term.
 _RESIDUAL_LIMIT = 1e-8
+_ROUNDOFF_FACTOR = 100 * np.finfo(float).eps
 _SHAPE_POINTS = 101
 _CHUNK = 1024
 
@@ -517,7 +519,8 @@ def forward_kinematics(
         F, G = _equations(phi, globals_, lam, grid, with_jacobian=False)
         residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
     residual = np.where(np.isfinite(residual), residual, np.nan)
-    status[(status == 0) & ~(residual <= _RESIDUAL_LIMIT)] = 3
+    limit = max(_RESIDUAL_LIMIT, _ROUNDOFF_FACTOR * np.abs(grid.D2).max())
+    status[(status == 0) & ~(residual <= limit)] = 3
     success = status == 0
     result = _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes)
     if path:
