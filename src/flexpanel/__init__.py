@@ -9,6 +9,8 @@ and plot labels, as the paper prints them.
 """
 
 from .data import PAPER_L_D, load_table1
+from .mobility import mobility
+from .paper_model import paper_forward_kinematics
 
-__all__ = ["PAPER_L_D", "load_table1"]
+__all__ = ["PAPER_L_D", "load_table1", "mobility", "paper_forward_kinematics"]
 __version__ = "0.1.0"
