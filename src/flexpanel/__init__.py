@@ -8,9 +8,12 @@ Lengths are in mm and angles in radians throughout; degrees appear only in table
 and plot labels, as the paper prints them.
 """
 
+from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
+from .ik import fit_k, inverse_kinematics
 from .mobility import mobility
 from .paper_model import paper_forward_kinematics
 
-__all__ = ["PAPER_L_D", "load_table1", "mobility", "paper_forward_kinematics"]
+__all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
+           "fit_k", "inverse_kinematics", "mobility", "paper_forward_kinematics"]
 __version__ = "0.1.0"
