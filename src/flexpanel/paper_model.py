@@ -424,9 +424,9 @@ class PaperModelResult:
     L_b: float
     L_d: float
     variant: str
-    x_M: float
-    z_M: float
-    beta: float
+    x_M: float  # NaN unless success
+    z_M: float  # NaN unless success
+    beta: float  # NaN unless success
     success: bool
     message: str
     f: float  # F_x / EI, 1/mm^2
@@ -434,7 +434,7 @@ class PaperModelResult:
     theta_2: float  # end slope of panel 2 (compression, outside), rad
     lambda_1: float
     lambda_2: float
-    A: np.ndarray = field(repr=False)
+    A: np.ndarray = field(repr=False)  # end points where SLSQP stopped (also on failure), mm
     B: np.ndarray = field(repr=False)
     moment_residual: float  # derived balance M_1 + M_2 - F L_d cos beta, per EI (1/mm)
     constraint_residual: float  # largest |equality constraint| (mm or rad)
@@ -483,7 +483,7 @@ def _to_lambdas(u):
     return np.array([p, th1, th2, 1 + a1**2 / (2 * p), -1 + a2**2 / (2 * p)])
 
 
-def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0=None, tol=1e-12, maxiter=200):
+def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0=None, tol=1e-12, maxiter=100):
     """Pose of the platform from the paper's formulation, Eq 4 solved by SLSQP (Eqs 2–10).
 
     Unknowns ``(F L_d^2/EI, theta_1, theta_2, lambda_1, lambda_2)``; equality constraints:
@@ -595,8 +595,14 @@ def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0
         if not feasible:
             message = f"{sol.message}; equality constraints violated by {violation:.3g}"
         elif not balanced:
-            message = (f"{sol.message}, but the moment balance is not met: L_d*|residual| = {abs(balance) * L_d:.3g}"
-                       f" (lambda_2 + cos theta_2 = {v[4] + np.cos(v[2]):.2g}: 0 means panel 2 would need an inflection)")
+            if v[4] + np.cos(v[2]) < 1e-4:
+                why = (f"panel 2's end curvature is zero (lambda_2 + cos theta_2 = {v[4] + np.cos(v[2]):.1e}): "
+                       "a balance needs an inflection in panel 2, outside Eqs 3 and 6")
+            elif v[0] < 1e-5:
+                why = f"F -> 0 (F L_d^2/EI = {v[0]:.1e}): the constant-curvature limit, where nothing balances the end moments"
+            else:
+                why = "a constrained minimum of the residual"
+            message = f"{sol.message}, but the moment balance is not met: L_d*|residual| = {abs(balance) * L_d:.3g}; {why}"
         else:
             message = str(sol.message)
         score = (not (feasible and balanced), not feasible, abs(balance) if np.isfinite(balance) else np.inf)
@@ -607,15 +613,19 @@ def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0
     score, sol, v, f, A, B, beta, k1, k2, violation, message, tried = best
     x_M, z_M, beta = platform_pose(A, B)
     mean_slope = 0.5 * (v[1] + v[2])
+    success = bool(sol.success and not score[0])
+    perpendicularity = float(abs(beta) - mean_slope)
+    if not success:  # no pose is reported for a failure; A, B and the unknowns say where SLSQP stopped
+        x_M = z_M = beta = np.nan
     return PaperModelResult(
         L_a=L_a, L_b=L_b, L_d=L_d, variant=variant,
         x_M=float(x_M), z_M=float(z_M), beta=float(beta),
-        success=bool(sol.success and not score[0]), message=message,
+        success=success, message=message,
         f=float(f), theta_1=float(v[1]), theta_2=float(v[2]), lambda_1=float(v[3]), lambda_2=float(v[4]),
         A=A, B=B,
         moment_residual=float(moment_balance(k1, k2, f, L_d, beta, "derived")),
         constraint_residual=violation,
-        perpendicularity=float(abs(beta) - mean_slope),
+        perpendicularity=perpendicularity,
         nit=int(sol.nit),
         starts_tried=tried,
     )
