@@ -43,6 +43,8 @@ __all__ = [
     "platform_pose",
     "end_points",
     "tip_slope_closure",
+    "sqp_start",
+    "START_FORCE_SCALES",
     "moment_balance",
     "paper_forward_kinematics",
     "PaperModelResult",
@@ -443,11 +445,27 @@ class PaperModelResult:
     starts_tried: int  # how many SLSQP starts were run (see START_FORCE_SCALES)
 
 
-def _start(L_in, L_out, L_d):
-    """A start for SQP from the constant-curvature picture: arcs of common angle |L_a - L_b|/L_d.
+def sqp_start(L_a, L_b, *, L_d=PAPER_L_D):
+    """The default SLSQP start for Eq 4, from the constant-curvature picture.
 
-    Returned as the paper's unknowns (F L_d^2/EI, theta_1, theta_2, lambda_1, lambda_2).
+    Both panels bent by the common angle |L_a - L_b|/L_d, F from the moment balance of
+    those arcs, the arc curvature put at the tension panel's base and at the
+    compression panel's tip (so that both lambdas lie in their domains).
+
+    Returns
+    -------
+    ndarray, shape (5,)
+        The paper's unknowns (F L_d^2/EI, theta_1, theta_2, lambda_1, lambda_2).
+
+    Examples
+    --------
+    >>> print(" ".join(f"{v:.4f}" for v in sqp_start(300.0, 200.0)))
+    0.9376 0.4762 0.4762 1.1333 -0.8295
     """
+    return _start(min(L_a, L_b), max(L_a, L_b), L_d)
+
+
+def _start(L_in, L_out, L_d):
     theta = min(abs(L_out - L_in) / L_d, 1.5)
     k_in, k_out = theta / L_in, theta / L_out  # arc curvatures
     f = (k_in + k_out) / (L_d * np.cos(theta))  # the x-force couple balancing both end moments
