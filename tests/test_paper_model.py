@@ -156,6 +156,8 @@ def test_failure_is_reported():
     r = paper_forward_kinematics(400.0, 150.0)  # the outer panel would need an inflection
     assert not r.success
     assert "moment balance" in r.message or "violated" in r.message
+    assert np.isnan(r.x_M) and np.isnan(r.beta)  # no pose for a failure
+    assert np.isfinite(r.moment_residual) and np.all(np.isfinite(r.A))  # but where it stopped is kept
 
 
 @pytest.mark.parametrize("kwargs, name", [

@@ -616,7 +616,7 @@ def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0
             if v[4] + np.cos(v[2]) < 1e-4:
                 why = (f"panel 2's end curvature is zero (lambda_2 + cos theta_2 = {v[4] + np.cos(v[2]):.1e}): "
                        "a balance needs an inflection in panel 2, outside Eqs 3 and 6")
-            elif v[0] < 1e-5:
+            elif v[0] < 1e-3:
                 why = f"F -> 0 (F L_d^2/EI = {v[0]:.1e}): the constant-curvature limit, where nothing balances the end moments"
             else:
                 why = "a constrained minimum of the residual"
@@ -633,6 +633,7 @@ def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0
     mean_slope = 0.5 * (v[1] + v[2])
     success = bool(sol.success and not score[0])
     perpendicularity = float(abs(beta) - mean_slope)
+    moment_residual = float(moment_balance(k1, k2, f, L_d, beta, "derived"))
     if not success:  # no pose is reported for a failure; A, B and the unknowns say where SLSQP stopped
         x_M = z_M = beta = np.nan
     return PaperModelResult(
@@ -641,7 +642,7 @@ def paper_forward_kinematics(L_a, L_b, *, L_d=PAPER_L_D, variant="completed", x0
         success=success, message=message,
         f=float(f), theta_1=float(v[1]), theta_2=float(v[2]), lambda_1=float(v[3]), lambda_2=float(v[4]),
         A=A, B=B,
-        moment_residual=float(moment_balance(k1, k2, f, L_d, beta, "derived")),
+        moment_residual=moment_residual,
         constraint_residual=violation,
         perpendicularity=perpendicularity,
         nit=int(sol.nit),
