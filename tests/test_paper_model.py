@@ -99,6 +99,7 @@ def test_printed_forms_where_they_depart():
     lam, theta = -0.5, 0.5
     # Eq 3's printed modulus sqrt((1+lambda)/2) gives another length than the integral.
     assert abs(paper_printed.eq3_printed_length(F, lam, theta) - panel2_length(F, lam, theta)) > 0.01
+    assert abs(paper_printed.eq3_printed_length(F, 1.5, 0.9) - panel2_length(F, 1.5, 0.9)) > 0.01
     # Eq 6's second branch is too large by exactly sqrt(2).
     np.testing.assert_allclose(paper_printed.eq6_printed_x_branch2(F, lam, theta) / panel2_x(F, lam, theta), np.sqrt(2))
     # Eq 5 read with F is negative on its own domain lambda > 1; the integral is positive.

@@ -1,8 +1,9 @@
 """Eqs 2, 3, 5, 6 and 8 exactly as printed, to show where the print departs from the integrals.
 
 Only for the comparison in notebook 05b: the model itself is :mod:`flexpanel.paper_model`.
-Per unit EI: ``f = F_x/EI`` (1/mm^2); k denotes the modulus as printed, passed to scipy as
-the parameter m = k^2. NaN where the printed form is not real.
+Per unit EI: ``f = F_x/EI`` (1/mm^2); k denotes the modulus as printed, passed as the
+parameter m = k^2 (also m > 1, through the reciprocal-modulus transformation, so that a
+printed form is evaluated wherever it is real). NaN where the printed form is not real.
 """
 
 from __future__ import annotations
@@ -11,6 +12,20 @@ import numpy as np
 from scipy.special import ellipeinc, ellipkinc
 
 __all__ = ["eq2_printed_length", "eq3_printed_length", "eq5_printed_x", "eq6_printed_x_branch2", "eq8_printed_z"]
+
+
+def _ellipf(phi, m):
+    """F(phi|m) for any m, also m > 1 where scipy's ellipkinc returns NaN (reciprocal modulus,
+    DLMF 19.7.4: F(phi|m) = F(b|1/m)/sqrt(m), sin b = sqrt(m) sin phi; real while sqrt(m) sin phi <= 1).
+
+    >>> print(f"{_ellipf(0.45, 1.25):.6f}")
+    0.470527
+    """
+    phi, m = np.broadcast_arrays(np.asarray(phi, float), np.asarray(m, float))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        b = np.arcsin(np.sqrt(np.abs(m)) * np.sin(phi))
+        high = ellipkinc(b, 1 / m) / np.sqrt(m)
+    return np.where(m > 1, high, ellipkinc(phi, np.minimum(m, 1.0)))
 
 
 def eq2_printed_length(f, lam, theta):
@@ -24,7 +39,7 @@ def eq2_printed_length(f, lam, theta):
     with np.errstate(invalid="ignore", divide="ignore"):
         c = np.cos(theta)
         phi = np.arcsin(np.sqrt((lam + 1) * (1 - c) / (2 * (lam - c))))
-        return np.sqrt(2 / f) / np.sqrt(lam + 1) * ellipkinc(phi, 2 / (1 + lam))
+        return np.sqrt(2 / f) / np.sqrt(lam + 1) * _ellipf(phi, 2 / (1 + lam))
 
 
 def eq3_printed_length(f, lam, theta):
@@ -36,7 +51,7 @@ def eq3_printed_length(f, lam, theta):
     50.1295
     """
     with np.errstate(invalid="ignore", divide="ignore"):
-        return np.sqrt(2 / f) / np.sqrt(lam + 1) * ellipkinc(0.5 * theta, (1 + lam) / 2)
+        return np.sqrt(2 / f) / np.sqrt(lam + 1) * _ellipf(0.5 * theta, (1 + lam) / 2)
 
 
 def eq5_printed_x(f, lam, theta):
@@ -51,7 +66,7 @@ def eq5_printed_x(f, lam, theta):
     with np.errstate(invalid="ignore", divide="ignore"):
         c = np.cos(theta)
         phi = np.arcsin(np.sqrt((lam + 1) * (1 - c) / (2 * (lam - c))))
-        return np.sqrt(2 / (f * (lam + 1))) * (1 - lam) * ellipkinc(phi, 2 / (1 + lam))
+        return np.sqrt(2 / (f * (lam + 1))) * (1 - lam) * _ellipf(phi, 2 / (1 + lam))
 
 
 def eq6_printed_x_branch2(f, lam, theta):
