@@ -10,10 +10,11 @@ and plot labels, as the paper prints them.
 
 from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
+from .forward import ForwardResult, forward_kinematics
 from .ik import fit_k, inverse_kinematics
 from .mobility import mobility
 from .paper_model import paper_forward_kinematics
 
 __all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
-           "fit_k", "inverse_kinematics", "mobility", "paper_forward_kinematics"]
+           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult", "mobility", "paper_forward_kinematics"]
 __version__ = "0.1.0"
