@@ -41,3 +41,5 @@ bench: $(STAMP)
 # Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).
 html: $(STAMP)
 	$(BIN)/jupyter nbconvert --to html --output-dir html $(NOTEBOOKS)
+	@# Links between notebooks point at the .ipynb files; in the static pages, point them at the pages.
+	sed -i -E 's/(href="[^"#]*)\.ipynb(#[^"]*)?"/\1.html\2"/g' html/*.html
