@@ -161,3 +161,87 @@ def test_percent_errors():
     assert np.max(np.abs(zero_a)) < 1e-12 and np.max(np.abs(zero_b)) < 1e-12
     with pytest.raises(ValueError, match="L_b must be > 0"):
         ik_percent_errors(200.0, -150.0, 0.2, 200.0, 0.0, k=k, L_d=L_D)
+
+
+# The scalar (math) and array (chunked numpy) paths of inverse_kinematics.
+
+K = 210.4
+
+
+def agreement_poses():
+    """Table 1, its mirror images, straight and near-straight poses, and the quarter circle."""
+    x_M, z_M = TABLE1.x_M.to_numpy(), TABLE1.z_M.to_numpy()
+    near = np.array([1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2])
+    xs = np.concatenate([x_M, x_M, [180.0, 237.5], np.full(12, 180.0), [100.0]])
+    zs = np.concatenate([z_M, -L_D - z_M, [-L_D / 2, -L_D / 2], -L_D / 2 + near, -L_D / 2 - near, [-L_D / 2 - 100.0]])
+    betas = np.concatenate([BETA, -BETA, [0.0, 0.0], near, -near, [0.5]])
+    return xs, zs, betas
+
+
+def test_scalar_and_array_paths_agree():
+    xs, zs, betas = agreement_poses()
+    L_a, L_b = inverse_kinematics(xs, zs, betas, k=K, L_d=L_D)
+    for x_M, z_M, beta, a, b in zip(xs.tolist(), zs.tolist(), betas.tolist(), L_a, L_b):
+        got_a, got_b = inverse_kinematics(x_M, z_M, beta, k=K, L_d=L_D)  # Python floats: the math path
+        assert type(got_a) is np.float64 and type(got_b) is np.float64
+        # math.atan and numpy.arctan may differ in the last place: allow a few units (2.2e-16 each).
+        assert got_a == pytest.approx(a, rel=1e-15) and got_b == pytest.approx(b, rel=1e-15)
+    straight = (zs == -L_D / 2) & (betas == 0)
+    np.testing.assert_array_equal(L_a[straight], xs[straight])  # exact on both paths
+    assert inverse_kinematics(180.0, -L_D / 2, 0.0, k=K, L_d=L_D) == (180.0, 180.0)
+
+
+@pytest.mark.parametrize("offset", [1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-2])
+@pytest.mark.parametrize("side", [-1.0, 1.0])
+def test_near_straight_lengths_on_both_paths(offset, side):
+    x_M, z_M = 180.0, -L_D / 2 + side * offset
+    w = z_M + L_D / 2  # the offset the float z_M really carries
+    a = abs(w) / x_M
+    expected = x_M * (1 + a * a) * sum((-1) ** n * a ** (2 * n) / (2 * n + 1) for n in range(6))  # Taylor series
+    scalar, _ = inverse_kinematics(x_M, z_M, 0.0, k=K, L_d=L_D)
+    array, _ = inverse_kinematics(np.array([x_M]), np.array([z_M]), 0.0, k=K, L_d=L_D)
+    assert scalar == pytest.approx(expected, rel=1e-15) and array[0] == pytest.approx(expected, rel=1e-15)
+
+
+def test_numpy_scalars_and_0d_arrays():
+    expected = inverse_kinematics(174.06, -120.79, 0.2335, k=K, L_d=L_D)
+    for kind in (np.float64, np.float32, np.array):
+        value = kind(174.06)
+        got = inverse_kinematics(value, -120.79, 0.2335, k=K, L_d=L_D)
+        assert all(type(length) is np.float64 for length in got)
+        if kind is not np.float32:
+            assert got == expected
+    assert inverse_kinematics(200, -105, 0, k=210, L_d=210) == (200.0, 200.0)  # ints
+
+
+def test_chunks_broadcasting_and_errors_in_a_late_chunk(monkeypatch):
+    import flexpanel.ik as ik
+
+    monkeypatch.setattr(ik, "_CHUNK", 7)  # many chunks and a remainder
+    rng = np.random.default_rng(6)
+    x_M = rng.uniform(170.0, 370.0, size=(5, 9))
+    z_M = rng.uniform(-240.0, -120.0, size=(1, 9))
+    beta = rng.uniform(-0.5, 1.0, size=(5, 1))
+    L_d = rng.uniform(200.0, 220.0, size=9)
+    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=K, L_d=L_d)
+    assert L_a.shape == L_b.shape == (5, 9)
+    for i, j in np.ndindex(5, 9):
+        a, b = inverse_kinematics(float(x_M[i, j]), float(z_M[0, j]), float(beta[i, 0]), k=K, L_d=float(L_d[j]))
+        assert L_a[i, j] == pytest.approx(a, rel=1e-15) and L_b[i, j] == pytest.approx(b, rel=1e-15)
+    x_far = x_M.copy()
+    x_far[4, 8] = 1.0  # the very last pose is out of reach (|z_M + L_d/2| > 1 mm)
+    with pytest.raises(ValueError, match="outside Eq 15's range"):
+        inverse_kinematics(x_far, z_M, beta, k=K, L_d=L_d)
+    steep = np.full(30, 0.3)
+    steep[-1] = 3.0  # the last pose's tip angle makes L_b negative
+    with pytest.raises(ValueError, match=r"L_b = .* <= 0 for beta = 3.0"):
+        inverse_kinematics(np.full(30, 200.0), -150.0, steep, k=K, L_d=L_D)
+    with pytest.raises(ValueError, match="shape mismatch"):
+        inverse_kinematics(np.ones(3) * 200, np.ones(4) * -150, 0.1, k=K, L_d=L_D)
+    empty_a, empty_b = inverse_kinematics(np.empty(0), np.empty(0), np.empty(0), k=K, L_d=L_D)
+    assert empty_a.shape == empty_b.shape == (0,)
+
+
+def test_quarter_circle_edge_is_accepted_in_arrays():
+    L_a, _ = inverse_kinematics(np.array([100.0, 200.0]), np.array([-L_D / 2 - 100.0, -150.0]), 0.0, k=K, L_d=L_D)
+    assert L_a[0] == pytest.approx(100.0 * math.pi / 2, rel=1e-15)

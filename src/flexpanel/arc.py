@@ -19,9 +19,17 @@ Rather than Eqs 13-17, which divide by 2 z_M + L_d and are 0/0 at the straight
 pose, the arc is computed from the chord: with w = z_M + L_d/2 and chord
 c = hypot(x_M, w), the tangent-chord angle is theta/2, so
 
-    theta = 2 atan2(-w, x_M),  L_m = c (theta/2) / sin(theta/2),
+    theta = 2 atan2(-w, x_M),  L_m = c (theta/2) / sin(theta/2).
 
-which is exact at theta = 0 (L_m = x_M) and loses no accuracy near it.
+With q = |w| / x_M, tan(theta/2) = q and sin(theta/2) = q / sqrt(1 + q^2), so that
+
+    L_m = x_M (1 + q^2) atan(q) / q,
+
+which is exact at theta = 0 (q = 0: L_m = x_M), loses no accuracy near it (atan(q)/q
+is computed to full relative precision however small q is), never overflows, and
+costs one arctangent: the inverse kinematics' batches and single calls
+(:mod:`flexpanel.ik`) use it, through :func:`_arc_length` here and its scalar twin
+in ``ik.py``.
 """
 
 from __future__ import annotations
@@ -66,9 +74,29 @@ def _out(array):
     return array[()] if np.ndim(array) == 0 else array
 
 
-def _half_angle_ratio(half_angle):
-    """(theta/2) / sin(theta/2), exact (1.0) at theta = 0; np.sinc(x) = sin(pi x)/(pi x)."""
-    return 1.0 / np.sinc(half_angle / np.pi)
+def _arc_length(x_M, q, *, out=None, work=None, nonzero=None):
+    """Arc length L_m = x_M (1 + q^2) atan(q)/q from q = |z_M + L_d/2| / x_M (Eq 17, chord form).
+
+    One formula for every caller: :func:`backbone_arc`, and the inverse kinematics,
+    which calls it on cache-sized chunks with preallocated buffers (``out``,
+    ``work``: float arrays, ``nonzero``: bool array, all of q's shape; ``q`` is
+    overwritten then). Without buffers it allocates and leaves ``q`` alone.
+    atan(q)/q is taken as exactly 1 at q = 0 (the straight pose, L_m = x_M), which
+    keeps that pose exact and free of 0/0 warnings; for any q > 0, however small,
+    the quotient is accurate to rounding.
+    """
+    if out is None:
+        q = np.array(q, dtype=float)
+        out, work, nonzero = np.empty_like(q), np.empty_like(q), np.empty(q.shape, dtype=bool)
+    np.arctan(q, out=work)  # theta/2
+    np.not_equal(q, 0.0, out=nonzero)
+    out.fill(1.0)
+    np.divide(work, q, out=out, where=nonzero)  # (theta/2) / tan(theta/2), 1 when straight
+    np.multiply(q, q, out=work)
+    work += 1.0  # 1 + q^2 = (chord / x_M)^2
+    np.multiply(work, out, out=out)
+    np.multiply(out, x_M, out=out)
+    return out
 
 
 @dataclass(frozen=True)
@@ -152,10 +180,9 @@ def backbone_arc(x_M, z_M, L_d):
             f"L_d = {float(np.ravel(L_d)[bad])!r}: "
             "the arc from M' would turn by more than pi/2 (|z_M + L_d/2| > x_M), outside Eq 15's range"
         )
-    chord = np.hypot(x_M, offset)
     # The tangent-chord angle is half the arc's turning angle; "+ 0.0" turns -0.0 into 0.0.
     theta = 2.0 * np.arctan2(-offset, x_M) + 0.0
-    L_m = chord * _half_angle_ratio(theta / 2)  # Eq 17, L_m = r theta, in chord form
+    L_m = _arc_length(x_M, np.abs(offset) / x_M)  # Eq 17, L_m = r theta, in chord form
     curvature = theta / L_m
     straight = curvature == 0
     safe = np.where(straight, 1.0, curvature)  # never divide by zero, so never warn

@@ -18,9 +18,11 @@ k is in length per radian (mm/rad); the paper's Table 1 ratio column is mm/deg.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .arc import _finite, _out, _positive, backbone_arc
+from .arc import _arc_length, _finite, _out, _positive, backbone_arc
 
 __all__ = [
     "fit_k",
@@ -202,6 +204,16 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
         :func:`flexpanel.backbone_arc` (x_M <= 0, L_d <= 0, a point out of reach), or
         a pose for which a panel length comes out <= 0.
 
+    Notes
+    -----
+    Made for real-time use (benchmarks/bench_ik.py, notebook 07). Python or NumPy
+    scalars take a path through :mod:`math` (no arrays); arrays are processed in
+    cache-sized chunks with preallocated buffers. Both evaluate the same chord form
+    of Eq 17, L_m = x_M (1 + q^2) atan(q)/q with q = |z_M + L_d/2| / x_M (see
+    :mod:`flexpanel.arc`), and agree to a few units in the last place (``math.atan``
+    and ``numpy.arctan`` may round differently). The checks are the same on both
+    paths: a scalar input that fails one is handed to the array path, which raises.
+
     Examples
     --------
     Table 1, L_a = 200 mm, L_b = 150 mm, with k = 210 mm/rad:
@@ -216,13 +228,105 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
     >>> print(f"{L_a:.6f} {L_b:.6f}")
     250.000000 250.000000
     """
-    beta = _finite("beta", beta)
-    k = float(_positive("k", k))
-    L_m = backbone_arc(x_M, z_M, L_d).L_m  # Eqs 13-18; Eq 19 reads it as (L_a + L_b)/2
-    L_m, beta = np.broadcast_arrays(L_m, beta)
-    half_difference = k * beta / 2  # Eq 20, halved
+    if all(isinstance(value, _SCALAR_TYPES) for value in (x_M, z_M, beta, k, L_d)):
+        lengths = _inverse_kinematics_scalar(x_M, z_M, beta, k, L_d)
+        if lengths is not None:
+            return lengths
+    return _inverse_kinematics_array(x_M, z_M, beta, k, L_d)
+
+
+#: Inputs that take the scalar path (np.float64 is a float; bool an int).
+_SCALAR_TYPES = (float, int)
+#: Poses per chunk of the array path: the buffers then stay in the CPU's L2 cache
+#: (benchmarks/bench_ik.py measured 4096-65536 within a few percent of each other).
+_CHUNK = 16384
+
+
+def _inverse_kinematics_scalar(x_M, z_M, beta, k, L_d):
+    """Eqs 17-22 for one pose with :mod:`math`; None if any check fails (the caller then raises)."""
+    try:
+        x_M, z_M, beta, k, L_d = float(x_M), float(z_M), float(beta), float(k), float(L_d)
+    except OverflowError:  # an int beyond float range: the array path reports it
+        return None
+    if not (0.0 < x_M < math.inf and 0.0 < k < math.inf and 0.0 < L_d < math.inf
+            and math.isfinite(z_M) and math.isfinite(beta)):
+        return None
+    height = abs(z_M + L_d / 2)  # |w|, M's height above the start point M'
+    if height > x_M:  # beyond Eq 15's range
+        return None
+    q = height / x_M
+    # The same operations, in the same order, as flexpanel.arc._arc_length.
+    ratio = math.atan(q) / q if q != 0.0 else 1.0
+    L_m = (q * q + 1.0) * ratio * x_M  # Eq 17 in chord form; Eq 19 reads it as (L_a + L_b)/2
+    half_difference = beta * (k / 2)  # Eq 20, halved (k/2 is exact, so this is k beta / 2)
     L_a = L_m + half_difference  # Eq 21
     L_b = L_m - half_difference  # Eq 22
+    if L_a <= 0.0 or L_b <= 0.0:
+        return None
+    return np.float64(L_a), np.float64(L_b)
+
+
+def _inverse_kinematics_array(x_M, z_M, beta, k, L_d):
+    """Eqs 17-22 for arrays (any broadcastable shapes), chunk by chunk; raises on bad input."""
+    beta = _finite("beta", beta)
+    k = float(_positive("k", k))
+    x_M = _positive("x_M", x_M)
+    z_M = _finite("z_M", z_M)
+    L_d = _positive("L_d", L_d)
+    # The same broadcasting (and broadcasting errors) as backbone_arc, then with beta.
+    position_shape = np.broadcast_arrays(x_M, z_M, L_d)[0].shape
+    shape = np.broadcast_arrays(np.empty(position_shape, dtype=bool), beta)[0].shape
+    x_M, z_M, beta, L_d = (_flat_or_scalar(value, shape) for value in (x_M, z_M, beta, L_d))
+    L_a, L_b = np.empty(shape), np.empty(shape)
+    flat_a, flat_b = L_a.reshape(-1), L_b.reshape(-1)
+
+    n_poses = flat_a.size
+    size = min(n_poses, _CHUNK)
+    q, L_m, work = np.empty(size), np.empty(size), np.empty(size)
+    nonzero = np.empty(size, dtype=bool)
+    half_k = k / 2  # beta * (k/2) is exactly k beta / 2 (Eq 20, halved)
+    largest_q, shortest = 0.0, math.inf
+    for start in range(0, n_poses, _CHUNK):
+        stop = min(start + _CHUNK, n_poses)
+        part = slice(start, stop)
+        q_c, L_m_c, work_c, nonzero_c = (buffer[: stop - start] for buffer in (q, L_m, work, nonzero))
+        x_c, z_c, beta_c, L_d_c = (value if np.ndim(value) == 0 else value[part] for value in (x_M, z_M, beta, L_d))
+        if np.ndim(L_d_c) == 0:
+            np.add(z_c, L_d_c * 0.5, out=q_c)  # w = z_M + L_d/2 (halving is exact)
+        else:
+            np.multiply(L_d_c, 0.5, out=q_c)
+            np.add(z_c, q_c, out=q_c)
+        np.abs(q_c, out=q_c)
+        np.divide(q_c, x_c, out=q_c)  # q = |w| / x_M = tan(theta/2)
+        largest_q = max(largest_q, q_c.max())
+        _arc_length(x_c, q_c, out=L_m_c, work=work_c, nonzero=nonzero_c)  # Eq 17; Eq 19
+        np.multiply(beta_c, half_k, out=work_c)  # Eq 20, halved
+        np.add(L_m_c, work_c, out=flat_a[part])  # Eq 21
+        np.subtract(L_m_c, work_c, out=flat_b[part])  # Eq 22
+        shortest = min(shortest, flat_a[part].min(), flat_b[part].min())
+    if largest_q >= 1.0:
+        # Necessary, not sufficient, for |w| > x_M (q = 1 is the quarter circle, allowed):
+        # backbone_arc makes the exact check and raises with the first pose out of reach.
+        backbone_arc(_shaped(x_M, shape), _shaped(z_M, shape), _shaped(L_d, shape))
+    if shortest <= 0.0:
+        _check_panel_lengths(L_a, L_b, np.broadcast_to(_shaped(beta, shape), shape), k)
+    return _out(L_a), _out(L_b)
+
+
+def _flat_or_scalar(value, shape):
+    """A float for a single value, else the values broadcast to ``shape``, flattened (a view when possible)."""
+    if value.size == 1:
+        return float(value.reshape(-1)[0])
+    return np.broadcast_to(value, shape).reshape(-1)
+
+
+def _shaped(value, shape):
+    """Undo :func:`_flat_or_scalar` (for the error paths only)."""
+    return value if np.ndim(value) == 0 else value.reshape(shape)
+
+
+def _check_panel_lengths(L_a, L_b, beta, k):
+    """ValueError naming the first panel length <= 0 (a tip angle too large for the position)."""
     for name, length in (("L_a", L_a), ("L_b", L_b)):
         if np.any(length <= 0):
             where = np.flatnonzero(np.ravel(length <= 0))[0]
@@ -230,7 +334,6 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
                 f"{name} = {float(np.ravel(length)[where]):.6g} mm <= 0 for beta = "
                 f"{float(np.ravel(beta)[where])!r} rad with k = {k!r}: the tip angle is too large for this position"
             )
-    return _out(np.asarray(L_a)), _out(np.asarray(L_b))
 
 
 def ik_percent_errors(x_M, z_M, beta, L_a, L_b, *, k, L_d):
