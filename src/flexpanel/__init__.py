@@ -10,8 +10,9 @@ and plot labels, as the paper prints them.
 
 from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
+from .forward import ForwardResult, forward_kinematics
 from .ik import fit_k, inverse_kinematics
 
 __all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
-           "fit_k", "inverse_kinematics"]
+           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult"]
 __version__ = "0.1.0"
