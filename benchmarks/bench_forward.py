@@ -15,30 +15,15 @@ Usage: python benchmarks/bench_forward.py [--quick]
 """
 
 import sys
-import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
 
 from flexpanel import PAPER_L_D, forward_kinematics
+from flexpanel.timing import median_time
 
 L_D = PAPER_L_D
-
-
-def median_time(function, repeats):
-    """Median wall time and median CPU time of ``function()`` over ``repeats`` calls, seconds.
-
-    On a machine shared with other work the wall time includes waiting for a core; the
-    CPU time of this process is what the solver itself costs.
-    """
-    wall, cpu = [], []
-    for _ in range(repeats):
-        start, start_cpu = time.perf_counter(), time.process_time()
-        function()
-        wall.append(time.perf_counter() - start)
-        cpu.append(time.process_time() - start_cpu)
-    return float(np.median(wall)), float(np.median(cpu))
 
 
 def cold_solve():

@@ -12,7 +12,9 @@ from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
 from .forward import ForwardResult, forward_kinematics
 from .ik import fit_k, inverse_kinematics
+from .numerical_ik import NumericalIKResult, inverse_kinematics_numerical
 
 __all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
-           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult"]
+           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult",
+           "inverse_kinematics_numerical", "NumericalIKResult"]
 __version__ = "0.1.0"
