@@ -59,19 +59,23 @@ def test_closed_form_vs_numerical_on_model_poses():
 
 
 def test_solve_path_follows_the_lengths():
-    x_M, z_M, beta = (values[:20] for values in model_path())
+    L_a, L_b, pose = model_path()
+    assert L_a[1] - L_a[0] == pytest.approx(0.1) and np.all(np.diff(L_b) > 0)
+    L_a, L_b, x_M, z_M, beta = (values[:20] for values in (L_a, L_b, pose.x_M, pose.z_M, pose.beta))
     results = solve_path(x_M, z_M, beta)
-    L_a = np.arange(250.0, 252.0, 0.1)
     np.testing.assert_allclose([r.L_a for r in results], L_a, atol=1e-6)
-    np.testing.assert_allclose([r.L_b for r in results], 200.0 + (L_a - 250.0) / 3, atol=1e-6)
+    np.testing.assert_allclose([r.L_b for r in results], L_b, atol=1e-6)
     assert all(r.nfev <= 3 for r in results[1:])  # warm-started from the previous pose
+    coarse = solve_path(x_M, z_M, beta, xtol=1e-4)
+    np.testing.assert_allclose([r.L_a for r in coarse], L_a, atol=1e-4)
+    assert all(r.nfev == 1 for r in coarse[1:]) and all(r.success for r in coarse)
 
 
 def test_measure_timings_rows(tmp_path):
     rows = measure_timings(quick=True)
     assert [row["quantity"] for row in rows] == [
         "closed_form_batch", "closed_form_single", "numerical_single", "numerical_single_position",
-        "numerical_batch", "numerical_path", "forward_single"]
+        "numerical_batch", "numerical_path", "numerical_path_coarse", "forward_single"]
     for row in rows:
         assert row["wall"] > 0 and row["seconds_per_pose"] > 0 and row["met"] in ("yes", "no", "")
     assert rows[0]["unit"] == "poses/s" and rows[0]["seconds_per_pose"] == pytest.approx(1 / rows[0]["wall"])

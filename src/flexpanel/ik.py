@@ -206,8 +206,9 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
 
     Notes
     -----
-    Made for real-time use (benchmarks/bench_ik.py, notebook 07). Python or NumPy
-    scalars take a path through :mod:`math` (no arrays); arrays are processed in
+    Made for real-time use (benchmarks/bench_ik.py, notebook 07). Python floats and
+    ints (numpy.float64 included) take a path through :mod:`math` (no arrays); other
+    input, arrays included, goes through numpy, large arrays in
     cache-sized chunks with preallocated buffers. Both evaluate the same chord form
     of Eq 17, L_m = x_M (1 + q^2) atan(q)/q with q = |z_M + L_d/2| / x_M (see
     :mod:`flexpanel.arc`), and agree to a few units in the last place (``math.atan``
@@ -237,8 +238,10 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
 
 #: Inputs that take the scalar path (np.float64 is a float; bool an int).
 _SCALAR_TYPES = (float, int)
-#: Poses per chunk of the array path: the buffers then stay in the CPU's L2 cache
-#: (benchmarks/bench_ik.py measured 4096-65536 within a few percent of each other).
+#: Poses per chunk of the array path, so that the working arrays of a chunk stay in
+#: the CPU's cache. Measured by hand on the development machine (10^6 poses): chunks of
+#: 8192-65536 alike within the noise, 2048 slower (Python overhead per chunk), no
+#: chunking (each operation one pass over 8 MB arrays) about half as fast.
 _CHUNK = 16384
 
 

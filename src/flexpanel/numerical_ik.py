@@ -18,7 +18,7 @@ error of the two points an optical tracker measures (the paper's experiment).
 
 Method: Levenberg-Marquardt with a central-difference Jacobian, started from the
 closed form (with k = L_d, the constant-curvature model's own k). Each iteration
-evaluates the trial lengths and their four finite-difference neighbours in ONE
+evaluates the trial lengths and their four finite-difference neighbours in one
 batched forward_kinematics call, warm-started from the previous call; a batch of
 target poses is solved together, each pose with its own damping and its own
 convergence test.
@@ -142,15 +142,16 @@ def _map_arrays(result, function, leading):
 def _broadcast_poses(result, old, shape):
     """The pose arrays of a ForwardResult (pose shape ``old``) broadcast to ``shape`` and flattened."""
     n_poses = int(np.prod(shape, dtype=int))
-    return _map_arrays(
-        result, lambda value: np.broadcast_to(value, shape + value.shape[len(old):]).reshape((n_poses,) + value.shape[len(old):]), old
-    )
+
+    def flattened(value):
+        trailing = value.shape[len(old):]
+        return np.broadcast_to(value, shape + trailing).reshape((n_poses,) + trailing)
+
+    return _map_arrays(result, flattened, old)
 
 
 #: Rows of a stacked evaluation: the lengths, then L_a -+ step, then L_b -+ step.
 _STENCIL = np.array([[0.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])
-
-
 _ROWS = len(_STENCIL)
 
 
@@ -403,6 +404,8 @@ def _replace_poses(base, evaluation, where, rows):
                 changes[field.name] = tuple(replaced(old, item) for old, item in zip(value, new))
             else:
                 changes[field.name] = replaced(value, new)
+        elif value is None and _pose_arrays(new, (_ROWS, rows.size)) and where.size == n_poses:
+            changes[field.name] = tuple(np.asarray(item)[0][rows] for item in new)  # every pose replaced
         elif isinstance(value, tuple) or isinstance(new, tuple):
             changes[field.name] = None  # warm-start data that no longer matches: start without it
     return dataclasses.replace(base, **changes)

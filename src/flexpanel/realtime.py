@@ -32,6 +32,7 @@ __all__ = [
     "closed_form_vs_numerical",
     "measure_timings",
     "REAL_TIME_BUDGETS",
+    "PATH_XTOL",
 ]
 
 #: Real-time budgets per pose, seconds: one cycle of a control loop at these rates.
@@ -85,15 +86,23 @@ def model_path(step=0.1, L_d=PAPER_L_D):
 
     Returns
     -------
-    x_M, z_M, beta : ndarray
-        The poses (mm, mm, rad), targets for :func:`solve_path`.
+    L_a, L_b : ndarray
+        The lengths along the path (mm).
+    forward : ForwardResult
+        The model's poses there (targets for :func:`solve_path`).
     """
     L_a = np.arange(250.0, 300.0, step)
-    pose = forward_kinematics(L_a, 200.0 + (L_a - 250.0) / 3, L_d=L_d)
-    return pose.x_M, pose.z_M, pose.beta
+    L_b = 200.0 + (L_a - 250.0) / 3
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d)
 
 
-def solve_path(x_M, z_M, beta, L_d=PAPER_L_D):
+#: A looser tolerance for trajectories (mm): along a finely sampled path, one
+#: Gauss-Newton step from the previous solution already lands this close, so each pose
+#: costs one forward_kinematics call instead of two.
+PATH_XTOL = 1e-4
+
+
+def solve_path(x_M, z_M, beta, L_d=PAPER_L_D, xtol=1e-9):
     """The numerical IK pose after pose, each started from the previous solution (as a controller would).
 
     Returns
@@ -102,7 +111,7 @@ def solve_path(x_M, z_M, beta, L_d=PAPER_L_D):
     """
     results, previous = [], None
     for target in zip(x_M, z_M, beta):
-        previous = inverse_kinematics_numerical(*target, L_d=L_d, initial=previous)
+        previous = inverse_kinematics_numerical(*target, L_d=L_d, initial=previous, xtol=xtol)
         results.append(previous)
     return results
 
@@ -204,13 +213,15 @@ def measure_timings(quick=False, L_d=PAPER_L_D):
     rows.append(_row("numerical_batch", "numerical IK, the 15 Table 1 poses in one call, per pose (full pose)",
                      wall / 15, cpu / 15, "ms", 1e3, wall / 15, "", None, repeats))
 
-    path = model_path(L_d=L_d)
+    _, _, on_path = model_path(L_d=L_d)
+    path = (on_path.x_M, on_path.z_M, on_path.beta)
     repeats = 1 if quick else 3
-    wall, cpu = median_time(lambda: solve_path(*path, L_d=L_d), repeats)
     n_path = len(path[0])
-    rows.append(_row("numerical_path", f"numerical IK along a path ({n_path} poses 0.1 mm apart), warm-started, per pose",
-                     wall / n_path, cpu / n_path, "ms", 1e3, wall / n_path, f"<= {goal * 1e3:.0f} ms",
-                     wall / n_path <= goal, repeats))
+    for quantity, xtol in (("numerical_path", 1e-9), ("numerical_path_coarse", PATH_XTOL)):
+        wall, cpu = median_time(lambda: solve_path(*path, L_d=L_d, xtol=xtol), repeats)
+        rows.append(_row(quantity, f"numerical IK along a path ({n_path} poses 0.1 mm apart), warm-started, "
+                         f"xtol = {xtol:.0e} mm, per pose", wall / n_path, cpu / n_path, "ms", 1e3, wall / n_path,
+                         f"<= {goal * 1e3:.0f} ms", wall / n_path <= goal, repeats))
 
     forward_kinematics(300.0, 200.0, L_d=L_d)
     wall, cpu = median_time(lambda: forward_kinematics(300.0, 200.0, L_d=L_d), 20 if quick else 200)
