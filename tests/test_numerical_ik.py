@@ -130,3 +130,17 @@ def test_failures_are_reported():
 def test_bad_input(args, kwargs, message):
     with pytest.raises(ValueError, match=message):
         inverse_kinematics_numerical(*args, **{"L_d": L_D, **kwargs})
+
+
+@pytest.mark.parametrize("row", [0, 4, 8, 14])
+def test_position_only_agrees_with_scipy_least_squares(row):
+    """flexpanel.reachable.lengths_for_position solves the same two equations with scipy's least_squares."""
+    from flexpanel.reachable import lengths_for_position
+
+    x_M, z_M = TABLE1.x_M[row], TABLE1.z_M[row]
+    reference = lengths_for_position(x_M, z_M, L_d=L_D, start=(TABLE1.L_a[row], TABLE1.L_b[row]))
+    result = inverse_kinematics_numerical(x_M, z_M, None, L_d=L_D)
+    assert reference["success"] and result.success
+    assert result.L_a == pytest.approx(reference["L_a"], abs=1e-6)
+    assert result.L_b == pytest.approx(reference["L_b"], abs=1e-6)
+    assert result.beta == pytest.approx(reference["beta"], abs=1e-9)
