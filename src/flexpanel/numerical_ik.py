@@ -207,7 +207,8 @@ def inverse_kinematics_numerical(
     initial : NumericalIKResult or (L_a, L_b), optional
         Start here. A previous result (a trajectory's previous pose) also lends its
         pose and Jacobian, so that the first step needs no new evaluation, and
-        warm-starts the forward model. Default: the closed form,
+        warm-starts the forward model (a result with failed poses only warm-starts
+        the forward model; one whose lengths are nan cannot be a start). Default: the closed form,
         :func:`flexpanel.inverse_kinematics` with ``k``; for the position only, with
         beta the end angle of the backbone arc through (x_M, z_M).
     k : float, optional
