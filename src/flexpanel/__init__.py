@@ -13,8 +13,10 @@ from .data import PAPER_L_D, load_table1
 from .forward import ForwardResult, forward_kinematics
 from .ik import fit_k, inverse_kinematics
 from .mobility import mobility
+from .numerical_ik import NumericalIKResult, inverse_kinematics_numerical
 from .paper_model import paper_forward_kinematics
 
 __all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
-           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult", "mobility", "paper_forward_kinematics"]
+           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult", "mobility", "paper_forward_kinematics",
+           "inverse_kinematics_numerical", "NumericalIKResult"]
 __version__ = "0.1.0"
