@@ -134,13 +134,18 @@ def test_bad_input(args, kwargs, message):
 
 @pytest.mark.parametrize("row", [0, 4, 8, 14])
 def test_position_only_agrees_with_scipy_least_squares(row):
-    """flexpanel.reachable.lengths_for_position solves the same two equations with scipy's least_squares."""
-    from flexpanel.reachable import lengths_for_position
+    """The same two equations solved by scipy's least_squares on single forward solves."""
+    from scipy.optimize import least_squares
 
     x_M, z_M = TABLE1.x_M[row], TABLE1.z_M[row]
-    reference = lengths_for_position(x_M, z_M, L_d=L_D, start=(TABLE1.L_a[row], TABLE1.L_b[row]))
+
+    def gap(lengths):
+        r = forward_kinematics(lengths[0], lengths[1], L_d=L_D)
+        return [r.x_M - x_M, r.z_M - z_M]
+
+    reference = least_squares(gap, [TABLE1.L_a[row], TABLE1.L_b[row]], x_scale=L_D, xtol=1e-14, ftol=1e-14, gtol=1e-14)
     result = inverse_kinematics_numerical(x_M, z_M, None, L_d=L_D)
-    assert reference["success"] and result.success
-    assert result.L_a == pytest.approx(reference["L_a"], abs=1e-6)
-    assert result.L_b == pytest.approx(reference["L_b"], abs=1e-6)
-    assert result.beta == pytest.approx(reference["beta"], abs=1e-9)
+    assert reference.success and result.success
+    assert result.L_a == pytest.approx(reference.x[0], abs=1e-6)
+    assert result.L_b == pytest.approx(reference.x[1], abs=1e-6)
+    assert result.beta == pytest.approx(forward_kinematics(*reference.x, L_d=L_D).beta, abs=1e-9)
