@@ -27,7 +27,7 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest tests
-	$(BIN)/python -m pytest --doctest-modules src/flexpanel
+	$(BIN)/python -m pytest --doctest-modules src/flexpanel --doctest-glob=README.md README.md
 	$(BIN)/python -m pytest $(NBVAL) $(NOTEBOOKS)
 
 lab: $(STAMP)
