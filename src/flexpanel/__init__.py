@@ -12,7 +12,11 @@ from .arc import arc_pose, backbone_arc, constant_curvature_pose
 from .data import PAPER_L_D, load_table1
 from .forward import ForwardResult, forward_kinematics
 from .ik import fit_k, inverse_kinematics
+from .error_sources import ik_error_sources
+from .noise import tracker_noise_montecarlo
+from .workspace import ik_error_grid
 
 __all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
-           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult"]
+           "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult",
+           "ik_error_grid", "ik_error_sources", "tracker_noise_montecarlo"]
 __version__ = "0.1.0"
