@@ -20,7 +20,7 @@ from .arc import _finite, _positive
 from .forward import forward_kinematics
 from .ik import inverse_kinematics
 
-__all__ = ["IKOnModel", "ik_on_model", "ik_error_grid", "table1_hull", "ik_workspace_summary"]
+__all__ = ["IKOnModel", "ik_on_model", "ik_error_grid", "table1_hull", "table1_hull_vertices", "ik_workspace_summary"]
 
 
 @dataclass(frozen=True)
@@ -165,8 +165,7 @@ def table1_hull(L_a, L_b, table1):
     >>> table_hull.tolist()
     [True, False, True]
     """
-    points = np.column_stack([table1["L_a"].to_numpy(float), table1["L_b"].to_numpy(float)])
-    hull = _convex_hull(points)
+    hull = table1_hull_vertices(table1)
     L_a, L_b = np.broadcast_arrays(np.asarray(L_a, float), np.asarray(L_b, float))
     inside = np.ones(L_a.shape, dtype=bool)
     for start, end in zip(hull, np.roll(hull, -1, axis=0)):
@@ -174,6 +173,19 @@ def table1_hull(L_a, L_b, table1):
         cross = edge[0] * (L_b - start[1]) - edge[1] * (L_a - start[0])
         inside &= cross >= -1e-9 * np.hypot(*edge)  # counter-clockwise hull: inside on the left
     return inside
+
+
+def table1_hull_vertices(table1):
+    """Vertices (L_a, L_b) of the convex hull of Table 1's commanded lengths, counter-clockwise.
+
+    Examples
+    --------
+    >>> from flexpanel import load_table1
+    >>> print(table1_hull_vertices(load_table1()).tolist())
+    [[200.0, 150.0], [400.0, 150.0], [400.0, 350.0]]
+    """
+    points = np.column_stack([table1["L_a"].to_numpy(float), table1["L_b"].to_numpy(float)])
+    return _convex_hull(points)
 
 
 def _convex_hull(points):
