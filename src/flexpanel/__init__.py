@@ -14,9 +14,10 @@ from .forward import ForwardResult, forward_kinematics
 from .ik import fit_k, inverse_kinematics
 from .error_sources import ik_error_sources
 from .noise import tracker_noise_montecarlo
+from .morphing import track_path
 from .workspace import ik_error_grid
 
 __all__ = ["PAPER_L_D", "load_table1", "backbone_arc", "arc_pose", "constant_curvature_pose",
            "fit_k", "inverse_kinematics", "forward_kinematics", "ForwardResult",
-           "ik_error_grid", "ik_error_sources", "tracker_noise_montecarlo"]
+           "ik_error_grid", "ik_error_sources", "tracker_noise_montecarlo", "track_path"]
 __version__ = "0.1.0"
