@@ -74,3 +74,15 @@ def savefig(fig, stem, formats=("png", "pdf"), folder=None):
 def close(fig):
     """Close a figure once it has been shown and saved."""
     plt.close(fig)
+
+
+def html_table(frame):
+    """A DataFrame as an HTML table with left-aligned, top-aligned cells, for tables of text.
+
+    Jupyter right-aligns DataFrame cells, which suits numbers but not sentences.
+
+    >>> import pandas as pd
+    >>> print(html_table(pd.DataFrame({"claim": ["k is a constant"]})).count('text-align: left'))
+    1
+    """
+    return frame.to_html().replace("<td>", '<td style="text-align: left; vertical-align: top">')
