@@ -8,7 +8,7 @@ NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipyn
              $(wildcard notebooks/00_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
-.PHONY: reproduce test lab html bench venv
+.PHONY: reproduce test lab html bench bench-record venv
 
 venv: $(STAMP)
 
@@ -37,6 +37,12 @@ lab: $(STAMP)
 BENCHMARKS := $(sort $(wildcard benchmarks/bench_*.py))
 bench: $(STAMP)
 	@for script in $(BENCHMARKS); do echo "== $$script"; $(BIN)/python $$script || exit 1; done
+
+# Record new IK medians in benchmarks/results_ik.csv (shown by notebooks 07 and 00), then
+# re-execute the notebooks so that their stored outputs show them; commit both.
+bench-record: $(STAMP)
+	$(BIN)/python benchmarks/bench_ik.py --record
+	$(MAKE) reproduce
 
 # Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).
 html: $(STAMP)

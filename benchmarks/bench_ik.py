@@ -12,11 +12,12 @@ the 2-core development machine, shared with other work: expect noise):
 - the accuracy of the closed form against the numerical IK (exact for the model), in mm,
   on the 15 Table 1 poses and on the model's poses over a 10 mm grid of lengths.
 
-Prints a table and writes the medians, with the date and the machine, to
-benchmarks/results_ik.csv, which notebook 07 shows (it does not time anything itself
-unless FLEXPANEL_LIVE_TIMING=1).
+Prints a table. With --record it also writes the medians, with the date and the machine,
+to benchmarks/results_ik.csv, which notebook 07 and the overview show (they time nothing
+themselves unless FLEXPANEL_LIVE_TIMING=1): after recording, run `make reproduce` and
+commit the file with the notebooks (`make bench-record` does both runs).
 
-Usage: python benchmarks/bench_ik.py [--quick]   (--quick: rough, and writes nothing)
+Usage: python benchmarks/bench_ik.py [--quick] [--record]   (--quick: rough, never recorded)
 """
 
 import sys
@@ -49,7 +50,7 @@ def accuracy_rows():
     return rows
 
 
-def main(quick=False):
+def main(quick=False, record=False):
     where = machine()
     rows = measure_timings(quick=quick) + accuracy_rows()
     width = max(len(row["description"]) for row in rows)
@@ -58,12 +59,12 @@ def main(quick=False):
     for row in rows:
         print(f"{row['description']:<{width}}  {row['wall']:>14.4g}  {row['cpu']:>14.4g}  {row['unit']:<8}  "
               f"{row['target']:<17}  {row['met']}")
-    if quick:
-        print("(--quick: nothing written)")
+    if quick or not record:
+        print("(not recorded: --record writes benchmarks/results_ik.csv)")
     else:
         path = write_results(BENCHMARKS_DIR / "results_ik.csv", rows, where)
         print(f"written: {path.relative_to(BENCHMARKS_DIR.parent)}")
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv[1:])
+    main(quick="--quick" in sys.argv[1:], record="--record" in sys.argv[1:])

@@ -16,17 +16,26 @@ from pathlib import Path
 
 import pandas as pd
 
-__all__ = ["PAPER_L_D", "DATA_DIR", "FIGURES_DIR", "read_table", "load_table1"]
-
-#: Panel separation L_d in mm: the distance C–D between the two roller sets, equal
-#: to the platform width |AB| (paper, Section 5: "L_d = 0.21 m").
-PAPER_L_D = 210.0
+__all__ = ["PAPER_L_D", "DATA_DIR", "FIGURES_DIR", "read_table", "load_table1", "paper_value"]
 
 _REPO_ROOT = Path(__file__).resolve().parents[2]
 #: Folder of the transcribed tables (the repository's ``data/``).
 DATA_DIR = _REPO_ROOT / "data"
 #: Folder that the notebooks write regenerated tables and figures into.
 FIGURES_DIR = _REPO_ROOT / "figures"
+
+_TO_MM = {"m": 1000.0, "mm": 1.0}
+
+
+def _paper_parameter_mm(name):
+    """A length stated in the paper, read from ``data/parameters.csv`` and converted to mm."""
+    table = pd.read_csv(DATA_DIR / "parameters.csv", dtype=str).set_index("name")
+    return float(table.loc[name, "value"]) * _TO_MM[table.loc[name, "unit"]]
+
+
+#: Panel separation L_d in mm: the distance C–D between the two roller sets, equal to
+#: the platform width |AB| (paper, Section 5: "L_d = 0.21 m"; ``data/parameters.csv``).
+PAPER_L_D = _paper_parameter_mm("L_d")
 
 TABLE1_COLUMNS = ("series", "L_b", "L_a", "x_M", "z_M", "beta_deg", "ratio_mm_per_deg")
 
@@ -149,3 +158,24 @@ def load_table1(path=None):
     """
     path = DATA_DIR / "table1.csv" if path is None else path
     return read_table(path, TABLE1_COLUMNS, key=("L_a", "L_b"), positive=("L_a", "L_b"))
+
+
+def paper_value(claim_id):
+    """The number the paper states for one of its claims (``data/claims.csv``), as a float.
+
+    >>> paper_value("ik_under_2pct")  # "less than 2% error", in percent
+    2.0
+
+    Raises
+    ------
+    ValueError
+        If the claim is unknown or the paper states no number for it.
+    """
+    claims = pd.read_csv(DATA_DIR / "claims.csv", dtype=str, keep_default_na=False).set_index("id")
+    if claim_id not in claims.index:
+        raise ValueError(f"{DATA_DIR / 'claims.csv'}: no claim {claim_id!r}; known: {list(claims.index)}")
+    text = claims.loc[claim_id, "paper_value"]
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError(f"{DATA_DIR / 'claims.csv'}: claim {claim_id!r} has no numeric paper_value ({text!r})") from None
