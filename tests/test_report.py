@@ -41,3 +41,16 @@ def test_errata_have_evidence():
     assert errata.index[0] == 1 and errata.index.is_monotonic_increasing
     assert (errata["evidence"].str.len() > 20).all()
     assert errata["notebook"].str.match(r"^\d\d").all()
+
+
+def test_real_time_statuses_follow_the_recorded_timings(tmp_path):
+    for csv in FIGURES_DIR.glob("*.csv"):
+        shutil.copy(csv, tmp_path)
+    assert claims_table(tmp_path).loc["numerical_not_real_time", "status"] == "differs"  # a few ms: fits 100 Hz
+    timings = read_result("realtime", tmp_path)
+    slow = timings["quantity"].isin(["numerical_single", "closed_form_single"])
+    timings.loc[slow, "seconds_per_pose"] = 0.05  # 50 ms per pose: beyond both budgets
+    timings.to_csv(tmp_path / "realtime.csv", index=False)
+    claims = claims_table(tmp_path)
+    assert claims.loc["numerical_not_real_time", "status"] == "reproduced"
+    assert claims.loc["real_time", "status"] == "differs"

@@ -22,6 +22,11 @@ __all__ = ["read_result", "claims_table", "errata_table", "STATUSES"]
 
 STATUSES = ("reproduced", "differs", "not checkable")
 
+# The criteria this report applies where the paper gives none (each is stated in the reason it produces):
+LINEAR_R2 = 0.99              # "linearly proportional": the line through the origin explains >= 99 % of var(ΔL)
+K_AGREEMENT_SE = 2.0          # k "is" L_d when it lies within 2 standard errors of it
+REAL_TIME_BUDGETS_S = {"1 kHz": 1e-3, "100 Hz": 1e-2}  # one cycle of a control loop
+
 # Which notebook writes which result file (for the error message of a missing one).
 _WRITERS = {
     "table1": "01_table1",
@@ -76,16 +81,18 @@ def _tables2_6(folder):
 
 def _claim_ratio_column(folder):
     t1 = read_result("table1", folder)
-    bad = t1[t1["differs"]]
     wrong = t1[t1["beyond_beta_rounding"]]
+    rounding = t1[t1["differs"] & ~t1["beyond_beta_rounding"]]
     listed = "; ".join(
         f"L_a = {r.L_a:.0f}, L_b = {r.L_b:.0f}: printed {r.ratio_printed:.3f}, recomputed {r.ratio_recomputed:.4f}"
-        for r in bad.itertuples()
+        for r in wrong.itertuples()
     )
     return (
-        f"{len(t1) - len(bad)} of {len(t1)} printed ratios reproduced; {listed}",
+        f"{len(t1) - len(wrong)} of {len(t1)} printed ratios consistent with the printed β and its rounding "
+        f"({len(t1) - len(wrong) - len(rounding)} equal to the rounded recomputation, {len(rounding)} only within "
+        f"β's rounding); {len(wrong)} not: {listed}",
         "differs" if len(wrong) else "reproduced",
-        f"{len(wrong)} printed ratio(s) cannot come from the printed beta even allowing for its rounding",
+        f"{len(wrong)} of the printed ratios cannot come from the printed β, even allowing for its rounding",
         "01",
     )
 
@@ -105,7 +112,7 @@ def _claim_tables2_6(folder):
     )
 
 
-def _claim_backbone_length(folder):
+def _claim_backbone_length(folder, bound):
     tables = _tables2_6(folder)
     recomputed = 1000 * tables["e_L_recomputed"].abs()
     relative = 100 * recomputed / (1000 * tables["mean_length_recomputed"])
@@ -113,23 +120,40 @@ def _claim_backbone_length(folder):
     return (
         f"max |e_L| = {recomputed.max():.2f} mm ({relative.max():.2f} % of (L_a + L_b)/2); "
         f"the printed tables give at most {1000 * printed.max():.1f} mm",
-        "reproduced",
-        f"L_m differs from the mean panel length by at most {relative.max():.2f} % at any pose; the printed "
-        "tables understate the largest e_L because of Table 2's misprinted (L_a + L_b)/2",
+        "reproduced" if relative.max() < bound else "differs",
+        f"'very close' judged against the paper's own {bound:g} % accuracy: L_m differs from the mean panel length "
+        f"by at most {relative.max():.2f} %; the printed tables understate the largest e_L because of Table 2's "
+        "misprinted (L_a + L_b)/2",
         "02",
     )
 
 
 def _claim_k_linear(folder):
+    t1 = read_result("table1", folder)
+    _, fit, _ = _k_fit_and_geometry(folder)
+    delta_L, beta = t1["delta_L"], np.radians(t1["beta_deg"])
+    residual = delta_L - fit.k_mm_per_rad * beta
+    r2 = 1 - float((residual**2).sum() / ((delta_L - delta_L.mean()) ** 2).sum())
+    return (
+        f"ΔL = kβ through the origin: k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad "
+        f"({fit.k_mm_per_deg:.4f} mm/deg), R² = {r2:.4f}, residuals {residual.min():+.2f} to {residual.max():+.2f} mm",
+        "reproduced" if r2 >= LINEAR_R2 else "differs",
+        f"the line through the origin explains {100 * r2:.2f} % of the variance of ΔL (criterion: "
+        f"{100 * LINEAR_R2:.0f} %); the paper prints no value of k to compare with",
+        "03",
+    )
+
+
+def _claim_k_material(folder):
     k, fit, geometric = _k_fit_and_geometry(folder)
     z = (fit.k_mm_per_rad - geometric.k_mm_per_rad) / fit.std_error_mm_per_rad
     spread = k.drop(index="geometry: k = L_d")["k_mm_per_rad"]
     return (
-        f"k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad ({fit.k_mm_per_deg:.4f} mm/deg); "
-        f"other estimators {spread.min():.2f} to {spread.max():.2f} mm/rad; L_d = {geometric.k_mm_per_rad:.0f} mm/rad",
-        "differs",
-        f"the linear relation holds, but the paper prints no value of k, and the fitted k is L_d within "
-        f"{abs(z):.2f} standard errors: a geometric constant of two panels L_d apart, not a material constant",
+        f"fitted k = {fit.k_mm_per_rad:.2f} mm/rad, {z:+.2f} standard errors from L_d = "
+        f"{geometric.k_mm_per_rad:.0f} mm; other estimators {spread.min():.2f} to {spread.max():.2f} mm/rad",
+        "differs" if abs(z) <= K_AGREEMENT_SE else "reproduced",
+        f"two panels kept L_d apart give k = L_d whatever their material; the data agree with that within "
+        f"{K_AGREEMENT_SE:g} standard errors, so they show no material dependence (only one material was tested)",
         "03",
     )
 
@@ -191,12 +215,16 @@ def _claim_mobility(folder, paper_value):
 
 
 def _claim_full_pose_control(folder):
+    from .mobility import FIGURE3_PRBM  # the Figure 3 model as data: which pairs are driven
+
     d_f = int(_figure3_mobility(folder)[1].D_f)
+    actuated = [pair.name for pair in FIGURE3_PRBM if pair.kind == "P"]
     return (
-        f"{d_f} DOF of which 2 are actuated: the third is set by elastic equilibrium, so the reachable poses "
-        "form a 2-D surface in (x_M, z_M, beta)",
-        "differs",
-        "two actuators cannot command three independent pose parameters; the IK is handed three numbers and "
+        f"D_f = {d_f}, with {len(actuated)} actuated pairs ({', '.join(actuated)}): the other "
+        f"{d_f - len(actuated)} DOF is set by elastic equilibrium, so the reachable poses form a "
+        f"{len(actuated)}-D surface in (x_M, z_M, beta)",
+        "differs" if d_f > len(actuated) else "reproduced",
+        "the actuators cannot command all the pose parameters independently; the IK is handed three numbers and "
         "uses position for L_m and beta for ΔL without checking that they agree",
         "05b",
     )
@@ -204,16 +232,28 @@ def _claim_full_pose_control(folder):
 
 def _claim_real_time(folder):
     rt = read_result("realtime", folder).set_index("quantity")
-    single = rt.loc["closed_form_single"]
-    batch = rt.loc["closed_form_batch"]
-    numerical = rt.loc["numerical_single"]
+    single, batch = rt.loc["closed_form_single"], rt.loc["closed_form_batch"]
+    budget_name, budget = "1 kHz", REAL_TIME_BUDGETS_S["1 kHz"]
     return (
-        f"closed form {single.wall:.2f} {single.unit} per call, {batch.wall / 1e6:.0f} million poses/s in batch; "
-        f"numerical IK on the forward model {numerical.wall:.2f} {numerical.unit} per pose "
+        f"closed form {single.wall:.2f} {single.unit} per call, {batch.wall / 1e6:.0f} million poses/s in batch "
         f"(medians recorded by make bench, {single.date})",
-        "reproduced",
-        "the closed form is real-time by a wide margin; a numerical IK on an exact forward model also fits a "
-        "100 Hz loop on this machine, so 'not applicable for real-time' is too strong",
+        "reproduced" if single.seconds_per_pose < budget else "differs",
+        f"one call takes {single.seconds_per_pose / budget:.1e} of a {budget_name} control cycle",
+        "07",
+    )
+
+
+def _claim_numerical_not_real_time(folder):
+    rt = read_result("realtime", folder).set_index("quantity")
+    numerical = rt.loc["numerical_single"]
+    budget_name, budget = "100 Hz", REAL_TIME_BUDGETS_S["100 Hz"]
+    fits = numerical.seconds_per_pose < budget
+    return (
+        f"a numerical IK (least squares on the exact forward model): {numerical.wall:.2f} {numerical.unit} per pose, "
+        f"cold start (recorded by make bench, {numerical.date})",
+        "differs" if fits else "reproduced",
+        f"{'within' if fits else 'beyond'} one cycle of a {budget_name} loop on a 2-core machine: numerical IK is "
+        f"{'applicable' if fits else 'not applicable'} at that rate",
         "07",
     )
 
@@ -226,7 +266,7 @@ def _claim_forward_model(folder):
     return (
         f"equilibrium model vs Table 1: position rms {rms:.2f} mm, max {fk.fk_position_error.max():.2f} mm, "
         f"tip angle max |error| {fk.fk_beta_error_deg.abs().max():.2f} deg; the paper's x-force model (Eq 4 "
-        f"completed) solves {int(solved.sum())} of {len(paper)} inputs, median position error "
+        f"completed) solves {int(solved.sum())} of {len(paper)} inputs, median position error against Table 1 "
         f"{paper.loc[solved, 'dpos_paper_meas_mm'].median():.2f} mm",
         "not checkable",
         "the paper reports no accuracy of its forward model; the printed Eqs 2–8 and 4 need corrections to be "
@@ -266,14 +306,16 @@ def claims_table(folder=None):
     checks = {
         "ratio_column": lambda: _claim_ratio_column(folder),
         "tables2_6": lambda: _claim_tables2_6(folder),
-        "backbone_length": lambda: _claim_backbone_length(folder),
+        "backbone_length": lambda: _claim_backbone_length(folder, bound),
         "k_linear": lambda: _claim_k_linear(folder),
+        "k_material": lambda: _claim_k_material(folder),
         "ik_under_2pct": lambda: _claim_ik_under_2pct(folder, bound),
         "ik_under_2pct_workspace": lambda: _claim_ik_workspace(folder, bound),
         "ik_under_2pct_noise": lambda: _claim_ik_noise(folder, bound),
         "mobility": lambda: _claim_mobility(folder, int(claims.loc["mobility", "paper_value"])),
         "full_pose_control": lambda: _claim_full_pose_control(folder),
         "real_time": lambda: _claim_real_time(folder),
+        "numerical_not_real_time": lambda: _claim_numerical_not_real_time(folder),
         "forward_model": lambda: _claim_forward_model(folder),
     }
     rows = []
