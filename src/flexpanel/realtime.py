@@ -1,6 +1,6 @@
 """Real-time figures of the inverse kinematics (issue 6): accuracies and timings.
 
-Shared by ``benchmarks/bench_ik.py`` (``make bench``: measures, prints, records
+Shared by ``benchmarks/bench_ik.py`` (``make bench``: measures, prints; ``make bench-record``: records
 ``benchmarks/results_ik.csv``) and notebook 07 (shows the accuracies, computed
 afresh, and the recorded timings). Accuracies are deterministic; timings are
 medians on whatever machine runs them.

@@ -236,7 +236,7 @@ def _claim_real_time(folder):
     budget_name, budget = "1 kHz", REAL_TIME_BUDGETS_S["1 kHz"]
     return (
         f"closed form {single.wall:.2f} {single.unit} per call, {batch.wall / 1e6:.0f} million poses/s in batch "
-        f"(medians recorded by make bench, {single.date})",
+        f"(medians recorded by make bench-record, {single.date})",
         "reproduced" if single.seconds_per_pose < budget else "differs",
         f"one call takes {single.seconds_per_pose / budget:.1e} of a {budget_name} control cycle",
         "07",
@@ -250,7 +250,7 @@ def _claim_numerical_not_real_time(folder):
     fits = numerical.seconds_per_pose < budget
     return (
         f"a numerical IK (least squares on the exact forward model): {numerical.wall:.2f} {numerical.unit} per pose, "
-        f"cold start (recorded by make bench, {numerical.date})",
+        f"cold start (recorded by make bench-record, {numerical.date})",
         "differs" if fits else "reproduced",
         f"{'within' if fits else 'beyond'} one cycle of a {budget_name} loop on a 2-core machine: numerical IK is "
         f"{'applicable' if fits else 'not applicable'} at that rate",

@@ -114,7 +114,7 @@ def read_results(path):
 
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"{path}: no such file (run `make bench` to record it)")
+        raise ValueError(f"{path}: no such file (run `make bench-record` to record it)")
     table = pd.read_csv(path, keep_default_na=False, dtype={"met": str, "target": str})
     missing = [column for column in RESULT_COLUMNS if column not in table.columns]
     if missing:
