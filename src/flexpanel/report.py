@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from .data import DATA_DIR, FIGURES_DIR
+from .realtime import REAL_TIME_BUDGETS  # one cycle of a control loop, s
 
 __all__ = ["read_result", "claims_table", "errata_table", "STATUSES"]
 
@@ -25,7 +26,6 @@ STATUSES = ("reproduced", "differs", "not checkable")
 # The criteria this report applies where the paper gives none (each is stated in the reason it produces):
 LINEAR_R2 = 0.99              # "linearly proportional": the line through the origin explains >= 99 % of var(ΔL)
 K_AGREEMENT_SE = 2.0          # k "is" L_d when it lies within 2 standard errors of it
-REAL_TIME_BUDGETS_S = {"1 kHz": 1e-3, "100 Hz": 1e-2}  # one cycle of a control loop
 
 # Which notebook writes which result file (for the error message of a missing one).
 _WRITERS = {
@@ -233,12 +233,13 @@ def _claim_full_pose_control(folder):
 def _claim_real_time(folder):
     rt = read_result("realtime", folder).set_index("quantity")
     single, batch = rt.loc["closed_form_single"], rt.loc["closed_form_batch"]
-    budget_name, budget = "1 kHz", REAL_TIME_BUDGETS_S["1 kHz"]
+    budget_name = "1 kHz control loop"
+    budget = REAL_TIME_BUDGETS[budget_name]
     return (
         f"closed form {single.wall:.2f} {single.unit} per call, {batch.wall / 1e6:.0f} million poses/s in batch "
         f"(medians recorded by make bench-record, {single.date})",
         "reproduced" if single.seconds_per_pose < budget else "differs",
-        f"one call takes {single.seconds_per_pose / budget:.1e} of a {budget_name} control cycle",
+        f"one call takes {single.seconds_per_pose / budget:.1e} of one cycle of a {budget_name}",
         "07",
     )
 
@@ -246,13 +247,14 @@ def _claim_real_time(folder):
 def _claim_numerical_not_real_time(folder):
     rt = read_result("realtime", folder).set_index("quantity")
     numerical = rt.loc["numerical_single"]
-    budget_name, budget = "100 Hz", REAL_TIME_BUDGETS_S["100 Hz"]
+    budget_name = "100 Hz control loop"
+    budget = REAL_TIME_BUDGETS[budget_name]
     fits = numerical.seconds_per_pose < budget
     return (
         f"a numerical IK (least squares on the exact forward model): {numerical.wall:.2f} {numerical.unit} per pose, "
         f"cold start (recorded by make bench-record, {numerical.date})",
         "differs" if fits else "reproduced",
-        f"{'within' if fits else 'beyond'} one cycle of a {budget_name} loop on a 2-core machine: numerical IK is "
+        f"{'within' if fits else 'beyond'} one cycle of a {budget_name} on a 2-core machine: numerical IK is "
         f"{'applicable' if fits else 'not applicable'} at that rate",
         "07",
     )
