@@ -567,17 +567,7 @@ def _result(phi, globals_, lam, width, grid, success, status, residual, nit, sha
             )
         shape_A, shape_B = panels
 
-    n_failed = int((~success).sum())
-    if n_failed == 0:
-        message = STATUS_MESSAGES[0]
-    elif success.size == 1:
-        message = STATUS_MESSAGES[int(status[0])]
-    else:
-        kinds = "; ".join(
-            f"{int((status == code).sum())} {STATUS_MESSAGES[code].split(':')[0]}"
-            for code in sorted(set(status[~success].tolist()))
-        )
-        message = f"{n_failed} of {success.size} poses failed ({kinds}); see status"
+    message = batch_message(status, STATUS_MESSAGES)
     return ForwardResult(
         x_M=_shaped(x_M, shape),
         z_M=_shaped(z_M, shape),
@@ -596,6 +586,25 @@ def _result(phi, globals_, lam, width, grid, success, status, residual, nit, sha
         shape_B=shape_B,
         phi_nodes=_shaped(phi, shape),
     )
+
+
+def batch_message(status, messages):
+    """One message for a batch of per-pose status codes (0 = success), counting each kind of failure.
+
+    Shared by the forward model and the numerical IK, whose results carry a status array.
+
+    >>> print(batch_message(np.array([0, 2, 2, 1]), {0: "converged", 1: "out of iterations: ...", 2: "diverged: ..."}))
+    3 of 4 poses failed (1 out of iterations; 2 diverged); see status
+    """
+    failed = status != 0
+    if not failed.any():
+        return messages[0]
+    if status.size == 1:
+        return messages[int(status.flat[0])]
+    kinds = "; ".join(
+        f"{int((status == code).sum())} {messages[code].split(':')[0]}" for code in sorted(set(status[failed].tolist()))
+    )
+    return f"{int(failed.sum())} of {status.size} poses failed ({kinds}); see status"
 
 
 def _shaped(values, shape):

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .arc import _finite, _out, _positive, backbone_arc
-from .forward import ForwardResult, forward_kinematics
+from .forward import ForwardResult, batch_message, forward_kinematics
 from .ik import inverse_kinematics
 
 __all__ = ["NumericalIKResult", "inverse_kinematics_numerical", "NUMERICAL_IK_STATUS"]
@@ -418,17 +418,7 @@ def _result(lengths, base, poses, pose_jacobian, target, scale, status, nit, nfe
     error[:, : scale.size] = poses[:, : scale.size] - target
     residual = np.sqrt(np.sum((error[:, : scale.size] * scale) ** 2, axis=1))
     success = status == 0
-    n_failed = int((~success).sum())
-    if n_failed == 0:
-        message = NUMERICAL_IK_STATUS[0]
-    elif success.size == 1:
-        message = NUMERICAL_IK_STATUS[int(status[0])]
-    else:
-        kinds = "; ".join(
-            f"{int((status == code).sum())} {NUMERICAL_IK_STATUS[code].split(':')[0]}"
-            for code in sorted(set(status[~success].tolist()))
-        )
-        message = f"{n_failed} of {success.size} poses failed ({kinds}); see status"
+    message = batch_message(status, NUMERICAL_IK_STATUS)
     shaped = lambda value: _out(value.reshape(shape + value.shape[1:]))  # noqa: E731
     return NumericalIKResult(
         L_a=shaped(lengths[:, 0]),
