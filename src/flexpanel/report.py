@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .data import DATA_DIR, FIGURES_DIR
+from .data import DATA_DIR, FIGURES_DIR, paper_value
 from .realtime import REAL_TIME_BUDGETS  # one cycle of a control loop, s
 
 __all__ = ["read_result", "claims_table", "errata_table", "STATUSES"]
@@ -178,7 +178,7 @@ def _claim_ik_under_2pct(folder, bound):
 def _claim_ik_workspace(folder, bound):
     whole = read_result("ik_workspace_summary", folder).set_index("region").loc["whole grid"]
     return (
-        f"against the forward model over L_a, L_b in [150, 400] mm ({whole.points:.0f} poses): max |error| "
+        f"against the forward model on notebook 06's grid of lengths ({whole.points:.0f} poses): max |error| "
         f"{whole.max_abs_error_pct:.2f} %, both panels under {bound:g} % on {100 * whole.fraction_both_under:.2f} % "
         "of the grid",
         "reproduced" if whole.max_abs_error_pct < bound else "differs",
@@ -304,7 +304,7 @@ def claims_table(folder=None):
     """
     folder = FIGURES_DIR if folder is None else folder
     claims = pd.read_csv(DATA_DIR / "claims.csv", dtype=str, keep_default_na=False).set_index("id")
-    bound = float(claims.loc["ik_under_2pct", "paper_value"])
+    bound = paper_value("ik_under_2pct")
     checks = {
         "ratio_column": lambda: _claim_ratio_column(folder),
         "tables2_6": lambda: _claim_tables2_6(folder),
@@ -314,7 +314,7 @@ def claims_table(folder=None):
         "ik_under_2pct": lambda: _claim_ik_under_2pct(folder, bound),
         "ik_under_2pct_workspace": lambda: _claim_ik_workspace(folder, bound),
         "ik_under_2pct_noise": lambda: _claim_ik_noise(folder, bound),
-        "mobility": lambda: _claim_mobility(folder, int(claims.loc["mobility", "paper_value"])),
+        "mobility": lambda: _claim_mobility(folder, int(paper_value("mobility"))),
         "full_pose_control": lambda: _claim_full_pose_control(folder),
         "real_time": lambda: _claim_real_time(folder),
         "numerical_not_real_time": lambda: _claim_numerical_not_real_time(folder),
@@ -326,11 +326,11 @@ def claims_table(folder=None):
         source = claims.loc["ik_under_2pct" if variant else claim_id]
         reproduced, status, reason, notebook = check()
         assert status in STATUSES, status
-        paper_value = _paper_value(source.paper_value, source.unit)
+        printed = _paper_value(source.paper_value, source.unit)
         label = source.claim + {"": "", "workspace": " (over the whole workspace)",
                                 "noise": " (under tracker noise)"}[variant]
         rows.append(
-            {"id": claim_id, "claim": label, "section": source.section, "paper value": paper_value,
+            {"id": claim_id, "claim": label, "section": source.section, "paper value": printed,
              "reproduced": reproduced, "status": status, "reason": reason, "notebook": notebook}
         )
     return pd.DataFrame(rows).set_index("id")
@@ -341,10 +341,10 @@ def claims_table(folder=None):
 # computed from the results the notebooks wrote.
 
 
-def _row(table, **where):
-    """The single row of ``table`` matching every column = value given."""
-    mask = np.logical_and.reduce([np.isclose(table[c], v) for c, v in where.items()])
-    return table[mask].iloc[0]
+def _row(frame, **where):
+    """The single row of ``frame`` matching every column = value given."""
+    mask = np.logical_and.reduce([np.isclose(frame[c], v) for c, v in where.items()])
+    return frame[mask].iloc[0]
 
 
 def _form(folder, name):
@@ -399,9 +399,12 @@ def _evidence_table2_x(folder):
 
 def _evidence_table2_mean(folder):
     row = _row(read_result("table2", folder), delta_L_m=0.25)
-    return (f"printed (L_a + L_b)/2 = {row.mean_length_printed:.4f} m for L_a = 0.40, L_b = 0.15 m, which is "
-            f"{row.mean_length_recomputed:.4f} m; e_L is then {1000 * row.e_L_recomputed:+.2f} mm, not the printed "
-            f"{1000 * row.e_L_printed:+.1f} mm (the largest e_L of the data set)")
+    printed = _row(pd.read_csv(DATA_DIR / "tables2_6.csv"), table=2, delta_L=0.25)  # caption's L_b and ΔL
+    largest = 1000 * _tables2_6(folder)["e_L_recomputed"].abs().max()
+    return (f"printed (L_a + L_b)/2 = {row.mean_length_printed:.4f} m for L_a = {printed.L_b + printed.delta_L:.2f}, "
+            f"L_b = {printed.L_b:.2f} m, which is {row.mean_length_recomputed:.4f} m; e_L is then "
+            f"{1000 * row.e_L_recomputed:+.2f} mm, not the printed {1000 * row.e_L_printed:+.1f} mm "
+            f"(the largest |e_L| of the data set is {largest:.2f} mm)")
 
 
 def _evidence_table4_z(folder):
@@ -460,7 +463,8 @@ def _evidence_mobility(folder):
 
 
 _ERRATA = [
-    ("Table 1, L_a = 300, L_b = 200", "ratio 3.560 mm/deg", "ΔL/β of the printed row", _evidence_ratio, "01"),
+    ("Table 1, ratio column", "a ratio that the printed row's ΔL and β cannot give", "ΔL/β of the printed row",
+     _evidence_ratio, "01"),
     ("Section 4, text above Table 1", "'For series 1, L_b … changes from 200 mm to 400 mm'",
      "L_a changes from 200 mm to 400 mm", _evidence_series_text, "01"),
     ("Eqs 12 and 13", "Eq 12 puts the centre at (0, −z_o), Eq 13 solves for a centre at (0, +z_o)",
@@ -468,10 +472,10 @@ _ERRATA = [
     ("Eq 14", "r = −(z_o − L_d/2)", "r = −(z_o + L_d/2) = |z_o + L_d/2|", _evidence_eq14, "02"),
     ("Eq 18", "arctan numerator 2x_M z_M + L_d; prefactor L_d/2 − z_o (Eq 14's sign)",
      "numerator x_M(2z_M + L_d); prefactor −(z_o + L_d/2)", _evidence_eq18, "02"),
-    ("Table 2, ΔL = 0.20 m", "X_m = 0.2201 m", "Table 1's x_M = 219.17 mm", _evidence_table2_x, "02"),
-    ("Table 2, ΔL = 0.25 m", "(L_a + L_b)/2 = 0.2725 m, e_L = −0.0011 m", "(0.40 + 0.15)/2 = 0.2750 m",
+    ("Table 2, ΔL = 0.20 m", "X_m, and the L_m computed from it", "Table 1's x_M", _evidence_table2_x, "02"),
+    ("Table 2, ΔL = 0.25 m", "(L_a + L_b)/2, and the e_L computed from it", "the mean of the row's panel lengths",
      _evidence_table2_mean, "02, 04"),
-    ("Table 4, ΔL = 0.10 m", "Z_m = −0.1710 m", "−171.09 mm rounds to −0.1711 m", _evidence_table4_z, "02"),
+    ("Table 4, ΔL = 0.10 m", "Z_m", "Table 1's z_M, rounded to the printed decimals", _evidence_table4_z, "02"),
     ("Table 4, e_L column", "rows 1–2 repeat Table 3's e_L", "e_L of Table 4's own poses", _evidence_table4_eL, "02"),
     ("Tables 3–5, L_m", "L_m that the arc through Table 1's pose does not give (notebook 02 traces which come from "
      "the rounded X_m, Z_m and which from neither)", "the arc length through the pose",
