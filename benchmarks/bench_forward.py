@@ -1,9 +1,9 @@
-"""Benchmark of flexpanel.forward_kinematics (issue 5), run by `make bench`.
+"""Benchmark of flexpanel.forward_kinematics, run by `make bench`.
 
 Medians over repeats, on whatever machine runs it (the figures in the README were taken
 on the 2-core development machine, shared with other work: expect noise):
 
-(a) one cold solve (constant-curvature start), target <= 2 ms;
+(a) one cold solve (constant-curvature start), this benchmark's target <= 2 ms;
 (b) warm-started solves along a path of poses, per pose, target <= 0.5 ms; the path is
     sampled finely (0.1 mm of L_a per step: a 1 kHz loop moving a panel at 100 mm/s) and
     coarsely (1.5 mm per step);

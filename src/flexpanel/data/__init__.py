@@ -1,0 +1,28 @@
+"""The paper's data: the transcribed tables (``data/``), its parameters and claims, and printed precision.
+
+- :mod:`.tables`: :func:`read_table` (any transcribed table, every cell checked),
+  :func:`load_table1`, :func:`load_tables2_6`, :func:`pose_arrays`;
+- :mod:`.paper`: :func:`paper_parameter` (``PAPER_L_D`` is ``paper_parameter("L_d")``)
+  and :func:`paper_value` (the numbers of the paper's claims);
+- :mod:`.precision`: how many decimals a printed number has and whether a
+  recomputation rounds to it;
+- :mod:`.paths`: the repository's folders, found from the package's location.
+
+May import: :mod:`flexpanel._checks` only.
+"""
+
+from .paper import claims, paper_parameter, paper_value
+from .paths import BENCHMARKS_DIR, DATA_DIR, FIGURES_DIR, REPO_ROOT, find
+from .precision import decimals, differs_from_printed, half_unit
+from .tables import Poses, load_table1, load_tables2_6, pose_arrays, read_table
+
+__all__ = ["PAPER_L_D", "DATA_DIR", "FIGURES_DIR", "BENCHMARKS_DIR", "REPO_ROOT", "find", "read_table",
+           "load_table1", "load_tables2_6", "Poses", "pose_arrays", "paper_parameter", "paper_value", "claims",
+           "decimals", "half_unit", "differs_from_printed"]
+
+
+def __getattr__(name):
+    # PAPER_L_D (mm) is read from data/parameters.csv when first asked for, not at import.
+    if name == "PAPER_L_D":
+        return paper_parameter("L_d")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,0 +1,66 @@
+"""Numbers the paper states: its parameters (``data/parameters.csv``) and the values of its claims (``data/claims.csv``).
+
+Nothing is read at import: each function reads its file when called (the parameters
+once, then from a cache).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import pandas as pd
+
+from .paths import DATA_DIR
+
+__all__ = ["paper_parameter", "paper_value", "claims"]
+
+_TO_MM = {"m": 1000.0, "mm": 1.0}
+
+
+@lru_cache(maxsize=None)
+def paper_parameter(name):
+    """A length stated in the paper, from ``data/parameters.csv``, in mm.
+
+    >>> paper_parameter("L_d")  # "L_d = 0.21 m" (Section 5)
+    210.0
+
+    Raises
+    ------
+    ValueError
+        If the parameter is not in the file or its unit is not a length.
+    """
+    path = DATA_DIR / "parameters.csv"
+    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("name")
+    if name not in table.index:
+        raise ValueError(f"{path}: no parameter {name!r}; known: {list(table.index)}")
+    unit = table.loc[name, "unit"]
+    if unit not in _TO_MM:
+        raise ValueError(f"{path}: parameter {name!r} has unit {unit!r}, not one of {list(_TO_MM)}")
+    return float(table.loc[name, "value"]) * _TO_MM[unit]
+
+
+def claims():
+    """The paper's claims (``data/claims.csv``), indexed by ``id``, every column as text."""
+    return pd.read_csv(DATA_DIR / "claims.csv", dtype=str, keep_default_na=False).set_index("id")
+
+
+def paper_value(claim_id):
+    """The number the paper states for one of its claims (``data/claims.csv``), as a float.
+
+    >>> paper_value("ik_under_2pct")  # "less than 2% error", in percent
+    2.0
+
+    Raises
+    ------
+    ValueError
+        If the claim is unknown or the paper states no number for it.
+    """
+    table = claims()
+    path = DATA_DIR / "claims.csv"
+    if claim_id not in table.index:
+        raise ValueError(f"{path}: no claim {claim_id!r}; known: {list(table.index)}")
+    text = table.loc[claim_id, "paper_value"]
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError(f"{path}: claim {claim_id!r} has no numeric paper_value ({text!r})") from None

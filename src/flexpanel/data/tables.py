@@ -1,0 +1,262 @@
+"""The paper's tables, read from the transcribed CSV files in ``data/`` and validated.
+
+Every table of Wang et al. (2023) that this project compares against is transcribed
+as printed into ``data/`` (see ``data/README.md`` for the provenance of each file).
+The reader here turns a file into a :class:`pandas.DataFrame` and refuses a file it
+cannot trust, with an error that names the file, the line, the row and the column.
+
+Rows are counted as data rows (row 1 is the first one below the header); lines are
+the file's physical lines (line 1 holds the column names), so the two differ by one,
+or by more where blank lines stand between the rows.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import re
+from typing import NamedTuple
+
+import numpy as np
+import pandas as pd
+
+from .paths import DATA_DIR, find
+from .precision import decimals
+
+__all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TABLES2_6_COLUMNS",
+           "Poses", "pose_arrays"]
+
+TABLE1_COLUMNS = ("series", "L_b", "L_a", "x_M", "z_M", "beta_deg", "ratio_mm_per_deg")
+TABLES2_6_COLUMNS = ("table", "L_b", "delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
+
+_INTEGER = re.compile(r"^[+-]?\d+$")
+_NONZERO_MANTISSA = re.compile(r"[1-9]")
+
+
+def _decode(path, raw):
+    """The file's text (UTF-8, an optional byte-order mark); ValueError naming the line of a bad byte."""
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        line = raw[: error.start].count(b"\n") + 1
+        raise ValueError(f"{path}: line {line}: not UTF-8 text (byte {raw[error.start]:#04x} at offset "
+                         f"{error.start}); save the file as UTF-8") from None
+
+
+def _records(path, text):
+    """(line number, cells) for every non-blank line, cells stripped of surrounding spaces."""
+    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
+    records, line = [], 1
+    while True:
+        try:
+            cells = next(reader)
+        except StopIteration:
+            return records
+        except csv.Error as error:
+            raise ValueError(f"{path}: line {reader.line_num}: cannot be read as CSV ({error})") from None
+        if cells and any(cell.strip() for cell in cells):
+            records.append((line, [cell.strip() for cell in cells]))
+        line = reader.line_num + 1
+
+
+def _number(text, where, integer):
+    """One cell as a finite float; ValueError naming the cell for anything else."""
+    if integer and not _INTEGER.match(text):
+        raise ValueError(f"{where}: {text!r} is not an integer")
+    try:
+        number = float(text)
+    except ValueError:
+        raise ValueError(f"{where}: {text!r} is not a number") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{where}: {text!r} is not finite")
+    if number == 0.0 and _NONZERO_MANTISSA.search(text.lower().split("e")[0]):
+        raise ValueError(f"{where}: {text!r} underflows to 0 in double precision")
+    return number
+
+
+def read_table(path, columns, *, key=(), positive=(), integer=()):
+    """Read a transcribed paper table and check every cell.
+
+    Parameters
+    ----------
+    path : str or path-like
+        CSV file (UTF-8) with a header line. A relative path that does not exist from
+        the working directory is looked up from the repository root
+        (:func:`flexpanel.data.paths.find`).
+    columns : sequence of str
+        Columns that must be present; all of them must hold finite numbers.
+    key : sequence of str, optional
+        Columns whose combination must be unique over the rows.
+    positive : sequence of str, optional
+        Columns whose values must be strictly positive.
+    integer : sequence of str, optional
+        Columns whose cells must be written as integers (``3``, not ``3.0``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The required columns as float64, in file order. ``df.attrs["decimals"]``
+        maps each column to the largest number of decimals printed in it,
+        ``df.attrs["cell_decimals"]`` to the decimals of each of its cells, and
+        ``df.attrs["source"]`` holds the path, so that a comparison can use the
+        printed precision.
+
+    Raises
+    ------
+    ValueError
+        For a missing, empty or non-UTF-8 file, a duplicated or missing column name,
+        a row whose number of cells is not the header's, a non-numeric, non-finite,
+        underflowing or (in ``integer`` columns) non-integer cell, a non-positive value
+        in a ``positive`` column, or a duplicated key. The message names the file, the
+        line and, for a cell, the row and the column.
+
+    Examples
+    --------
+    >>> t = read_table("data/table1.csv", ["L_a", "L_b"], key=("L_a", "L_b"))
+    >>> len(t), t.attrs["decimals"]
+    (15, {'L_a': 0, 'L_b': 0})
+    """
+    given = path
+    path = find(path)
+    if not path.is_file():
+        raise ValueError(f"{given}: no such file")
+    records = _records(path, _decode(path, path.read_bytes()))
+    if not records:
+        raise ValueError(f"{path}: the file is empty (no header, no data rows)")
+    header_line, header = records[0]
+    repeated = sorted({name for name in header if header.count(name) > 1})
+    if repeated:
+        raise ValueError(f"{path}: line {header_line}: column name(s) {repeated} appear more than once")
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise ValueError(f"{path}: missing column(s) {missing}; found {header}")
+    rows = records[1:]
+    if not rows:
+        raise ValueError(f"{path}: no data rows below the header")
+
+    values = {column: [] for column in columns}
+    printed = {column: [] for column in columns}
+    position = {column: header.index(column) for column in columns}
+    for row, (line, cells) in enumerate(rows, start=1):
+        if len(cells) != len(header):
+            raise ValueError(f"{path}: line {line} (row {row}) has {len(cells)} cells, the header has "
+                             f"{len(header)}; every row must have exactly the header's cells")
+        for column in columns:
+            text = cells[position[column]]
+            where = f"{path}: row {row} (line {line}), column '{column}'"
+            number = _number(text, where, column in integer)
+            if column in positive and number <= 0:
+                raise ValueError(f"{where}: {text!r} must be positive")
+            values[column].append(number)
+            printed[column].append(decimals(text))
+    table = pd.DataFrame(values, columns=list(columns), dtype="float64")
+
+    if key:
+        seen = {}
+        lines = [line for line, _ in rows]
+        for row, combination in enumerate(zip(*(table[c] for c in key)), start=1):
+            if combination in seen:
+                raise ValueError(
+                    f"{path}: row {row} (line {lines[row - 1]}), columns {list(key)}: "
+                    f"{dict(zip(key, combination))} duplicates row {seen[combination]}"
+                )
+            seen[combination] = row
+
+    table.attrs["decimals"] = {c: max(printed[c]) for c in columns}
+    table.attrs["cell_decimals"] = printed
+    table.attrs["source"] = str(path)
+    return table
+
+
+def load_table1(path=None):
+    """The 15 measured poses of Table 1, as printed.
+
+    Table 1 of the paper lists, for each pair of commanded panel lengths, the
+    measured platform midpoint (x_M, z_M) (Eq 9), the measured tip angle beta
+    (Eq 10, in degrees) and the ratio (L_a - L_b)/beta in mm/deg.
+
+    Parameters
+    ----------
+    path : str or path-like, optional
+        The CSV file; default ``data/table1.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per pose, columns ``series``, ``L_b``, ``L_a``, ``x_M``, ``z_M``
+        (mm), ``beta_deg`` (degrees) and ``ratio_mm_per_deg`` (the printed ratio
+        column, mm/deg), all float64.
+
+    Raises
+    ------
+    ValueError
+        As :func:`read_table`: naming the file, line, row and column.
+
+    Examples
+    --------
+    >>> t1 = load_table1()
+    >>> len(t1), t1.attrs["decimals"]["beta_deg"]
+    (15, 2)
+    >>> print(t1.loc[0, ["L_a", "L_b", "beta_deg"]].to_string())
+    L_a         200.00
+    L_b         150.00
+    beta_deg     13.38
+    """
+    path = DATA_DIR / "table1.csv" if path is None else path
+    return read_table(path, TABLE1_COLUMNS, key=("L_a", "L_b"), positive=("L_a", "L_b"), integer=("series",))
+
+
+def load_tables2_6(path=None):
+    """Tables 2-6 as printed, one row per pose, in metres.
+
+    Parameters
+    ----------
+    path : str or path-like, optional
+        Default ``data/tables2_6.csv``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``table`` (2-6), ``L_b`` (from the caption), ``delta_L``, ``X_m``,
+        ``Z_m``, ``L_m``, ``mean_length`` ((L_a + L_b)/2) and ``e_L``, all float64.
+        ``attrs["cell_decimals"]`` holds, per column, the decimals printed in each
+        cell (Table 2 prints its first e_L as "0.000", three decimals, the others four).
+
+    Raises
+    ------
+    ValueError
+        As :func:`read_table`, naming file, line, row and column.
+
+    Examples
+    --------
+    >>> t = load_tables2_6()
+    >>> len(t), sorted(t.table.astype(int).unique().tolist())
+    (15, [2, 3, 4, 5, 6])
+    >>> t.attrs["cell_decimals"]["e_L"][:2]
+    [3, 4]
+    """
+    path = DATA_DIR / "tables2_6.csv" if path is None else path
+    return read_table(path, TABLES2_6_COLUMNS, key=("table", "delta_L"), positive=("table", "L_b", "delta_L"),
+                      integer=("table",))
+
+
+class Poses(NamedTuple):
+    """Measured (or commanded) poses as arrays: lengths and midpoint in mm, beta in radians."""
+
+    L_a: np.ndarray
+    L_b: np.ndarray
+    x_M: np.ndarray
+    z_M: np.ndarray
+    beta: np.ndarray
+
+
+def pose_arrays(table):
+    """The columns ``L_a``, ``L_b``, ``x_M``, ``z_M``, ``beta_deg`` of a table as :class:`Poses` (beta in rad).
+
+    >>> poses = pose_arrays(load_table1())
+    >>> print(f"{poses.L_a[0]:.0f} {poses.beta[0]:.6f}")
+    200 0.233525
+    """
+    columns = [table[name].to_numpy(dtype=float) for name in ("L_a", "L_b", "x_M", "z_M")]
+    return Poses(*columns, np.radians(table["beta_deg"].to_numpy(dtype=float)))

@@ -1,0 +1,15 @@
+"""Section 2 of the paper solved as an equilibrium: two elastica panels and a rigid platform.
+
+- :mod:`.collocation`: the Chebyshev-Lobatto grid (differentiation, quadrature);
+- :mod:`.elastica`: one panel's collocation equations (Eq 1 with a general end force)
+  and the exact solutions that test them (Bisshopp-Drucker, the pure-moment arc);
+- :mod:`.forward`: the forward kinematics (Eqs 1-10 as one boundary-value problem);
+- :mod:`.numerical_ik`: the forward model inverted by least squares.
+
+May import: :mod:`flexpanel._checks`, :mod:`flexpanel.backbone` (the closed-form start of the numerical IK).
+"""
+
+from .forward import ForwardResult, forward_kinematics
+from .numerical_ik import NumericalIKResult, inverse_kinematics_numerical
+
+__all__ = ["forward_kinematics", "ForwardResult", "inverse_kinematics_numerical", "NumericalIKResult"]

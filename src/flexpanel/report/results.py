@@ -1,0 +1,147 @@
+"""The result tables: what each ``figures/<name>.csv`` is, which notebook writes it and which function builds it.
+
+Every result table is the return value of one documented package function; the
+notebook that owns it calls the function, shows the table and saves it with
+:func:`save_result`; the report reads it back by the same name (:class:`Results`).
+Row labels that the report looks up are named constants of the building modules
+(for example :data:`flexpanel.backbone.k.K_THROUGH_ORIGIN`), and :func:`labelled_row`
+fails loudly, naming the table and the label, when one is missing.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import pandas as pd
+
+from ..backbone.k import K_GEOMETRY, K_THROUGH_ORIGIN
+from ..data.paths import FIGURES_DIR
+from ..prbm.mobility import FIGURE3_LABEL
+
+__all__ = ["RESULTS", "save_result", "read_result", "Results", "labelled_row", "ResultMissing", "k_fit_rows",
+           "figure3_mobility", "tables2_6_frame"]
+
+#: name -> (the notebook that writes ``figures/<name>.csv``, the function that builds it).
+RESULTS = {
+    "table1": ("01_table1", "flexpanel.backbone.tables.table1_ratio_check"),
+    **{f"table{n}": ("02_backbone_arc", "flexpanel.backbone.tables.tables2_6_results") for n in range(2, 7)},
+    "arc_printed_forms": ("02_backbone_arc", "flexpanel.backbone.printed.printed_forms"),
+    "k_estimates": ("03_figure5_k", "flexpanel.backbone.k.k_estimates"),
+    "ik_errors": ("04_figure6_ik_error", "flexpanel.backbone.ik.ik_errors"),
+    "fk_vs_table1": ("05_forward_kinematics", "flexpanel.studies.validation.fk_vs_table1"),
+    "paper_printed_forms": ("05b_paper_model_and_mobility", "flexpanel.paper_fk.printed.printed_forms"),
+    "paper_model_vs_equilibrium": ("05b_paper_model_and_mobility",
+                                   "flexpanel.studies.paper_model.paper_model_vs_equilibrium"),
+    "mobility": ("05b_paper_model_and_mobility", "flexpanel.prbm.mobility.mobility_table"),
+    "ik_workspace_summary": ("06_ik_workspace", "flexpanel.studies.workspace.ik_workspace_summary"),
+    "ik_error_sources": ("06_ik_workspace", "flexpanel.studies.error_sources.ik_error_sources"),
+    "ik_noise_montecarlo": ("06_ik_workspace", "flexpanel.studies.noise.noise_table"),
+    "ik_noise_summary": ("06_ik_workspace", "flexpanel.studies.noise.noise_summary"),
+    "realtime": ("07_realtime", "flexpanel.report.recorded.read_recorded (benchmarks/results_ik.csv)"),
+    "morphing_path": ("08_shape_morphing", "flexpanel.studies.morphing.morphing_table"),
+}
+
+
+class ResultMissing(ValueError):
+    """A result table, or a row of it, that the report needs is not there."""
+
+
+def _known(name):
+    if name not in RESULTS:
+        raise ValueError(f"no result table {name!r}; known: {sorted(RESULTS)}")
+    return RESULTS[name]
+
+
+def save_result(frame, name, folder=None):
+    """Write a result table as ``<folder>/<name>.csv`` (default ``figures/``), reproducibly; returns the path.
+
+    A named index (a table indexed by its labels) is written as a column. Numbers are
+    written with 10 significant digits, so that a rerun rewrites identical bytes.
+    """
+    _known(name)
+    folder = Path(FIGURES_DIR if folder is None else folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"{name}.csv"
+    table = frame.reset_index() if frame.index.name is not None else frame
+    table.to_csv(path, index=False, float_format="%.10g", lineterminator="\n")
+    return path
+
+
+def read_result(name, folder=None):
+    """Read ``<folder>/<name>.csv`` (default ``figures/``), written by the notebook named in :data:`RESULTS`.
+
+    Raises
+    ------
+    ResultMissing
+        If the file is missing, naming the notebook that writes it.
+    """
+    notebook, _ = _known(name)
+    path = Path(FIGURES_DIR if folder is None else folder) / f"{name}.csv"
+    if not path.is_file():
+        raise ResultMissing(f"{path} is missing: run notebooks/{notebook}.ipynb first (make reproduce)")
+    return pd.read_csv(path)
+
+
+class Results(Mapping):
+    """The result tables by name: read lazily from a folder, or given as frames (e.g. freshly computed).
+
+    >>> results = Results()             # figures/
+    >>> len(results["table1"])
+    15
+    """
+
+    def __init__(self, folder=None, frames=None):
+        self.folder = folder
+        self._frames = dict(frames or {})
+
+    def __getitem__(self, name):
+        if name not in self._frames:
+            if self.folder is None and name not in RESULTS:
+                raise KeyError(name)
+            self._frames[name] = read_result(name, self.folder)
+        return self._frames[name]
+
+    def __iter__(self):
+        return iter(RESULTS)
+
+    def __len__(self):
+        return len(RESULTS)
+
+
+def labelled_row(frame, column, label, *, result):
+    """The single row of ``frame`` whose ``column`` is ``label``; ResultMissing naming the table and the label if none is.
+
+    >>> import pandas as pd
+    >>> labelled_row(pd.DataFrame({"estimate": ["a"]}), "estimate", "b", result="k_estimates")
+    Traceback (most recent call last):
+    ...
+    flexpanel.report.results.ResultMissing: k_estimates: no row with estimate = 'b' (rows: ['a']); was a label renamed?
+    """
+    if column not in frame.columns:
+        raise ResultMissing(f"{result}: no column {column!r} (columns: {list(frame.columns)})")
+    rows = frame[frame[column] == label]
+    if len(rows) != 1:
+        found = "no row" if rows.empty else f"{len(rows)} rows"
+        raise ResultMissing(f"{result}: {found} with {column} = {label!r} (rows: {frame[column].tolist()}); "
+                            "was a label renamed?")
+    return rows.iloc[0]
+
+
+def k_fit_rows(results):
+    """Rows of figures/k_estimates.csv: the through-origin fit and the geometric k = L_d."""
+    k = results["k_estimates"]
+    fit = labelled_row(k, "estimate", K_THROUGH_ORIGIN, result="k_estimates")
+    return k.set_index("estimate"), fit, labelled_row(k, "estimate", K_GEOMETRY, result="k_estimates")
+
+
+def figure3_mobility(results):
+    """figures/mobility.csv indexed by mechanism, and the row of the Figure 3 model."""
+    mob = results["mobility"]
+    return mob.set_index("mechanism"), labelled_row(mob, "mechanism", FIGURE3_LABEL, result="mobility")
+
+
+def tables2_6_frame(results):
+    return pd.concat(
+        [results[f"table{n}"].assign(table=n) for n in range(2, 7)], ignore_index=True
+    )

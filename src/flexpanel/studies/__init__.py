@@ -1,0 +1,21 @@
+"""Analyses beyond the paper, built on its models (each module one study, one notebook or more).
+
+- :mod:`.validation`: the equilibrium model against exact solutions and Table 1 (notebook 05);
+- :mod:`.paper_model`: the paper's x-force model against the equilibrium (notebook 05b);
+- :mod:`.reachable`: the reachable poses as a surface; how far the measurements lie off it (05b);
+- :mod:`.workspace`: the simplified IK over the whole workspace (notebook 06);
+- :mod:`.error_sources`: Figure 6's errors split into the IK's own and the model's (06);
+- :mod:`.noise`: Monte Carlo of tracker noise and of Table 1's rounding (06);
+- :mod:`.realtime`: accuracies of the closed form against the numerical IK (notebook 07);
+- :mod:`.morphing`: a path tracked with the closed-form IK (notebook 08).
+
+May import: every model subpackage (:mod:`flexpanel.backbone`, :mod:`flexpanel.equilibrium`,
+:mod:`flexpanel.paper_fk`, :mod:`flexpanel.prbm`), :mod:`flexpanel.data`, :mod:`flexpanel._checks`.
+"""
+
+from .error_sources import ik_error_sources
+from .morphing import track_path
+from .noise import tracker_noise_montecarlo
+from .workspace import ik_error_grid
+
+__all__ = ["ik_error_grid", "ik_error_sources", "tracker_noise_montecarlo", "track_path"]

@@ -1,0 +1,269 @@
+"""Monte Carlo of the measurement errors behind Figure 6: tracker noise and printed rounding.
+
+Table 1's poses were measured with an optical tracker (NDI Polaris Vicra) that
+records the platform's end points A and B; x_M, z_M and beta follow from them by
+Eqs 9-10. How much of Figure 6 is measurement noise? Here the printed poses are
+taken as the truth, A and B are reconstructed from them
+(:func:`flexpanel.backbone.arc.platform_points`), independent Gaussian noise is added to each
+coordinate of A and B, the pose is recomputed by Eqs 9-10, k is refitted to the noisy
+poses (:func:`flexpanel.fit_k`: the calibration sees the noise too) and the IK is
+rerun (:func:`flexpanel.backbone.ik.ik_percent_errors`). The spread of the errors over the
+samples is the error bar of each Figure 6 point.
+
+The same machinery, with a uniform perturbation of each printed value within half a
+unit of its last printed digit, measures what Table 1's rounding alone can do.
+
+Randomness comes only from the ``rng`` argument (a :class:`numpy.random.Generator`),
+so a seed reproduces a run exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .._checks import count, flag, positive_scalar
+from ..backbone.arc import platform_points
+from ..backbone.ik import ik_percent_errors
+from ..backbone.k import fit_k
+from ..data import half_unit, pose_arrays
+
+__all__ = ["PerturbedErrors", "tracker_noise_montecarlo", "rounding_montecarlo", "noise_bands", "noise_summary",
+           "noise_level_sweep", "noise_table", "RUN_K_REFITTED", "RUN_K_FIXED",
+           "TRACKER_SIGMA_MM", "SEED", "N_SAMPLES"]
+
+#: Assumed tracker noise, mm RMS per coordinate (NDI Polaris Vicra class; an
+#: assumption of this reproduction, not a number from the paper).
+TRACKER_SIGMA_MM = 0.25
+#: The seed and the number of samples of notebook 06's runs.
+SEED = 20230104
+N_SAMPLES = 4000
+
+
+@dataclass(frozen=True)
+class PerturbedErrors:
+    """Figure 6's errors recomputed for perturbed copies of Table 1.
+
+    Attributes
+    ----------
+    k : ndarray, shape (n_samples,)
+        k used for each sample (mm/rad): refitted, or the nominal one.
+    error_a, error_b : ndarray, shape (n_samples, n_poses)
+        IK percent errors per sample and pose (signed).
+    max_error : ndarray, shape (n_samples,)
+        Largest |error| over both panels and all poses, per sample.
+    nominal_k : float
+        k fitted to the unperturbed table.
+    nominal_a, nominal_b : ndarray, shape (n_poses,)
+        The unperturbed errors (notebook 04's Figure 6).
+    """
+
+    k: np.ndarray
+    error_a: np.ndarray
+    error_b: np.ndarray
+    max_error: np.ndarray
+    nominal_k: float
+    nominal_a: np.ndarray
+    nominal_b: np.ndarray
+
+    def probability_under(self, limit):
+        """Share of samples whose maximum |error| is below ``limit`` (percent)."""
+        return float(np.mean(self.max_error < limit))
+
+
+def _table(table1):
+    poses = pose_arrays(table1)
+    return poses.L_a, poses.L_b, (poses.x_M, poses.z_M, poses.beta)
+
+
+def _check(rng, n_samples, refit_k):
+    if not isinstance(rng, np.random.Generator):
+        raise TypeError(f"rng must be a numpy.random.Generator (numpy.random.default_rng(seed)); got rng={rng!r}")
+    count("n_samples", n_samples, 1)
+    flag("refit_k", refit_k)
+
+
+def _errors(x_M, z_M, beta, L_a, L_b, nominal, *, L_d, refit_k):
+    """IK errors for each row of perturbed poses (n_samples, n_poses)."""
+    nominal_k = fit_k(L_a - L_b, nominal[2])
+    nominal_a, nominal_b = ik_percent_errors(*nominal, L_a, L_b, k=nominal_k, L_d=L_d)
+    ks = np.empty(x_M.shape[0])
+    error_a, error_b = np.empty(x_M.shape), np.empty(x_M.shape)
+    for sample in range(x_M.shape[0]):
+        ks[sample] = fit_k(L_a - L_b, beta[sample]) if refit_k else nominal_k  # Eq 20, refitted
+        error_a[sample], error_b[sample] = ik_percent_errors(
+            x_M[sample], z_M[sample], beta[sample], L_a, L_b, k=ks[sample], L_d=L_d
+        )
+    max_error = np.maximum(np.abs(error_a).max(axis=1), np.abs(error_b).max(axis=1))
+    return PerturbedErrors(k=ks, error_a=error_a, error_b=error_b, max_error=max_error,
+                           nominal_k=nominal_k, nominal_a=nominal_a, nominal_b=nominal_b)
+
+
+def tracker_noise_montecarlo(table1, *, rng, n_samples=2000, sigma=TRACKER_SIGMA_MM, L_d, refit_k=True):
+    """Figure 6's errors under Gaussian noise on the measured end points A and B.
+
+    Parameters
+    ----------
+    table1 : pandas.DataFrame
+        :func:`flexpanel.load_table1`; its poses are taken as the true ones.
+    rng : numpy.random.Generator, keyword-only
+        The only source of randomness (``numpy.random.default_rng(seed)``).
+    n_samples : int
+        Noisy copies of the table.
+    sigma : float
+        Noise, mm RMS per coordinate of A and of B (independent, zero mean), > 0.
+    L_d : float, keyword-only
+        Platform width |AB| = panel separation (mm), > 0.
+    refit_k : bool
+        Refit k (Eq 20) to each noisy copy (default), or keep the nominal k.
+
+    Returns
+    -------
+    PerturbedErrors
+
+    Raises
+    ------
+    TypeError
+        For an rng that is not a Generator, a non-integer n_samples or a non-bool refit_k.
+    ValueError
+        For n_samples < 1, sigma <= 0 or L_d <= 0.
+
+    Notes
+    -----
+    A and B from the pose (inverse of Eqs 9-10): M -+ (L_d/2)(sin beta, cos beta).
+    Noisy pose: x_M, z_M = (A + B)/2 (Eq 9), beta = arctan((x_1 - x_2)/(z_1 - z_2))
+    (Eq 10). The noise of the midpoint is then sigma/sqrt(2) per coordinate and that
+    of beta about sqrt(2) sigma / L_d rad.
+
+    Examples
+    --------
+    >>> from flexpanel import load_table1
+    >>> run = tracker_noise_montecarlo(load_table1(), rng=np.random.default_rng(1), n_samples=200, L_d=210.0)
+    >>> print(run.error_a.shape, f"{run.nominal_k:.2f} mm/rad")
+    (200, 15) 210.41 mm/rad
+    """
+    _check(rng, n_samples, refit_k)
+    sigma = positive_scalar("sigma", sigma, "mm")
+    L_d = positive_scalar("L_d", L_d, "mm")
+    L_a, L_b, pose = _table(table1)
+    (x_A, z_A), (x_B, z_B) = platform_points(*pose, L_d)
+    noise = rng.normal(0.0, sigma, size=(4, n_samples, L_a.size))
+    x_A, z_A, x_B, z_B = x_A + noise[0], z_A + noise[1], x_B + noise[2], z_B + noise[3]
+    x_M, z_M = (x_A + x_B) / 2, (z_A + z_B) / 2  # Eq 9
+    beta = np.arctan2(x_A - x_B, z_A - z_B)  # Eq 10 (z_1 - z_2 > 0 here)
+    return _errors(x_M, z_M, beta, L_a, L_b, pose, L_d=L_d, refit_k=refit_k)
+
+
+def rounding_montecarlo(table1, *, rng, n_samples=2000, L_d, refit_k=True):
+    """Figure 6's errors when each printed x_M, z_M, beta is anywhere within its rounding.
+
+    Each value is perturbed uniformly within +- half a unit of its last printed digit
+    (``table1.attrs["decimals"]``: 0.005 mm and 0.005 deg for Table 1).
+
+    Parameters and Returns as :func:`tracker_noise_montecarlo` (no sigma).
+
+    Examples
+    --------
+    >>> from flexpanel import load_table1
+    >>> run = rounding_montecarlo(load_table1(), rng=np.random.default_rng(1), n_samples=200, L_d=210.0)
+    >>> print(f"{np.abs(run.error_a - run.nominal_a).max():.3f} percentage points at most")
+    0.007 percentage points at most
+    """
+    _check(rng, n_samples, refit_k)
+    L_d = positive_scalar("L_d", L_d, "mm")
+    decimals = table1.attrs["decimals"]
+    L_a, L_b, pose = _table(table1)
+    shape = (n_samples, L_a.size)
+    x_M = pose[0] + rng.uniform(-1, 1, shape) * half_unit(decimals["x_M"])
+    z_M = pose[1] + rng.uniform(-1, 1, shape) * half_unit(decimals["z_M"])
+    beta = pose[2] + np.radians(rng.uniform(-1, 1, shape) * half_unit(decimals["beta_deg"]))
+    return _errors(x_M, z_M, beta, L_a, L_b, pose, L_d=L_d, refit_k=refit_k)
+
+
+def noise_bands(run, table1, *, quantiles=(2.5, 97.5)):
+    """Per pose: the nominal errors and the quantile band of the perturbed ones.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``series``, ``L_b``, ``L_a``, and for each panel p in (a, b): ``error_p_pct``
+        (nominal), ``median_p_pct``, ``low_p_pct``, ``high_p_pct`` (the two quantiles),
+        ``sd_p_pct`` (standard deviation over the samples).
+    """
+    low, high = quantiles
+    if not 0 <= low < high <= 100:
+        raise ValueError(f"quantiles must satisfy 0 <= low < high <= 100; got quantiles={quantiles!r}")
+    out = {"series": table1["series"].astype(int).to_numpy(), "L_b": table1["L_b"].to_numpy(float),
+           "L_a": table1["L_a"].to_numpy(float)}
+    for panel, samples, nominal in (("a", run.error_a, run.nominal_a), ("b", run.error_b, run.nominal_b)):
+        out[f"error_{panel}_pct"] = nominal
+        out[f"median_{panel}_pct"] = np.median(samples, axis=0)
+        out[f"low_{panel}_pct"], out[f"high_{panel}_pct"] = np.percentile(samples, [low, high], axis=0)
+        out[f"sd_{panel}_pct"] = samples.std(axis=0, ddof=1)
+    return pd.DataFrame(out)
+
+
+#: Row labels of :func:`noise_summary` (``figures/ik_noise_summary.csv``), read by the report.
+RUN_K_REFITTED = "k refitted"
+RUN_K_FIXED = "k fixed"
+
+
+def noise_summary(runs, *, sigma, seed, limit):
+    """The maximum error's quantiles and the probability that it stays under ``limit``, per run.
+
+    Parameters
+    ----------
+    runs : dict of str to PerturbedErrors
+        Labelled runs (:data:`RUN_K_REFITTED`, :data:`RUN_K_FIXED`).
+    sigma, seed, limit : float, int, float
+        Recorded with the rows: the noise (mm), the seed and the bound (percent).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``run``, ``sigma_mm``, ``n_samples``, ``seed``, ``limit_pct``,
+        ``max_error_p2.5_pct``, ``max_error_median_pct``, ``max_error_p97.5_pct``,
+        ``p_max_under_limit``.
+    """
+    return pd.DataFrame([
+        {"run": name, "sigma_mm": sigma, "n_samples": run.max_error.size, "seed": seed, "limit_pct": limit,
+         "max_error_p2.5_pct": np.percentile(run.max_error, 2.5), "max_error_median_pct": np.median(run.max_error),
+         "max_error_p97.5_pct": np.percentile(run.max_error, 97.5), "p_max_under_limit": run.probability_under(limit)}
+        for name, run in runs.items()
+    ])
+
+
+def noise_level_sweep(table1, levels, *, seed, n_samples, L_d, limit):
+    """:func:`tracker_noise_montecarlo` at several noise levels (one seeded child generator each).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``sigma_mm``: ``median_max_error_pct``, ``p95_max_error_pct`` and
+        ``P(max < limit)``.
+    """
+    levels = np.atleast_1d(np.asarray(levels, dtype=float))
+    rows = []
+    for level, child in zip(levels, np.random.SeedSequence(seed).spawn(len(levels))):
+        run = tracker_noise_montecarlo(table1, rng=np.random.default_rng(child), n_samples=n_samples, sigma=level,
+                                       L_d=L_d)
+        rows.append({"sigma_mm": level, "median_max_error_pct": np.median(run.max_error),
+                     "p95_max_error_pct": np.percentile(run.max_error, 95),
+                     f"P(max < {limit:g} %)": run.probability_under(limit)})
+    return pd.DataFrame(rows).set_index("sigma_mm")
+
+
+def noise_table(bands, rounding_bands):
+    """Per pose: the tracker-noise bands and the standard deviation from Table 1's rounding (``figures/ik_noise_montecarlo.csv``).
+
+    Parameters
+    ----------
+    bands, rounding_bands : pandas.DataFrame
+        :func:`noise_bands` of a tracker-noise run and of a rounding run.
+    """
+    out = bands.copy()
+    for panel in "ab":
+        out[f"rounding_sd_{panel}_pct"] = rounding_bands[f"sd_{panel}_pct"]
+    return out

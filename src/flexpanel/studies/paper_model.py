@@ -1,0 +1,59 @@
+"""The paper's x-force model (Section 2.2) against the equilibrium model and the measurements (notebook 05b).
+
+The paper's Eq 1 loads each panel with an axial force F_x only; the equilibrium model
+(:func:`flexpanel.forward_kinematics`) lets the force have the transverse component the
+equilibrium needs. :func:`paper_model_vs_equilibrium` sets the two side by side on
+Table 1's inputs, with the measured poses.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..data import pose_arrays
+from ..equilibrium.forward import forward_kinematics
+
+__all__ = ["paper_model_vs_equilibrium", "PAIRS"]
+
+#: The three comparisons of :func:`paper_model_vs_equilibrium`: (left, right, description).
+PAIRS = (("paper", "equil", "x-force model vs equilibrium"), ("paper", "meas", "x-force model vs measured"),
+         ("equil", "meas", "equilibrium vs measured"))
+
+
+def paper_model_vs_equilibrium(poses, paper, *, L_d):
+    """Measured, x-force (completed Eq 4) and equilibrium poses for Table 1's inputs (``figures/paper_model_vs_equilibrium.csv``).
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        :func:`flexpanel.load_table1`.
+    paper : pandas.DataFrame
+        :func:`flexpanel.paper_fk.model.paper_model_table` for the same inputs.
+    L_d : float, keyword-only
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``L_a``, ``L_b``; ``x_M_meas``, ``z_M_meas``, ``beta_meas_deg``; ``x_M_paper`` ...
+        (nan where the x-force model has no solution), ``perp_defect_paper_deg``,
+        ``F_Ld2_per_EI_paper``; ``x_M_equil`` ..., ``px_Ld2_equil``, ``pz_Ld2_equil`` (the
+        equilibrium's end force on panel A, times L_d^2/EI); and for each of :data:`PAIRS`
+        ``dpos_<left>_<right>_mm`` and ``dbeta_<left>_<right>_deg``.
+    """
+    p = pose_arrays(poses)
+    equilibrium = forward_kinematics(p.L_a, p.L_b, L_d=L_d)
+    table = pd.DataFrame({
+        "L_a": p.L_a, "L_b": p.L_b,
+        "x_M_meas": p.x_M, "z_M_meas": p.z_M, "beta_meas_deg": poses["beta_deg"].to_numpy(float),
+        "x_M_paper": paper.x_M.to_numpy(), "z_M_paper": paper.z_M.to_numpy(), "beta_paper_deg": paper.beta_deg.to_numpy(),
+        "perp_defect_paper_deg": paper.perp_defect_deg.where(paper.success).to_numpy(),
+        "F_Ld2_per_EI_paper": paper.F_Ld2_per_EI.where(paper.success).to_numpy(),
+        "x_M_equil": equilibrium.x_M, "z_M_equil": equilibrium.z_M, "beta_equil_deg": np.degrees(equilibrium.beta),
+        "px_Ld2_equil": equilibrium.force[:, 0] * L_d**2, "pz_Ld2_equil": equilibrium.force[:, 1] * L_d**2,
+    })
+    for left, right, _ in PAIRS:
+        table[f"dpos_{left}_{right}_mm"] = np.hypot(table[f"x_M_{left}"] - table[f"x_M_{right}"],
+                                                    table[f"z_M_{left}"] - table[f"z_M_{right}"])
+        table[f"dbeta_{left}_{right}_deg"] = table[f"beta_{left}_deg"] - table[f"beta_{right}_deg"]
+    return table

@@ -1,0 +1,210 @@
+"""Real-time figures of the inverse kinematics: the accuracies that notebook 07 and ``make bench`` show.
+
+The closed form is :func:`flexpanel.inverse_kinematics` (Eqs 18-22) with k fitted to
+Table 1 (Eq 20, :func:`flexpanel.calibrate_k`); the numerical IK is
+:func:`flexpanel.inverse_kinematics_numerical`, which inverts the forward model (Eqs
+1-10) and is therefore exact for the model. Accuracies are deterministic; the timings
+are measured by ``benchmarks/bench_ik.py`` and recorded in ``benchmarks/results_ik.csv``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .._checks import positive_scalar, real_array
+from ..backbone.ik import ik_error_parts, inverse_kinematics
+from ..equilibrium.forward import forward_kinematics
+from ..equilibrium.numerical_ik import inverse_kinematics_numerical
+
+__all__ = [
+    "REAL_TIME_BUDGETS",
+    "BENCHMARK_TARGETS",
+    "PATH_XTOL",
+    "model_grid",
+    "model_path",
+    "solve_path",
+    "closed_form_vs_numerical",
+    "tip_angle_identity",
+    "accuracy_by_bend",
+    "path_accuracy",
+]
+
+#: Real-time budgets per pose, seconds: one cycle of a control loop at these rates.
+REAL_TIME_BUDGETS = {"1 kHz control loop": 1e-3, "100 Hz control loop": 1e-2}
+
+#: The targets of this project's IK benchmark (``benchmarks/bench_ik.py``), as wall time per pose (s), on the
+#: 2-core development machine: 50 million poses/s for a batch, 5 us per call of the closed form, 10 ms per pose
+#: for the numerical IK.
+BENCHMARK_TARGETS = {
+    "closed_form_batch": 1 / 50e6,
+    "closed_form_single": 5e-6,
+    "numerical_single": 10e-3,
+    "numerical_single_position": 10e-3,
+    "numerical_path": 10e-3,
+    "numerical_path_coarse": 10e-3,
+}
+
+#: A looser tolerance for trajectories (mm): along a finely sampled path, one
+#: Gauss-Newton step from the previous solution already lands this close, so each pose
+#: costs one forward_kinematics call instead of two.
+PATH_XTOL = 1e-4
+
+
+def model_grid(*, L_d, step=10.0):
+    """Poses of the forward model on a grid of lengths in [150, 400] mm (both bending directions).
+
+    Returns
+    -------
+    L_a, L_b : ndarray, shape (m, m)
+        The grid (mm), index [i, j] = (L_a[i], L_b[j]).
+    forward : ForwardResult
+        The model's poses there.
+    """
+    step = positive_scalar("step", step, "mm")
+    lengths = np.arange(150.0, 400.0 + step / 2, step)
+    L_a, L_b = np.meshgrid(lengths, lengths, indexing="ij")
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d)
+
+
+def model_path(*, L_d, step=0.1):
+    """Model poses along a straight path in (L_a, L_b), from (250, 200) to (300, 216.7) mm, ``step`` mm of L_a apart.
+
+    A 1 kHz loop moving a panel at 100 mm/s advances 0.1 mm per cycle.
+
+    Returns
+    -------
+    L_a, L_b : ndarray
+        The lengths along the path (mm).
+    forward : ForwardResult
+        The model's poses there (targets for :func:`solve_path`).
+    """
+    L_a = np.arange(250.0, 300.0, positive_scalar("step", step, "mm"))
+    L_b = 200.0 + (L_a - 250.0) / 3
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d)
+
+
+def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9):
+    """The numerical IK pose after pose, each started from the previous solution (as a controller would).
+
+    Returns
+    -------
+    list of NumericalIKResult
+    """
+    results, previous = [], None
+    for target in zip(x_M, z_M, beta):
+        previous = inverse_kinematics_numerical(*target, L_d=L_d, initial=previous, xtol=xtol)
+        results.append(previous)
+    return results
+
+
+def closed_form_vs_numerical(x_M, z_M, beta, *, k, L_d):
+    """Lengths from the closed form and from the numerical IK for each target pose, and their gaps.
+
+    Parameters
+    ----------
+    x_M, z_M, beta : array_like, shape (n,)
+        Target poses (mm, mm, rad).
+    k : float
+        Eq 20's k for the closed form (mm/rad).
+    L_d : float
+        Panel separation (mm).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per pose: the closed-form ``L_a_closed``, ``L_b_closed``; the
+        numerical ``L_a_numerical``, ``L_b_numerical`` (least squares of the full
+        pose, angle weighted by L_d/2); ``gap_a``, ``gap_b`` = closed - numerical
+        (mm); ``residual`` (mm, the numerical IK's remaining pose error: zero when the
+        model reaches the pose); ``success`` and ``nit`` of the numerical IK.
+    """
+    x_M, z_M, beta = (real_array(name, value) for name, value in (("x_M", x_M), ("z_M", z_M), ("beta", beta)))
+    closed_a, closed_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
+    numerical = inverse_kinematics_numerical(x_M, z_M, beta, L_d=L_d)
+    return pd.DataFrame({
+        "L_a_closed": closed_a, "L_b_closed": closed_b,
+        "L_a_numerical": numerical.L_a, "L_b_numerical": numerical.L_b,
+        "gap_a": closed_a - numerical.L_a, "gap_b": closed_b - numerical.L_b,
+        "residual": numerical.residual, "success": numerical.success, "nit": numerical.nit,
+    })
+
+
+def tip_angle_identity(forward, *, L_d):
+    """How exactly the model's tip angle equals the backbone arc's end angle, beta = 2 atan2(-(z_M + L_d/2), x_M).
+
+    Equivalently the chords C->A and D->B of the two panels are parallel.
+
+    Returns
+    -------
+    dict
+        ``max_angle_gap_rad`` (largest |beta - theta|), ``max_chord_sine`` (largest
+        |sin| of the angle between the chords) and ``max_abs_beta_rad``.
+    """
+    arc_angle = 2 * np.arctan2(-(forward.z_M + L_d / 2), forward.x_M)
+    chord_a = forward.A  # C = (0, 0)
+    chord_b = forward.B - np.array([0.0, -L_d])  # D = (0, -L_d)
+    sine = (chord_a[..., 0] * chord_b[..., 1] - chord_a[..., 1] * chord_b[..., 0]) / (
+        np.linalg.norm(chord_a, axis=-1) * np.linalg.norm(chord_b, axis=-1))
+    return {"max_angle_gap_rad": float(np.abs(forward.beta - arc_angle).max()),
+            "max_chord_sine": float(np.abs(sine).max()), "max_abs_beta_rad": float(np.abs(forward.beta).max())}
+
+
+#: Bins of |L_a - L_b| (mm) for :func:`accuracy_by_bend`.
+BEND_BINS = (-1, 0, 50, 100, 150, 200, 250)
+BEND_LABELS = ("0", "10-50", "60-100", "110-150", "160-200", "210-250")
+
+
+def accuracy_by_bend(L_a, L_b, forward, on_grid, *, k, L_d):
+    """The closed form's and the numerical IK's errors against the model's own lengths, by |L_a - L_b|.
+
+    Parameters
+    ----------
+    L_a, L_b, forward
+        :func:`model_grid`.
+    on_grid : pandas.DataFrame
+        :func:`closed_form_vs_numerical` on the grid's poses (flattened).
+
+    Returns
+    -------
+    (table, errors) : (pandas.DataFrame, dict)
+        Per bin: ``poses``, ``max |closed - true| mm``, ``max |Eq 19 part| mm``,
+        ``max |Eq 20 part| mm``, ``max |numerical - true| mm``; and the per-pose arrays
+        ``closed`` (larger of the two panels' |closed - true|), ``numerical``, ``error_a``
+        and ``error_b`` (closed - true, mm).
+    """
+    true_a, true_b = L_a.ravel(), L_b.ravel()
+    e_L, half = ik_error_parts(forward.x_M.ravel(), forward.z_M.ravel(), forward.beta.ravel(), true_a, true_b,
+                               k=k, L_d=L_d)
+    error_a, error_b = on_grid.L_a_closed - true_a, on_grid.L_b_closed - true_b
+    closed = np.maximum(np.abs(error_a), np.abs(error_b)).to_numpy()
+    numerical = np.maximum(np.abs(on_grid.L_a_numerical - true_a), np.abs(on_grid.L_b_numerical - true_b)).to_numpy()
+    bins = pd.cut(np.abs(true_a - true_b), list(BEND_BINS), labels=list(BEND_LABELS))
+    table = pd.DataFrame({"|L_a - L_b| mm": bins, "closed": closed, "eq19": np.abs(e_L), "eq20": np.abs(half),
+                          "numerical": numerical}).groupby("|L_a - L_b| mm", observed=True).agg(
+        poses=("closed", "size"), closed=("closed", "max"), eq19=("eq19", "max"), eq20=("eq20", "max"),
+        numerical=("numerical", "max"))
+    table = table.rename(columns={"closed": "max |closed - true| mm", "eq19": "max |Eq 19 part| mm",
+                                  "eq20": "max |Eq 20 part| mm", "numerical": "max |numerical - true| mm"})
+    return table, {"closed": closed, "numerical": numerical, "error_a": error_a.to_numpy(),
+                   "error_b": error_b.to_numpy()}
+
+
+def path_accuracy(L_a, L_b, forward, *, L_d, tolerances=(1e-9, PATH_XTOL)):
+    """The numerical IK along a path of model poses, warm-started pose after pose, for each tolerance.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by ``xtol mm``: ``poses``, ``all converged``, ``max |numerical - true| mm``
+        (the largest length error, as text) and ``forward calls per pose (after the first)``.
+    """
+    rows = []
+    for xtol in tolerances:
+        solved = solve_path(forward.x_M, forward.z_M, forward.beta, L_d=L_d, xtol=xtol)
+        error = max(max(abs(r.L_a - a), abs(r.L_b - b)) for r, a, b in zip(solved, L_a, L_b))
+        calls = pd.Series([r.nfev for r in solved[1:]]).value_counts().sort_index()
+        rows.append({"xtol mm": f"{xtol:.0e}", "poses": len(solved), "all converged": all(r.success for r in solved),
+                     "max |numerical - true| mm": f"{error:.1e}",
+                     "forward calls per pose (after the first)": ", ".join(f"{n}: {c}" for n, c in calls.items())})
+    return pd.DataFrame(rows).set_index("xtol mm")

@@ -1,0 +1,185 @@
+"""The equilibrium forward model checked: exact solutions, symmetries, convergence, and Table 1 (notebook 05).
+
+- :func:`cantilever_checks` and :func:`end_moment_checks`: the collocation of one panel
+  against Bisshopp and Drucker's elliptic-integral cantilever and the pure-moment arc;
+- :func:`symmetry_checks`: the straight pose and the mirror image;
+- :func:`convergence_study`: the pose's error against the number of collocation nodes;
+- :func:`fk_vs_table1`: the 15 measured poses against the model and the constant-curvature model;
+- :func:`residual_what_if`: two simple causes of the remaining error, swept (not fitted).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .._checks import positive_scalar, real_array
+from ..backbone.arc import constant_curvature_pose
+from ..data import pose_arrays
+from ..equilibrium.elastica import cantilever_tip_load_exact, end_moment_arc, solve_cantilever
+from ..equilibrium.forward import DEFAULT_NODES, forward_kinematics
+
+__all__ = ["decade", "cantilever_checks", "end_moment_checks", "symmetry_checks", "convergence_study",
+           "fk_vs_table1", "fk_summary", "residual_what_if"]
+
+
+def decade(error):
+    """The largest |error| rounded up to a power of ten, as text (round-off-level digits are not stable).
+
+    >>> decade([3e-12, -2e-11]), decade(0.0)
+    ('≤ 1e-10', '0')
+    """
+    error = float(np.max(np.abs(error)))
+    return "0" if error == 0 else f"≤ 1e{int(np.ceil(np.log10(error)))}"
+
+
+def cantilever_checks(alphas=(0.5, 1.0, 2.0, 5.0), *, length=300.0, n_nodes=DEFAULT_NODES + 12):
+    """Collocation against Bisshopp-Drucker: a cantilever under a vertical tip dead load, alpha = P L^2 / EI.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per alpha: the exact ``tip slope (deg)``, ``x_tip / L``, ``δ / L`` and the
+        collocation's ``tip error (mm)`` and ``slope error (rad)`` (as :func:`decade`).
+    """
+    rows = []
+    for alpha in alphas:
+        tip_slope, x_ratio, deflection = cantilever_tip_load_exact(alpha)
+        beam = solve_cantilever(length, force=(0.0, -alpha / length**2), n_nodes=n_nodes)
+        rows.append({
+            "alpha = PL²/EI": f"{alpha:.1f}", "tip slope (deg)": f"{np.degrees(tip_slope):.4f}",
+            "x_tip / L": f"{x_ratio:.6f}", "δ / L": f"{deflection:.6f}",
+            "tip error (mm)": decade(np.hypot(beam.x_tip - length * x_ratio, -beam.z_tip - length * deflection)),
+            "slope error (rad)": decade(-beam.tip_angle - tip_slope),
+        })
+    return pd.DataFrame(rows).set_index("alpha = PL²/EI")
+
+
+def end_moment_checks(curvatures=(-0.01, 0.002, 0.006), *, length=300.0, n_nodes=DEFAULT_NODES):
+    """Largest tip error (mm) of the collocation against the exact arc of a pure end moment, over ``curvatures``."""
+    errors = []
+    for curvature in curvatures:
+        beam = solve_cantilever(length, moment=curvature, n_nodes=n_nodes)
+        exact = end_moment_arc(length, curvature)
+        errors.append(np.abs(np.array([beam.x_tip, beam.z_tip]) - exact[:2]).max())
+    return float(max(errors))
+
+
+def symmetry_checks(L_a, L_b, *, L_d, straight=(150.0, 250.0, 400.0)):
+    """The straight pose (equal lengths) and the mirror image (panels exchanged), as largest errors.
+
+    Returns
+    -------
+    dict
+        ``straight_x`` (x_M - L), ``straight_z`` (z_M + L_d/2), ``straight_beta`` for the
+        ``straight`` lengths; ``mirror_x``, ``mirror_z`` (z_M + L_d + mirrored z_M),
+        ``mirror_beta`` for the pairs (L_a, L_b) against (L_b, L_a): mm and rad.
+    """
+    straight = real_array("straight", straight)
+    flat = forward_kinematics(straight, straight, L_d=L_d)
+    forward = forward_kinematics(L_a, L_b, L_d=L_d)
+    mirrored = forward_kinematics(L_b, L_a, L_d=L_d)
+    return {
+        "straight_x": float(np.abs(flat.x_M - straight).max()), "straight_z": float(np.abs(flat.z_M + L_d / 2).max()),
+        "straight_beta": float(np.abs(flat.beta).max()),
+        "mirror_x": float(np.abs(mirrored.x_M - forward.x_M).max()),
+        "mirror_z": float(np.abs(mirrored.z_M + L_d + forward.z_M).max()),
+        "mirror_beta": float(np.abs(mirrored.beta + forward.beta).max()),
+    }
+
+
+def convergence_study(L_a, L_b, *, L_d, node_counts=tuple(range(5, 34, 2)), reference_nodes=41, alpha=5.0,
+                      length=300.0):
+    """Error against the number of collocation nodes per panel.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per node count: ``pose_error_mm`` (largest midpoint distance over the inputs from
+        a ``reference_nodes`` solution) and ``cantilever_error_mm`` (tip of the
+        cantilever with load ``alpha`` against Bisshopp-Drucker).
+    """
+    reference = forward_kinematics(L_a, L_b, L_d=L_d, n_nodes=reference_nodes)
+    _, x_ratio, deflection = cantilever_tip_load_exact(alpha)
+    rows = []
+    for n in node_counts:
+        r = forward_kinematics(L_a, L_b, L_d=L_d, n_nodes=int(n))
+        beam = solve_cantilever(length, force=(0.0, -alpha / length**2), n_nodes=int(n))
+        rows.append({"nodes": int(n),
+                     "pose_error_mm": float(np.max(np.hypot(r.x_M - reference.x_M, r.z_M - reference.z_M))),
+                     "cantilever_error_mm": float(np.hypot(beam.x_tip - length * x_ratio,
+                                                           -beam.z_tip - length * deflection))})
+    return pd.DataFrame(rows).set_index("nodes")
+
+
+def fk_vs_table1(poses, *, L_d, forward=None):
+    """The 15 measured poses against the equilibrium model and the constant-curvature model (``figures/fk_vs_table1.csv``).
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        :func:`flexpanel.load_table1`.
+    L_d : float, keyword-only
+    forward : ForwardResult, optional
+        The model at the poses' lengths, if already solved.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``series``, ``L_b``, ``L_a``, the measured ``x_M``, ``z_M``, ``beta_deg``; the
+        model's ``fk_x_M``, ``fk_z_M``, ``fk_beta_deg``, ``fk_position_error`` (mm,
+        distance of the midpoints), ``fk_beta_error_deg`` (model minus measured); the same
+        ``cc_*`` for the constant-curvature model; ``fk_minus_cc_position`` (mm).
+    """
+    p = pose_arrays(poses)
+    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d) if forward is None else forward
+    cc_x, cc_z, cc_beta = constant_curvature_pose(p.L_a, p.L_b, L_d=L_d)
+    beta_deg = np.degrees(p.beta)
+    return pd.DataFrame({
+        "series": poses["series"].astype(int).to_numpy(), "L_b": p.L_b, "L_a": p.L_a,
+        "x_M": p.x_M, "z_M": p.z_M, "beta_deg": poses["beta_deg"].to_numpy(float),
+        "fk_x_M": forward.x_M, "fk_z_M": forward.z_M, "fk_beta_deg": np.degrees(forward.beta),
+        "fk_position_error": np.hypot(forward.x_M - p.x_M, forward.z_M - p.z_M),
+        "fk_beta_error_deg": np.degrees(forward.beta) - beta_deg,
+        "cc_x_M": cc_x, "cc_z_M": cc_z, "cc_beta_deg": np.degrees(cc_beta),
+        "cc_position_error": np.hypot(cc_x - p.x_M, cc_z - p.z_M),
+        "cc_beta_error_deg": np.degrees(cc_beta) - beta_deg,
+        "fk_minus_cc_position": np.hypot(forward.x_M - cc_x, forward.z_M - cc_z),
+    })
+
+
+def fk_summary(comparison, prefix):
+    """Mean, rms and max of the position and tip-angle errors of one model in :func:`fk_vs_table1` (``"fk"`` or ``"cc"``)."""
+    position, angle = comparison[f"{prefix}_position_error"], comparison[f"{prefix}_beta_error_deg"]
+    return {"position_mean_mm": float(position.mean()), "position_rms_mm": float(np.sqrt((position**2).mean())),
+            "position_max_mm": float(position.max()), "beta_mean_deg": float(angle.mean()),
+            "beta_rms_deg": float(np.sqrt((angle**2).mean())), "beta_max_abs_deg": float(angle.abs().max())}
+
+
+def residual_what_if(poses, *, L_d, straight_lengths=np.arange(0.0, 40.1, 2.5), widths=np.arange(200.0, 220.1, 1.0)):
+    """Two simple causes of the model's remaining error on Table 1, swept over plausible ranges (not fitted).
+
+    - a straight length c at the rollers (the rollers' depth): the pose is (c, 0) plus the
+      model's pose for lengths L - c;
+    - an effective platform width L_d' (the attachment width), used as the model's L_d.
+
+    Returns
+    -------
+    (by_straight, by_width) : pandas.DataFrame
+        Indexed by ``straight_length_mm`` and ``width_mm``: ``position_rms_mm``,
+        ``beta_rms_deg``, ``beta_mean_deg`` over the poses.
+    """
+    p = pose_arrays(poses)
+    L_d = positive_scalar("L_d", L_d, "mm")
+
+    def errors(straight_length, width):
+        r = forward_kinematics(p.L_a - straight_length, p.L_b - straight_length, L_d=width)
+        position = np.hypot(r.x_M + straight_length - p.x_M, r.z_M - p.z_M)
+        angle = np.degrees(r.beta - p.beta)
+        return {"position_rms_mm": float(np.sqrt(np.mean(position**2))),
+                "beta_rms_deg": float(np.sqrt(np.mean(angle**2))), "beta_mean_deg": float(np.mean(angle))}
+
+    by_straight = pd.DataFrame([errors(c, L_d) for c in straight_lengths],
+                               index=pd.Index(np.asarray(straight_lengths, float), name="straight_length_mm"))
+    by_width = pd.DataFrame([errors(0.0, w) for w in widths], index=pd.Index(np.asarray(widths, float), name="width_mm"))
+    return by_straight, by_width

@@ -1,0 +1,131 @@
+"""Drawings of the robot: the two panels, the platform and the roller bases (presentation only)."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..backbone.arc import arc_pose
+
+__all__ = ["draw_pose", "set_pose", "draw_bases", "shapes_by_series", "figure4a", "PANEL_WIDTH", "PLATFORM_WIDTH"]
+
+#: Line widths of the panels and of the platform.
+PANEL_WIDTH = 1.4
+PLATFORM_WIDTH = 3.5
+
+
+def draw_pose(ax, forward, i, color, *, alpha=1.0):
+    """Panel A (solid), panel B (dashed) and the platform AB of pose ``i`` of a ForwardResult solved with shapes.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        [panel A, panel B, platform], for :func:`set_pose`.
+    """
+    artists = ax.plot(forward.shape_A.x[i], forward.shape_A.z[i], "-", color=color, lw=PANEL_WIDTH, alpha=alpha)
+    artists += ax.plot(forward.shape_B.x[i], forward.shape_B.z[i], "--", color=color, lw=PANEL_WIDTH, alpha=alpha)
+    artists += ax.plot([forward.A[i, 0], forward.B[i, 0]], [forward.A[i, 1], forward.B[i, 1]], "-", color=color,
+                       lw=PLATFORM_WIDTH, alpha=0.6 * alpha, solid_capstyle="butt")
+    return artists
+
+
+def set_pose(artists, forward, i):
+    """Move the artists of :func:`draw_pose` to pose ``i`` (for animations)."""
+    panel_a, panel_b, platform = artists
+    panel_a.set_data(forward.shape_A.x[i], forward.shape_A.z[i])
+    panel_b.set_data(forward.shape_B.x[i], forward.shape_B.z[i])
+    platform.set_data([forward.A[i, 0], forward.B[i, 0]], [forward.A[i, 1], forward.B[i, 1]])
+
+
+def draw_bases(ax, L_d, *, color="0.3"):
+    """The roller points C = (0, 0) and D = (0, -L_d) where the panels leave their rollers."""
+    ax.plot([0.0, 0.0], [0.0, -L_d], "s", color=color, ms=5)
+    return np.array([[0.0, 0.0], [0.0, -L_d]])
+
+
+def shapes_by_series(forward, poses, measured, *, L_d, colors):
+    """Figure 2, as an equilibrium: the model's panels and platforms, one plot per Table 1 series, measured on top.
+
+    Parameters
+    ----------
+    forward : ForwardResult
+        The model at the poses' lengths, solved with shapes.
+    poses : pandas.DataFrame
+        Table 1 (``series``, ``L_b``, ``x_M``, ``z_M``).
+    measured : ((x_A, z_A), (x_B, z_B))
+        The measured platforms' end points (:func:`flexpanel.backbone.arc.platform_points`).
+    L_d : float
+    colors : sequence
+        One colour per series.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    (x_A, z_A), (x_B, z_B) = measured
+    series_of = poses["series"].to_numpy(int)
+    fig, axes = plt.subplots(2, 3, figsize=(11, 6.2))
+    axes = axes.ravel()
+    for ax, series in zip(axes, sorted(set(series_of))):
+        for i in np.flatnonzero(series_of == series):
+            draw_pose(ax, forward, i, colors[series - 1])
+            ax.plot([x_A[i], x_B[i]], [z_A[i], z_B[i]], color="k", lw=1.0)
+            ax.plot(poses["x_M"].iloc[i], poses["z_M"].iloc[i], "x", color="k", ms=4)
+        draw_bases(ax, L_d)
+        ax.set_title(f"series {series}: $L_b$ = {poses['L_b'][series_of == series].iloc[0]:.0f} mm", fontsize=9)
+        ax.set(xlim=(-20, 420), ylim=(-310, 25), aspect="equal", xlabel="x (mm)", ylabel="z (mm)")
+    handles = [
+        plt.Line2D([], [], color="0.4", lw=PANEL_WIDTH, label="panel A (model)"),
+        plt.Line2D([], [], color="0.4", lw=PANEL_WIDTH, ls="--", label="panel B (model)"),
+        plt.Line2D([], [], color="0.4", lw=PLATFORM_WIDTH, alpha=0.6, label="platform AB (model)"),
+        plt.Line2D([], [], color="k", lw=1.0, marker="x", ms=4, label="platform, measured (Table 1)"),
+    ]
+    axes[-1].axis("off")
+    axes[-1].legend(handles=handles, loc="center", fontsize=9)
+    fig.suptitle("Equilibrium shapes for the Table 1 inputs, measured platforms on top", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def figure4a(poses, arc, measured, *, L_d, colors):
+    """Figure 4a to scale: the platforms reconstructed from Table 1 and the virtual backbone arcs M'M.
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        Table 1.
+    arc : BackboneArc
+        :func:`flexpanel.backbone_arc` of the poses.
+    measured : ((x_A, z_A), (x_B, z_B))
+        The platforms' end points.
+    L_d : float
+    colors : sequence
+        One colour per series.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    (x_A, z_A), (x_B, z_B) = measured
+    fractions = np.linspace(0.0, 1.0, 101)[1:]
+    fig, ax = plt.subplots(figsize=(6.4, 5.2))
+    for i, (series, group) in enumerate(poses.groupby("series")):
+        for j, row in enumerate(group.index):
+            arc_x, arc_z = arc_pose(fractions * arc.L_m[row], fractions * arc.theta[row], L_d)
+            label = f"$L_b$ = {group.L_b.iloc[0]:.0f} mm" if j == 0 else None
+            ax.plot(np.r_[0.0, arc_x], np.r_[-L_d / 2, arc_z], "-", color=colors[i], lw=1.0, label=label)
+            ax.plot([x_A[row], x_B[row]], [z_A[row], z_B[row]], "-", color=colors[i], lw=2.2)
+            ax.plot(poses.x_M[row], poses.z_M[row], "o", color=colors[i], ms=3.5)
+    ax.plot([0, 0], [0, -L_d], "k-", lw=3, solid_capstyle="butt")
+    ax.plot([0], [-L_d / 2], "kx")
+    for name, z in (("C", 0.0), ("D", -L_d)):
+        ax.annotate(name, (0, z), xytext=(-14, -3), textcoords="offset points")
+    ax.annotate("M'", (0, -L_d / 2), xytext=(-6, 5), textcoords="offset points", ha="right")  # clear of its marker
+    ax.plot([], [], "-", color="0.5", lw=2.2, label="platform AB (reconstructed)")
+    ax.plot([], [], "-", color="0.5", lw=1.0, label="virtual backbone arc M'M")
+    ax.plot([], [], "k-", lw=3, label="panel bases C–D at X = 0")
+    ax.set_aspect("equal")
+    ax.set(xlabel="X (mm)", ylabel="Z (mm)", title="Figure 4a: platforms and virtual backbones of the 15 poses")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.07, 1.0))  # the free corner between C and the platforms
+    fig.tight_layout()
+    return fig

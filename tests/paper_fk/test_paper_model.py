@@ -1,0 +1,201 @@
+"""Tests of the paper's formulation (Eqs 1–10) against independent computations.
+
+The closed forms are checked against numerical quadrature of the first forms of Eqs 2, 3
+and of x = int cos(theta) ds, z = int sin(theta) ds, and against direct integration of the
+differential equation of Eq 1 (which does not use the first integral at all).
+"""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad, solve_ivp
+
+from flexpanel.paper_fk import printed as paper_printed
+from flexpanel.paper_fk.model import (
+    end_curvature,
+    end_points,
+    moment_balance,
+    panel1_length,
+    panel1_x,
+    panel1_z,
+    panel2_length,
+    panel2_x,
+    panel2_z,
+    paper_forward_kinematics,
+    platform_pose,
+    tip_slope_closure,
+)
+
+F = 2e-5  # F/EI in 1/mm^2, of the size found for Table 1
+L_D = 210.0  # mm
+TENSION = [(1.0001, 0.3), (1.05, 0.8), (1.3, 1.2), (3.0, 1.5), (50.0, 0.2)]
+# Compression: both branches (lambda >= 1 and -1 < lambda < 1), up to the inflection limit.
+COMPRESSION = [(-0.95, 0.3), (-0.5, 1.0), (0.0, 1.5), (0.3, 1.5), (1.0, 1.0), (1.5, 0.5), (20.0, 1.4)]
+
+
+def first_forms(lam, theta, sign):
+    """Length, x and z from quadrature of d(theta)/sqrt(2 f (lam - sign cos theta))."""
+    w = lambda t: 1.0 / np.sqrt(2 * F * (lam - sign * np.cos(t)))  # noqa: E731
+    opts = dict(epsabs=1e-12, epsrel=1e-12, limit=200)
+    return (quad(w, 0, theta, **opts)[0], quad(lambda t: np.cos(t) * w(t), 0, theta, **opts)[0],
+            quad(lambda t: np.sin(t) * w(t), 0, theta, **opts)[0])
+
+
+@pytest.mark.parametrize("lam, theta", TENSION)
+def test_panel1_closed_forms_match_quadrature(lam, theta):
+    length, x, z = first_forms(lam, theta, +1)
+    np.testing.assert_allclose([panel1_length(F, lam, theta), panel1_x(F, lam, theta), panel1_z(F, lam, theta)],
+                               [length, x, z], rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("lam, theta", COMPRESSION)
+def test_panel2_closed_forms_match_quadrature(lam, theta):
+    length, x, z = first_forms(lam, theta, -1)
+    np.testing.assert_allclose([panel2_length(F, lam, theta), panel2_x(F, lam, theta), panel2_z(F, lam, theta)],
+                               [length, x, z], rtol=1e-7, atol=1e-7)
+
+
+def test_panel2_at_the_inflection_limit():
+    """theta = arccos(-lambda): the integrand's end singularity, integrated with quad's algebraic weight."""
+    lam = -0.8
+    top = np.arccos(-lam)
+    def smooth(t):  # sqrt(top - t) / sqrt(2 f (lam + cos t)), with its limit at t = top
+        if top - t < 1e-12:
+            return 1.0 / np.sqrt(2 * F * np.sin(top))
+        return np.sqrt((top - t) / (2 * F * (lam + np.cos(t))))
+
+    length = quad(smooth, 0, top, weight="alg", wvar=(0, -0.5))[0]
+    x = quad(lambda t: np.cos(t) * smooth(t), 0, top, weight="alg", wvar=(0, -0.5))[0]
+    np.testing.assert_allclose([panel2_length(F, lam, top), panel2_x(F, lam, top)], [length, x], rtol=1e-9)
+
+
+def test_panel2_branches_join_at_lambda_one():
+    theta = 0.9
+    below = [g(F, 1 - 1e-10, theta) for g in (panel2_length, panel2_x)]
+    above = [g(F, 1 + 1e-10, theta) for g in (panel2_length, panel2_x)]
+    np.testing.assert_allclose(below, above, rtol=1e-8)
+
+
+@pytest.mark.parametrize("panel, lam, theta", [(1, 1.1, 0.7), (1, 2.0, 1.3), (2, -0.6, 0.8), (2, 1.8, 1.2)])
+def test_closed_forms_solve_the_differential_equation_of_eq1(panel, lam, theta):
+    """Integrate theta'' = -(-1)^i f sin(theta) (Eq 1) from the clamp, with theta'(0) from lambda."""
+    sign = 1.0 if panel == 1 else -1.0  # -(-1)^i
+    length = (panel1_length if panel == 1 else panel2_length)(F, lam, theta)
+    slope0 = np.sqrt(2 * F * (lam - sign))  # theta'(0) of the first integral at theta = 0
+    rhs = lambda s, y: [y[1], sign * F * np.sin(y[0]), np.cos(y[0]), np.sin(y[0])]  # noqa: E731
+    sol = solve_ivp(rhs, (0, float(length)), [0.0, slope0, 0.0, 0.0], rtol=1e-11, atol=1e-12)
+    theta_end, curvature_end, x_end, z_end = sol.y[:, -1]
+    x = (panel1_x if panel == 1 else panel2_x)(F, lam, theta)
+    z = (panel1_z if panel == 1 else panel2_z)(F, lam, theta)
+    np.testing.assert_allclose([theta_end, x_end, z_end], [theta, x, z], rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(curvature_end, end_curvature(F, lam, theta, panel), rtol=1e-7)
+
+
+def test_domains_give_nan():
+    assert np.isnan(panel1_length(F, 0.5, 0.3))  # Eq 2's printed domain 0 < lambda_1 < 1
+    assert np.isnan(panel2_length(F, -0.5, 1.2))  # beyond arccos(-lambda): would need an inflection
+    assert np.isnan(panel2_z(F, -1.5, 0.1))
+
+
+def test_printed_forms_where_they_depart():
+    lam, theta = -0.5, 0.5
+    # Eq 3's printed modulus sqrt((1+lambda)/2) gives another length than the integral.
+    assert abs(paper_printed.eq3_printed_length(F, lam, theta) - panel2_length(F, lam, theta)) > 0.01
+    assert abs(paper_printed.eq3_printed_length(F, 1.5, 0.9) - panel2_length(F, 1.5, 0.9)) > 0.01
+    # Eq 6's second branch is too large by exactly sqrt(2).
+    np.testing.assert_allclose(paper_printed.eq6_printed_x_branch2(F, lam, theta) / panel2_x(F, lam, theta), np.sqrt(2))
+    # Eq 5 read with F is negative on its own domain lambda > 1; the integral is positive.
+    assert paper_printed.eq5_printed_x(F, 1.3, 1.0) < 0 < panel1_x(F, 1.3, 1.0)
+    # Eq 2's second form is right (where lambda > 1).
+    np.testing.assert_allclose(paper_printed.eq2_printed_length(F, 1.3, 1.0), panel1_length(F, 1.3, 1.0))
+    # Eq 8 deflects panel 2 away from panel 1's deflection of Eq 7.
+    np.testing.assert_allclose(paper_printed.eq8_printed_z(F, lam, theta, 210.0), -210.0 - panel2_z(F, lam, theta))
+
+
+def test_platform_pose_eqs_9_10():
+    x_M, z_M, beta = platform_pose([110.0, -10.0], [90.0, -200.0])
+    assert (x_M, z_M) == (100.0, -105.0)
+    np.testing.assert_allclose(beta, np.arctan2(20.0, 190.0))
+
+
+def test_moment_balance_forms():
+    assert moment_balance(1.0, 2.0, 0.01, 100.0, 0.0) == pytest.approx(2.0)
+    assert moment_balance(1.0, 2.0, 0.01, 100.0, 0.0, form="printed") == pytest.approx(0.0)
+    with pytest.raises(ValueError, match="form"):
+        moment_balance(1.0, 2.0, 0.01, 100.0, 0.0, form="other")
+
+
+def solution_checks(r):
+    """Re-check a solution with quadrature: lengths, |AB| = L_d, equal slopes and moment balance."""
+    L_in, L_out = sorted((r.L_a, r.L_b))
+    assert first_forms_f(r.f, r.lambda_1, r.theta_1, +1) == pytest.approx(L_in, abs=1e-5)
+    assert first_forms_f(r.f, r.lambda_2, r.theta_2, -1) == pytest.approx(L_out, abs=1e-5)
+    assert np.hypot(*(r.A - r.B)) == pytest.approx(r.L_d, abs=1e-5)
+    k1, k2 = end_curvature(r.f, r.lambda_1, r.theta_1, 1), end_curvature(r.f, r.lambda_2, r.theta_2, 2)
+    assert abs(k1 + k2 - r.f * r.L_d * np.cos(r.beta)) * r.L_d < 1e-5
+
+
+def first_forms_f(f, lam, theta, sign):
+    return quad(lambda t: 1.0 / np.sqrt(2 * f * (lam - sign * np.cos(t))), 0, theta, epsabs=1e-12, limit=200)[0]
+
+
+@pytest.mark.parametrize("L_a, L_b", [(200.0, 150.0), (300.0, 200.0), (400.0, 300.0)])
+def test_completed_solution_satisfies_its_equations(L_a, L_b):
+    r = paper_forward_kinematics(L_a, L_b, L_d=L_D)
+    assert r.success, r.message
+    assert r.theta_1 == pytest.approx(r.theta_2, abs=1e-9)
+    assert r.beta > 0 and r.z_M < -105.0  # Table 1's signs: bends toward -Z
+    solution_checks(r)
+
+
+def test_mirror_symmetry():
+    a = paper_forward_kinematics(300.0, 200.0, L_d=L_D)
+    b = paper_forward_kinematics(200.0, 300.0, L_d=L_D)
+    assert a.success and b.success
+    np.testing.assert_allclose([b.x_M, b.z_M, b.beta], [a.x_M, -210.0 - a.z_M, -a.beta], atol=1e-6)
+
+
+def test_failure_is_reported():
+    r = paper_forward_kinematics(400.0, 150.0, L_d=L_D)  # the outer panel would need an inflection
+    assert not r.success
+    assert "moment balance" in r.message or "violated" in r.message
+    assert np.isnan(r.x_M) and np.isnan(r.beta)  # no pose for a failure
+    assert np.isfinite(r.moment_residual) and np.all(np.isfinite(r.A))  # but where it stopped is kept
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(L_a=-1.0, L_b=150.0), "L_a"), (dict(L_a=200.0, L_b=np.nan), "L_b"),
+    (dict(L_a=200.0, L_b=150.0, L_d=0.0), "L_d"), (dict(L_a=200.0, L_b=200.0), "L_a = L_b"),
+    (dict(L_a=200.0, L_b=150.0, variant="rigid"), "variant"), (dict(L_a=200.0, L_b=150.0, x0=[1.0, 2.0]), "x0"),
+])
+def test_bad_input(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        paper_forward_kinematics(**{"L_d": L_D, **kwargs})
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(L_a=np.array([200.0, 250.0]), L_b=150.0), "L_a must be a single number"),
+    (dict(L_a="200", L_b=150.0), "L_a must be a real number"), (dict(L_a=200.0, L_b=None), "L_b must be a real"),
+    (dict(L_a=200.0, L_b=150.0, maxiter=2.5), "maxiter must be an integer"),
+])
+def test_wrong_types_are_refused(kwargs, name):
+    with pytest.raises(TypeError, match=name):
+        paper_forward_kinematics(**{"L_d": L_D, **kwargs})
+
+
+def test_tip_slope_closure_only_closes_as_the_force_vanishes():
+    """With both ends normal to AB, the x-force model closes only for F -> 0: concentric arcs."""
+    gaps = [tip_slope_closure(200.0, 150.0, f, L_d=L_D)["normal_gap"] for f in (1e-8, 1e-7, 1e-6)]
+    assert all(g < 0 for g in gaps)
+    np.testing.assert_allclose(np.array(gaps[1:]) / gaps[:-1], 10.0, rtol=2e-2)  # gap proportional to F
+    closure = tip_slope_closure(200.0, 150.0, 1e-9, L_d=L_D)
+    assert closure["theta"] == pytest.approx(50.0 / 210.0, rel=1e-5)  # the constant-curvature angle
+    assert closure["moment_residual"] == pytest.approx(closure["theta"] * (1 / 150 + 1 / 200), rel=1e-3)
+
+
+def test_end_points_sides():
+    A, B = end_points(1e-5, 0.2, 0.2, 1.08, -0.94, L_d=210.0, side=-1)
+    A2, B2 = end_points(1e-5, 0.2, 0.2, 1.08, -0.94, L_d=210.0, side=1)
+    np.testing.assert_allclose([B2[0], B2[1]], [A[0], -210.0 - A[1]])
+    np.testing.assert_allclose([A2[0], A2[1]], [B[0], -210.0 - B[1]])
+    with pytest.raises(ValueError, match="side"):
+        end_points(1e-5, 0.2, 0.2, 1.08, -0.94, L_d=210.0, side=0)
