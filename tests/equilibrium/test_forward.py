@@ -6,6 +6,7 @@ from scipy.integrate import solve_bvp
 
 from flexpanel import PAPER_L_D, forward_kinematics, load_table1
 from flexpanel.equilibrium.forward import DEFAULT_NODES, ForwardResult
+from flexpanel.studies.validation import convergence_study
 
 L_D = PAPER_L_D
 
@@ -115,15 +116,14 @@ def test_scale_invariance():
 
 def test_convergence_with_the_number_of_nodes():
     t1 = load_table1()
-    L_a, L_b = t1.L_a.to_numpy(), t1.L_b.to_numpy()
-    reference = forward_kinematics(L_a, L_b, L_d=L_D, n_nodes=41)
-    errors = []
-    for n in (7, 9, 11, 13, 15, 17, 19, DEFAULT_NODES):
-        r = forward_kinematics(L_a, L_b, L_d=L_D, n_nodes=n)
-        errors.append(np.max(np.hypot(r.x_M - reference.x_M, r.z_M - reference.z_M)))
+    study = convergence_study(t1.L_a.to_numpy(), t1.L_b.to_numpy(), L_d=L_D,
+                              node_counts=(7, 9, 11, 13, 15, 17, 19, DEFAULT_NODES))
+    errors = study.pose_error_mm.to_numpy()
     # Spectral (geometric) convergence: each two more nodes gain at least a factor 5.
     assert all(b < a / 5 for a, b in zip(errors[:-2], errors[1:-1])), errors
     assert errors[-1] < 1e-10                                    # mm, with the default
+    cantilever = study.cantilever_error_mm.to_numpy()
+    assert cantilever[0] > 1e3 * cantilever[-1] and cantilever[-1] < 1e-9  # against Bisshopp-Drucker
 
 
 def test_batch_equals_single_solves_and_broadcasts():

@@ -10,12 +10,16 @@ from flexpanel.prbm.mobility import (
     count_links_and_pairs,
     mechanism_mobility,
     mobility,
+    mobility_table,
+    single_loop,
 )
 
 
 def chain(kinds, closed=True):
-    """A single loop (or open chain) of pairs with the given kinds, starting at the ground."""
-    bodies = [GROUND] + [f"link {i}" for i in range(1, len(kinds))] + ([GROUND] if closed else [f"link {len(kinds)}"])
+    """A single loop (flexpanel's single_loop) or an open chain of pairs with the given kinds, from the ground."""
+    if closed:
+        return single_loop(kinds)
+    bodies = [GROUND] + [f"link {i}" for i in range(1, len(kinds) + 1)]
     return [Pair(str(i), k, bodies[i], bodies[i + 1]) for i, k in enumerate(kinds)]
 
 
@@ -88,3 +92,9 @@ def test_bad_models_raise():
         count_links_and_pairs([Pair("a", "R", "x", "y")])
     with pytest.raises(ValueError, match="empty"):
         count_links_and_pairs([])
+
+
+def test_mobility_table_counts_from_the_data():
+    table = mobility_table().set_index("mechanism")
+    assert table.loc["Figure 3 model (PRRRRP)", ["n_links", "n_lower_pairs", "D_f"]].tolist() == [5, 6, 3]
+    assert table.loc["four-bar linkage (RRRR)", "D_f"] == 1 and table.loc["triangle: a structure (RRR)", "D_f"] == 0

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from flexpanel import PAPER_L_D, fit_k, forward_kinematics, inverse_kinematics, load_table1
+from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinematics, load_table1
 from flexpanel.studies.error_sources import ik_error_sources
 
 TABLE1 = load_table1()
-K = fit_k(TABLE1.L_a - TABLE1.L_b, np.radians(TABLE1.beta_deg))
+K = calibrate_k(TABLE1)
 SOURCES = ik_error_sources(TABLE1, k=K, L_d=PAPER_L_D)
 
 

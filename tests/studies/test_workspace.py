@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from flexpanel import PAPER_L_D, fit_k, forward_kinematics, inverse_kinematics, load_table1
+from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinematics, load_table1
 from flexpanel.studies.workspace import ik_error_grid, ik_on_model, ik_workspace_summary, table1_hull
 
 TABLE1 = load_table1()
-K = fit_k(TABLE1.L_a - TABLE1.L_b, np.radians(TABLE1.beta_deg))
+K = calibrate_k(TABLE1)
 LINES = np.linspace(150.0, 400.0, 26)  # symmetric lines, 10 mm apart
 GRID = ik_error_grid(LINES, LINES, k=K, L_d=PAPER_L_D)
 
