@@ -25,18 +25,13 @@ import sys
 
 import numpy as np
 
-from flexpanel import PAPER_L_D, calibrate_k, constant_curvature_pose, forward_kinematics, inverse_kinematics
+from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinematics
 from flexpanel import inverse_kinematics_numerical, load_table1
 from flexpanel.data import pose_arrays
 from flexpanel.studies.realtime import BENCHMARK_TARGETS as TARGETS
-from flexpanel.studies.realtime import PATH_XTOL, closed_form_vs_numerical, model_grid, model_path, solve_path
+from flexpanel.studies.realtime import PATH_XTOL, closed_form_vs_numerical, model_grid, model_path, sample_poses
+from flexpanel.studies.realtime import solve_path
 from timing import BENCHMARKS_DIR, machine, median_time, write_results
-
-
-def sample_poses(n, *, L_d, seed=6):
-    """n constant-curvature poses of lengths uniform in [150, 400] mm (both bending directions); seeded."""
-    lengths = np.random.default_rng(seed).uniform(150.0, 400.0, size=(2, n))
-    return constant_curvature_pose(lengths[0], lengths[1], L_d=L_d)
 
 
 def _row(quantity, description, wall, cpu, unit, scale, seconds_per_pose, target, met, repeats):

@@ -8,9 +8,10 @@ import pytest
 from flexpanel import PAPER_L_D, inverse_kinematics
 from flexpanel.data.paths import BENCHMARKS_DIR
 from flexpanel.report.recorded import RESULT_COLUMNS, read_recorded
+from flexpanel.studies.realtime import sample_poses
 
 sys.path.insert(0, str(BENCHMARKS_DIR))
-from bench_ik import measure_timings, sample_poses  # noqa: E402
+from bench_ik import measure_timings  # noqa: E402
 from timing import machine, median_time, write_results  # noqa: E402
 
 

@@ -18,6 +18,30 @@ rather than through the paper's elliptic-integral optimisation:
 
 With L_a > L_b the robot bends toward -Z with beta > 0, as in Table 1.
 
+Geometry beyond the paper (keyword arguments of :func:`forward_kinematics`; the defaults
+give the model above):
+
+- ``platform_width`` w = |AB|, the distance between the panels' clamp points on the
+  platform (default L_d, the roller separation C–D): A - B = w (sin beta, cos beta).
+- ``base_clamp`` c_0 and ``platform_clamp`` c_1: straight rigid lengths of each panel
+  at its rollers (along +X from C or D) and at the platform (along the end tangent,
+  angle -beta, ending at A or B). L_a and L_b are measured from the rollers to A and B
+  as the paper measures them, so each panel's elastic part has length
+  l = L - c_0 - c_1. Both panels carry the same clamps, so the clamps' contributions
+  cancel in A - B: the closure and the moment balance read as above with the elastic
+  lengths and the elastic tips A' = A - c_1 (cos beta, -sin beta) (A' - B' = A - B),
+  and the pose is that of the elastic problem shifted by (c_0 + c_1 cos beta, -c_1 sin beta).
+- ``stiffness_ratio`` kappa = EI_B / EI_A: the force p is per unit EI_A, panel B's
+  equation becomes phi'' = -(p_x sin(phi) - p_z cos(phi)) / kappa and the moment
+  balance phi_A'(l_a) + kappa phi_B'(l_b) + (A - B) x p = 0 (EI_A itself still cancels).
+
+Sensitivities: ``forward_kinematics(..., jacobian=True)`` also returns
+d(x_M, z_M, beta)/d(L_a, L_b) and d(x_M, z_M, beta)/d(w, c_0, c_1, kappa), exactly
+(to the discretisation), by the implicit-function theorem on the converged collocation
+equations R(u, theta) = 0 (u the nodal angles, beta and p; theta the elastic lengths,
+w / L_d and kappa): du/dtheta = -(dR/du)^-1 dR/dtheta, with the same block elimination as
+Newton's method, and the pose's derivatives by the chain rule (see :func:`_pose_sensitivity`).
+
 Discretisation: Chebyshev–Lobatto collocation of each panel (:mod:`flexpanel.collocation`),
 tip positions by Clenshaw–Curtis quadrature; Newton's method with the analytic
 Jacobian, each panel's block eliminated so that only a 3 x 3 system in (beta, p_x, p_z)
@@ -27,15 +51,20 @@ lengths are in units of L_d (forces in units of EI / L_d^2).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.polynomial import chebyshev
+from scipy.linalg.lapack import dgesv as _dgesv
 
-from .._checks import broadcast_shape, count, positive_array, positive_scalar
+from .._checks import broadcast_shape, count, flag, nonnegative_array, positive_array, positive_scalar
 from .collocation import chebyshev_grid
 from .elastica import elastica_rows
 
-__all__ = ["forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES"]
+__all__ = [
+    "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "GEOMETRY_PARAMETERS",
+]
 
 #: Collocation nodes per panel. The convergence study (tests/test_forward.py and
 #: notebook 05) shows the pose converged to about 2e-11 mm over Table 1's inputs with
@@ -50,17 +79,20 @@ STATUS_MESSAGES = {
     3: "not converged: the Newton step vanished but the equations are not satisfied",
 }
 
+#: Order of the geometry parameters in ``ForwardResult.geometry_jacobian`` (its last axis).
+GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
+
 # The force on panel B is minus the force on A; the closure A - B enters with the same signs.
 _PANEL_SIGN = np.array([1.0, -1.0])
 # Base points in units of L_d: C = (0, 0), D = (0, -1).
 _BASE_Z = np.array([0.0, -1.0])
 # A state beyond this (radians, or units of L_d) is a runaway Newton iteration.
-_RUNAWAY = 50.0
+RUNAWAY = 50.0
 # The equations hold to round-off at a solution; more than this after the step has
 # vanished means Newton stalled away from one. The round-off of the collocated second
 # derivative grows with the largest entry of D2 (~ n^4), hence the second term.
-_RESIDUAL_LIMIT = 1e-8
-_ROUNDOFF_FACTOR = 100 * np.finfo(float).eps
+RESIDUAL_LIMIT = 1e-8
+ROUNDOFF_FACTOR = 100 * np.finfo(float).eps
 _SHAPE_POINTS = 101
 _CHUNK = 1024
 
@@ -118,9 +150,27 @@ class ForwardResult:
     phi_nodes : ndarray, shape (..., 2, n_nodes)
         Tangent angles of panels A and B at the collocation nodes (for warm starts).
     continuation : tuple or None
-        For a warm-started solve: the lengths solved for and the derivatives of the
-        solution with respect to them (dimensionless, internal), with which the next warm
-        start predicts its starting state to first order.
+        For a warm-started solve (or one with ``jacobian=True``): L_d, the elastic lengths
+        solved for and the derivatives of the solution with respect to them
+        (dimensionless, internal), and the geometry (platform_width, base_clamp,
+        platform_clamp, stiffness_ratio), with which the next warm start predicts its
+        starting state to first order.
+    jacobian : ndarray, shape (..., 3, 2), or None
+        With ``jacobian=True``: d(x_M, z_M, beta)/d(L_a, L_b), mm/mm and rad/mm, exact
+        (implicit-function theorem on the converged equations); nan where ``success``
+        is False.
+    geometry_jacobian : ndarray, shape (..., 3, 4), or None
+        With ``jacobian=True``: d(x_M, z_M, beta)/d(geometry parameters), in the order of
+        ``geometry_parameters`` (mm/mm or rad/mm for the three lengths; mm and rad per
+        unit of stiffness_ratio).
+    geometry_parameters : tuple of str
+        :data:`GEOMETRY_PARAMETERS`: ("platform_width", "base_clamp", "platform_clamp",
+        "stiffness_ratio").
+
+    With the clamps of :func:`forward_kinematics`, ``A`` and ``B`` are the panels' ends on
+    the platform (the ends of the platform clamps), ``phi_nodes`` the angles on the
+    elastic parts, ``moment_A`` and ``moment_B`` phi'(l) at the ends of the elastic parts
+    (each per unit of its own panel's EI) and ``force`` is per unit EI_A.
     """
 
     x_M: np.ndarray
@@ -140,45 +190,93 @@ class ForwardResult:
     shape_B: PanelShape | None
     phi_nodes: np.ndarray
     continuation: tuple | None = field(default=None, repr=False)
+    jacobian: np.ndarray | None = field(default=None, repr=False)
+    geometry_jacobian: np.ndarray | None = field(default=None, repr=False)
+    geometry_parameters: tuple = GEOMETRY_PARAMETERS
 
 
-def _equations(phi, globals_, lam, grid, with_jacobian, tangent=False):
+def _positive_lengths(name, value):
+    """``value`` as a float array, refusing non-real, non-finite or non-positive entries by name."""
+    return _checked(name, value)
+
+
+def _checked(name, value, *, allow_zero=False, unit="mm"):
+    """``value`` as a float array, refusing non-real, non-finite, negative (and, unless ``allow_zero``, zero) entries."""
+    if type(value) is float and (0.0 <= value if allow_zero else 0.0 < value) and value < math.inf:
+        return np.asarray(value)                               # the common case, without array checks
+    return nonnegative_array(name, value, unit) if allow_zero else positive_array(name, value, unit)
+
+
+def _check_elastic_parts(lengths, clamps):
+    """Refuse panel lengths that leave no elastic part: L - base_clamp - platform_clamp must be > 0."""
+    for name, length in lengths.items():
+        gap = length - clamps
+        bad = ~(gap > 0)
+        if bad.any():
+            first = tuple(np.argwhere(bad)[0]) if bad.ndim else ()
+            L = np.broadcast_to(length, bad.shape)[first]
+            c = np.broadcast_to(clamps, bad.shape)[first]
+            raise ValueError(
+                f"{name} must be longer than base_clamp + platform_clamp (the elastic part, {name} - base_clamp - "
+                f"platform_clamp, must have a positive length), got {name} = {float(L)!r} with "
+                f"base_clamp + platform_clamp = {float(c)!r}"
+            )
+
+
+def collocation_equations(phi, globals_, lam, geo, grid, with_jacobian, n_params=0):
     """Residuals (and, if asked, the Jacobian blocks) of the collocation equations.
 
     The boundary conditions are imposed exactly: phi[..., 0] = 0 at the rollers and
     phi[..., -1] = -beta (ends perpendicular to AB), so the unknowns are the interior
-    nodal angles of both panels and (beta, p_x, p_z).
+    nodal angles of both panels' elastic parts and (beta, p_x, p_z).
 
     Shapes: phi (M, 2, n), globals_ (M, 3) = (beta, p_x, p_z) in units of L_d,
-    lam (M, 2) = (L_a, L_b) / L_d. Returns F (M, 2, n - 2), Eq 1 at the interior nodes,
-    and G (M, 3), closure and moment balance; with the Jacobian also the stacked
-    right-hand sides [F, dF/dglobals] (M, 2, n - 2, 4), dF/dphi (M, 2, n - 2, n - 2),
-    dG/dphi (M, 2, 3, n - 2) and dG/dglobals (M, 3, 3). With ``tangent`` the right-hand
-    sides have a fifth column, each panel's dF/d(its own L / L_d), and dG/d(L_a, L_b)/L_d
-    (M, 3, 2) is returned last.
+    lam (M, 2) = (l_a, l_b) / L_d, the elastic lengths, geo (M, 3) = (w / L_d, 1, kappa):
+    the platform width and the panels' stiffnesses relative to EI_A. Returns F
+    (M, 2, n - 2), the elastica at the interior nodes,
+
+        F_p = D2 phi_p - lam_p^2 s_p (p_x sin(phi_p) - p_z cos(phi_p)),  s = (1, -1 / kappa),
+
+    and G (M, 3), closure and moment balance,
+
+        G_0 = lam_a W.cos(phi_a) - lam_b W.cos(phi_b) - omega sin(beta),
+        G_1 = lam_a W.sin(phi_a) - lam_b W.sin(phi_b) + 1 - omega cos(beta),
+        G_2 = phi_a'(1) / lam_a + kappa phi_b'(1) / lam_b + omega (sin(beta) p_z - cos(beta) p_x)
+
+    (W the quadrature weights, ' the derivative in sigma, omega = w / L_d). With the
+    Jacobian also the stacked right-hand sides [F, dF/dglobals] (M, 2, n - 2, 4),
+    dF/dphi (M, 2, n - 2, n - 2), dG/dphi (M, 2, 3, n - 2) and dG/dglobals (M, 3, 3).
+    With ``n_params`` = 2 or 4, the right-hand sides have a fifth column, each panel's
+    dF/d(its own lam) (dF_b/dkappa is -lam_b / (2 kappa) times panel b's column), and
+    dG/dtheta (M, 3, n_params) is returned last, theta = (lam_a, lam_b, omega, kappa)[:n_params].
     """
     beta, force_x, force_z = globals_[:, 0], globals_[:, 1:2], globals_[:, 2:3]
-    scale = lam * lam * _PANEL_SIGN                            # L^2 and the sign of the force
+    omega, stiff = geo[:, 0], geo[:, 1:]
+    signed = _PANEL_SIGN / stiff                               # s_p: the load on each panel per its own EI
+    scale = lam * lam * signed                                 # L^2 s_p
     sin, cos = np.sin(phi), np.cos(phi)
     sin_i, cos_i = sin[..., 1:-1], cos[..., 1:-1]
     F, d_phi, _, _ = elastica_rows(phi, scale * force_x, scale * force_z, grid, sin_i, cos_i)
 
     weighted = (lam * _PANEL_SIGN)[..., None] * grid.weights   # closure: + for A, - for B
     slope = phi @ grid.D[-1]                                   # phi_sigma(1) = L phi'(L)
-    sin_b, cos_b = np.sin(beta), np.cos(beta)
+    stiff_lam = stiff / lam
+    sin_b, cos_b = omega * np.sin(beta), omega * np.cos(beta)   # omega sin(beta), omega cos(beta)
     fx, fz = force_x[:, 0], force_z[:, 0]
     G = np.empty((phi.shape[0], 3))
-    # A - B = L_d (sin beta, cos beta), with x = int cos(phi) ds, z = z_base + int sin(phi) ds
-    # (C at z = 0, D at z = -L_d).
+    # A' - B' = w (sin beta, cos beta), with x = int cos(phi) ds, z = z_base + int sin(phi) ds
+    # (elastic parts from (c_0, 0) and (c_0, -L_d); the clamps cancel in the difference).
     G[:, 0] = np.einsum("mpn,mpn->m", weighted, cos) - sin_b
     G[:, 1] = np.einsum("mpn,mpn->m", weighted, sin) + 1.0 - cos_b
-    # Platform moments: phi_A'(L_a) + phi_B'(L_b) + (A - B) x p = 0, phi'(L) = phi_sigma(1) / L.
-    G[:, 2] = (slope / lam).sum(axis=1) + sin_b * fz - cos_b * fx
+    # Platform moments per unit EI_A: phi_A'(l_a) + kappa phi_B'(l_b) + (A - B) x p = 0.
+    # (The operations in the order of the model without stiffness ratio, so that the
+    # default geometry reproduces it to the last bit: x / lam * 1 == x / lam.)
+    G[:, 2] = (slope / lam * stiff).sum(axis=1) + sin_b * fz - cos_b * fx
     if not with_jacobian:
         return F, G
 
     n = grid.n_nodes
-    rhs = np.empty(F.shape + ((5,) if tangent else (4,)))
+    rhs = np.empty(F.shape + ((5,) if n_params else (4,)))
     rhs[..., 0] = F
     rhs[..., 1] = _tip_column(grid)                             # through phi(L) = -beta
     rhs[..., 2] = -scale[..., None] * sin_i
@@ -191,24 +289,30 @@ def _equations(phi, globals_, lam, grid, with_jacobian, tangent=False):
     dG = np.empty(phi.shape[:2] + (3, n - 2))
     dG[:, :, 0] = -weighted_i * sin_i
     dG[:, :, 1] = weighted_i * cos_i
-    dG[:, :, 2] = grid.D[-1, 1:-1] / lam[..., None]
+    dG[:, :, 2] = grid.D[-1, 1:-1] / lam[..., None] * stiff[..., None]
     # d/d beta includes the tip node phi(L) = -beta of both panels.
     tip_w = weighted[..., -1]
     dG_globals = np.zeros((phi.shape[0], 3, 3))
     dG_globals[:, 0, 0] = (tip_w * sin[..., -1]).sum(axis=1) - cos_b
     dG_globals[:, 1, 0] = sin_b - (tip_w * cos[..., -1]).sum(axis=1)
-    dG_globals[:, 2, 0] = cos_b * fz + sin_b * fx - grid.D[-1, -1] * (1 / lam).sum(axis=1)
+    dG_globals[:, 2, 0] = (cos_b * fz + sin_b * fx) - grid.D[-1, -1] * stiff_lam.sum(axis=1)
     dG_globals[:, 2, 1] = -cos_b
     dG_globals[:, 2, 2] = sin_b
-    if not tangent:
+    if not n_params:
         return F, G, rhs, dF, dG, dG_globals
-    # Sensitivity to the lengths (for the predictor of warm starts along a path).
-    rhs[..., 4] = -2 * (lam * _PANEL_SIGN)[..., None] * (force_x[:, :, None] * sin_i - force_z[:, :, None] * cos_i)
-    dG_lengths = np.empty((phi.shape[0], 3, 2))
-    dG_lengths[:, 0] = _PANEL_SIGN * (cos @ grid.weights)
-    dG_lengths[:, 1] = _PANEL_SIGN * (sin @ grid.weights)
-    dG_lengths[:, 2] = -slope / lam**2
-    return F, G, rhs, dF, dG, dG_globals, dG_lengths
+    # Sensitivity to the parameters (the lengths: for the predictor of warm starts along a
+    # path and the pose Jacobian; omega and kappa: for the geometry Jacobian).
+    rhs[..., 4] = -2 * (lam * signed)[..., None] * (force_x[:, :, None] * sin_i - force_z[:, :, None] * cos_i)
+    dG_params = np.zeros((phi.shape[0], 3, n_params))
+    dG_params[:, 0, :2] = _PANEL_SIGN * (cos @ grid.weights)
+    dG_params[:, 1, :2] = _PANEL_SIGN * (sin @ grid.weights)
+    dG_params[:, 2, :2] = -stiff_lam * slope / lam
+    if n_params == 4:
+        dG_params[:, 0, 2] = -sin_b / omega
+        dG_params[:, 1, 2] = -cos_b / omega
+        dG_params[:, 2, 2] = (sin_b * fz - cos_b * fx) / omega
+        dG_params[:, 2, 3] = slope[:, 1] / lam[:, 1]
+    return F, G, rhs, dF, dG, dG_globals, dG_params
 
 
 def _tip_column(grid):
@@ -220,7 +324,205 @@ def _tip_column(grid):
     return column
 
 
-def _newton(phi, globals_, lam, grid, tol, max_iter, tangent=False):
+def linear_solve(equations, lam, geo, n_params=0):
+    """The Newton step of the collocation equations, and the solution's derivatives with respect to theta.
+
+    ``equations`` is the output of :func:`collocation_equations` with the Jacobian. Each panel's
+    block is eliminated (dF is solved for [F, dF/dglobals, dF/dlam]), leaving the 3 x 3
+    Schur complement S = dG/dglobals - dG dF^-1 dF/dglobals in (beta, p_x, p_z).
+    The Newton step is d globals = S^-1 (dG dF^-1 F - G), d phi = -dF^-1 (F + dF/dglobals
+    d globals). The derivatives of the solution u(theta) of R(u, theta) = 0 follow from
+    the implicit-function theorem, du/dtheta = -(dR/du)^-1 dR/dtheta, with the same
+    elimination: d globals/d theta = S^-1 (dG dF^-1 dF/dtheta - dG/dtheta),
+    d phi/d theta = -dF^-1 (dF/dtheta + dF/dglobals d globals/d theta).
+
+    Returns d_phi (M, 2, n - 2), d_globals (M, 3) and, with ``n_params`` (2 or 4),
+    d phi/d theta (M, 2, n, n_params) (all nodes: zero at the rollers, -d beta/d theta
+    at the tips) and d globals/d theta (M, 3, n_params), theta = (lam_a, lam_b, omega, kappa).
+    At a converged state the derivatives are exact for the discretised model (the
+    Jacobian is that of the solution); at an iterate they are the linearisation there.
+    """
+    G, rhs, dF, dG, dG_globals = equations[1:6]
+    with np.errstate(all="ignore"):
+        eliminated = _solve(dF, rhs)
+        if n_params:
+            by_panel = np.einsum("mpkn,mpnj->mpkj", dG, eliminated)
+            reduced = by_panel[..., :4].sum(axis=1)
+            dG_params = equations[6]
+            right = np.empty(G.shape + (1 + n_params,))
+            right[..., 0] = reduced[..., 0] - G
+            right[..., 1] = by_panel[:, 0, :, 4] - dG_params[..., 0]
+            right[..., 2] = by_panel[:, 1, :, 4] - dG_params[..., 1]
+            if n_params == 4:
+                kappa_factor = -lam[:, 1] / (2 * geo[:, 2])        # dF_b/dkappa = this x dF_b/dlam_b
+                right[..., 3] = -dG_params[..., 2]
+                right[..., 4] = kappa_factor[:, None] * by_panel[:, 1, :, 4] - dG_params[..., 3]
+        else:
+            reduced = np.einsum("mpkn,mpnj->mkj", dG, eliminated)
+            right = (reduced[..., 0] - G)[..., None]
+        solved = _solve(dG_globals - reduced[..., 1:4], right)
+        d_globals = solved[..., 0]
+        d_phi = -eliminated[..., 0] - (eliminated[..., 1:4] @ d_globals[:, None, :, None])[..., 0]
+        if not n_params:
+            return d_phi, d_globals
+        tangent_globals = solved[..., 1:]
+        interior = -(eliminated[..., 1:4] @ tangent_globals[:, None])
+        interior[:, 0, :, 0] -= eliminated[:, 0, :, 4]
+        interior[:, 1, :, 1] -= eliminated[:, 1, :, 4]
+        if n_params == 4:
+            interior[:, 1, :, 3] -= kappa_factor[:, None] * eliminated[:, 1, :, 4]
+        tangent_phi = np.zeros(dG.shape[:2] + (dG.shape[-1] + 2, n_params))
+        tangent_phi[:, :, 1:-1] = interior
+        tangent_phi[:, :, -1] = -tangent_globals[:, None, 0]      # phi(L) = -beta
+    return d_phi, d_globals, tangent_phi, tangent_globals
+
+
+class DenseModel:
+    """The collocation equations of ONE pose as a single dense linear system: a lean single-pose path.
+
+    The same equations as :func:`collocation_equations` (see there), for one pose, with the unknowns
+    stacked in one vector u = (interior angles of panel A, of panel B, beta, p_x, p_z)
+    (2 (n - 2) + 3 entries, dimensionless as everywhere here), and the Jacobian assembled
+    densely and solved in one LAPACK call (dgesv) instead of the batched block elimination:
+    numpy's cost per call dominates a single pose (the arrays have ~20 entries), so
+    this path does the same arithmetic in about half as many numpy calls and keeps
+    the scalars in Python floats. Used by :func:`flexpanel.inverse_kinematics_numerical`
+    for one target; ``tests/test_forward_jacobian.py`` checks it against the batched path.
+    """
+
+    def __init__(self, grid):
+        n = grid.n_nodes
+        m = n - 2
+        size = 2 * m + 3
+        self.grid, self.n, self.m, self.size = grid, n, m, size
+        constant = np.zeros((size, size))
+        interior = grid.D2[1:-1, 1:-1]
+        constant[:m, :m] = interior
+        constant[m:2 * m, m:2 * m] = interior
+        constant[:2 * m, 2 * m] = np.tile(_tip_column(grid), 2)   # dF/dbeta through phi(L) = -beta
+        self.constant = constant
+        self.diagonal = np.arange(2 * m) * (size + 1)             # flat indices of the F rows' diagonal
+        self.D2_rows = np.ascontiguousarray(grid.D2[1:-1].T)       # phi @ this = D2 phi at the interior nodes
+        self.weights = np.asarray(grid.weights)
+        self.weights_interior = np.asarray(grid.weights[1:-1])
+        self.weight_tip = float(grid.weights[-1])
+        self.slope_row = np.asarray(grid.D[-1])
+        self.slope_interior = np.asarray(grid.D[-1, 1:-1])
+        self.slope_tip = float(grid.D[-1, -1])
+
+    def angles(self, u):
+        """The nodal angles (2, n) of a state vector: 0 at the rollers, -beta at the tips."""
+        m = self.m
+        phi = np.empty((2, self.n))
+        phi[:, 0] = 0.0
+        phi[:, 1:-1] = u[:2 * m].reshape(2, m)
+        phi[:, -1] = -u[2 * m]
+        return phi
+
+    def state(self, phi, beta, force_x, force_z):
+        """The state vector u of nodal angles (2, n) and (beta, p_x, p_z) (units of L_d)."""
+        u = np.empty(self.size)
+        u[:2 * self.m] = phi[:, 1:-1].ravel()
+        u[2 * self.m:] = (beta, force_x, force_z)
+        return u
+
+    def residual(self, u, lam_a, lam_b, omega, kappa, details=False):
+        """max |F|, |G| at u: the residual of :func:`collocation_equations`.
+
+        With ``details`` also the nodal angles (2, n), W.cos(phi_p), W.sin(phi_p) and
+        phi_p'(1) (sigma derivative) of both panels (lists of 2 floats), for the pose.
+        """
+        phi = self.angles(u)
+        beta, force_x, force_z = u[2 * self.m:].tolist()
+        sin, cos = np.sin(phi), np.cos(phi)
+        scale = np.array(((lam_a * lam_a,), (-lam_b * lam_b / kappa,)))
+        F = phi @ self.D2_rows - scale * (force_x * sin[:, 1:-1] - force_z * cos[:, 1:-1])
+        (cos_a, cos_b), (sin_a, sin_b) = (cos @ self.weights).tolist(), (sin @ self.weights).tolist()
+        slope_a, slope_b = (phi @ self.slope_row).tolist()
+        sin_beta, cos_beta = math.sin(beta), math.cos(beta)
+        G = (lam_a * cos_a - lam_b * cos_b - omega * sin_beta,
+             lam_a * sin_a - lam_b * sin_b + 1.0 - omega * cos_beta,
+             slope_a / lam_a + kappa * slope_b / lam_b + omega * (sin_beta * force_z - cos_beta * force_x))
+        residual = max(float(np.abs(F).max()), *(abs(value) for value in G))
+        if details:
+            return residual, phi, (cos_a, cos_b), (sin_a, sin_b), (slope_a, slope_b)
+        return residual
+
+    def linearise(self, u, lam_a, lam_b, omega, kappa, base, tip):
+        """One evaluation at the state u and the elastic lengths (units of L_d).
+
+        Returns the Newton step du_0 = -R_u^-1 R (size,), du/dlam = -R_u^-1 R_lam (size, 2),
+        the pose h = (x_M / L_d, z_M / L_d, beta) corrected by the Newton step,
+        h + h_u du_0 (a list of 3 floats), and the pose Jacobian J = h_lam + h_u du/dlam
+        (3 x 2 nested list). ``base`` and ``tip`` are the clamps in units of L_d (they
+        shift the pose, see the module docstring). At a solution (du_0 = 0), du/dlam and
+        J are the implicit-function theorem's exact derivatives.
+        """
+        m, size = self.m, self.size
+        phi = self.angles(u)
+        beta, force_x, force_z = u[2 * m:].tolist()
+        sin, cos = np.sin(phi), np.cos(phi)
+        sin_i, cos_i = sin[:, 1:-1], cos[:, 1:-1]
+        scale = np.array(((lam_a * lam_a,), (-lam_b * lam_b / kappa,)))   # lam_p^2 s_p
+        load = force_x * sin_i - force_z * cos_i
+        jacobian = self.constant.copy()
+        jacobian.flat[self.diagonal] -= (scale * (force_x * cos_i + force_z * sin_i)).ravel()
+        jacobian[:2 * m, 2 * m + 1] = (-scale * sin_i).ravel()
+        jacobian[:2 * m, 2 * m + 2] = (scale * cos_i).ravel()
+        (cos_a, cos_b), (sin_a, sin_b) = (cos @ self.weights).tolist(), (sin @ self.weights).tolist()
+        slope_a, slope_b = (phi @ self.slope_row).tolist()
+        (tip_sin_a, tip_sin_b), (tip_cos_a, tip_cos_b) = sin[:, -1].tolist(), cos[:, -1].tolist()
+        sin_beta, cos_beta = math.sin(beta), math.cos(beta)
+        w_sin, w_cos = self.weights_interior * sin_i, self.weights_interior * cos_i
+        jacobian[2 * m, :2 * m] = (w_sin * ((-lam_a,), (lam_b,))).ravel()
+        jacobian[2 * m + 1, :2 * m] = (w_cos * ((lam_a,), (-lam_b,))).ravel()
+        jacobian[2 * m + 2, :m] = self.slope_interior / lam_a
+        jacobian[2 * m + 2, m:2 * m] = self.slope_interior * (kappa / lam_b)
+        w_tip = self.weight_tip
+        jacobian[2 * m:, 2 * m:] = (
+            (w_tip * (lam_a * tip_sin_a - lam_b * tip_sin_b) - omega * cos_beta, 0.0, 0.0),
+            (omega * sin_beta - w_tip * (lam_a * tip_cos_a - lam_b * tip_cos_b), 0.0, 0.0),
+            (omega * (cos_beta * force_z + sin_beta * force_x) - self.slope_tip * (1.0 / lam_a + kappa / lam_b),
+             -omega * cos_beta, omega * sin_beta),
+        )
+        right = np.zeros((size, 3))                                # [R, dR/dlam_a, dR/dlam_b]
+        right[:2 * m, 0] = (phi @ self.D2_rows - scale * load).ravel()
+        d_lengths = load * ((-2.0 * lam_a,), (2.0 * lam_b / kappa,))   # dF_p/dlam_p = -2 lam_p s_p (load)
+        right[:m, 1] = d_lengths[0]
+        right[m:2 * m, 2] = d_lengths[1]
+        right[2 * m:] = (
+            (lam_a * cos_a - lam_b * cos_b - omega * sin_beta, cos_a, -cos_b),
+            (lam_a * sin_a - lam_b * sin_b + 1.0 - omega * cos_beta, sin_a, -sin_b),
+            (slope_a / lam_a + kappa * slope_b / lam_b + omega * (sin_beta * force_z - cos_beta * force_x),
+             -slope_a / lam_a**2, -kappa * slope_b / lam_b**2),
+        )
+        _, _, solved, info = _dgesv(jacobian, right, overwrite_a=True, overwrite_b=True)
+        if info != 0:                                              # singular: a non-finite step, no exception
+            solved = np.full((size, 3), np.nan)
+        # The pose and its derivatives with respect to u (through phi(L) = -beta for the tips).
+        pose_rows = np.zeros((3, size))
+        pose_rows[0, :2 * m] = (w_sin * ((-0.5 * lam_a,), (-0.5 * lam_b,))).ravel()
+        pose_rows[1, :2 * m] = (w_cos * ((0.5 * lam_a,), (0.5 * lam_b,))).ravel()
+        pose_rows[:, 2 * m] = (0.5 * w_tip * (lam_a * tip_sin_a + lam_b * tip_sin_b) - tip * sin_beta,
+                               -0.5 * w_tip * (lam_a * tip_cos_a + lam_b * tip_cos_b) - tip * cos_beta, 1.0)
+        (c0, ca, cb), (d0, da, db), (e0, ea, eb) = (pose_rows @ solved).tolist()
+        corrected = [0.5 * (lam_a * cos_a + lam_b * cos_b) + base + tip * cos_beta - c0,
+                     0.5 * (lam_a * sin_a + lam_b * sin_b - 1.0) - tip * sin_beta - d0,
+                     beta - e0]
+        pose_jacobian = [[0.5 * cos_a - ca, 0.5 * cos_b - cb], [0.5 * sin_a - da, 0.5 * sin_b - db], [-ea, -eb]]
+        return -solved[:, 0], -solved[:, 1:], corrected, pose_jacobian
+
+
+def dense_model(grid):
+    """The :class:`DenseModel` of a grid (cached on it)."""
+    model = getattr(grid, "dense_model", None)
+    if model is None:
+        model = DenseModel(grid)
+        object.__setattr__(grid, "dense_model", model)
+    return model
+
+
+def newton(phi, globals_, lam, geo, grid, tol, max_iter, tangent=False):
     """Newton's method on a batch, each pose iterated until its own error is below ``tol``.
 
     Newton's method converges quadratically: after an update of size s the error left
@@ -232,51 +534,32 @@ def _newton(phi, globals_, lam, grid, tol, max_iter, tangent=False):
 
     ``phi`` and ``globals_`` are updated in place. Returns status (0 converged, 1 out
     of iterations, 2 runaway) and the iteration count per pose; with ``tangent`` also
-    the derivatives of the solution with respect to (L_a, L_b) / L_d, from the Jacobian
-    of each pose's last iteration: d phi (M, 2, n, 2) and d globals (M, 3, 2).
+    the derivatives of the solution with respect to the elastic lengths (l_a, l_b) / L_d,
+    from the Jacobian of each pose's last iteration: d phi (M, 2, n, 2) and d globals (M, 3, 2).
     """
     n_poses = phi.shape[0]
     status = np.ones(n_poses, dtype=int)
     nit = np.zeros(n_poses, dtype=int)
     # Working copies of the poses still iterating; finished poses are written back.
-    index, ph, gl, lm = np.arange(n_poses), phi, globals_, lam
+    index, ph, gl, lm, ge = np.arange(n_poses), phi, globals_, lam, geo
     previous = np.full(n_poses, np.inf)
     floor = max(tol, 1e-14)                                    # round-off level ends it anyway
+    n_params = 2 if tangent else 0
     if tangent:
         tangent_phi = np.zeros(phi.shape + (2,))
         tangent_globals = np.full((n_poses, 3, 2), np.nan)
     for iteration in range(1, max_iter + 1):
-        equations = _equations(ph, gl, lm, grid, with_jacobian=True, tangent=tangent)
-        _, G, rhs, dF, dG, dG_globals = equations[:6]
+        equations = collocation_equations(ph, gl, lm, ge, grid, with_jacobian=True, n_params=n_params)
+        step_ = linear_solve(equations, lm, ge, n_params)
+        d_phi, d_globals = step_[:2]
         with np.errstate(all="ignore"):
-            # Eliminate each panel's block: solve for [F, dF/dglobals], then the 3 x 3
-            # Schur complement in (beta, p_x, p_z).
-            eliminated = _solve(dF, rhs)
             if tangent:
-                by_panel = np.einsum("mpkn,mpnj->mpkj", dG, eliminated)
-                reduced = by_panel[..., :4].sum(axis=1)
-                right = np.empty(G.shape + (3,))
-                right[..., 0] = reduced[..., 0] - G
-                right[..., 1:] = by_panel[..., 4].transpose(0, 2, 1) - equations[6]
-            else:
-                reduced = np.einsum("mpkn,mpnj->mkj", dG, eliminated)
-                right = (reduced[..., 0] - G)[..., None]
-            solved = _solve(dG_globals - reduced[..., 1:4], right)
-            d_globals = solved[..., 0]
-            d_phi = -eliminated[..., 0] - (eliminated[..., 1:4] @ d_globals[:, None, :, None])[..., 0]
-            if tangent:
-                d_lengths = solved[..., 1:]                      # d globals / d (L_a, L_b)/L_d
-                tangent_globals[index] = d_lengths
-                interior = -(eliminated[..., 1:4] @ d_lengths[:, None])
-                interior[:, 0, :, 0] -= eliminated[:, 0, :, 4]
-                interior[:, 1, :, 1] -= eliminated[:, 1, :, 4]
-                tangent_phi[index, :, 1:-1] = interior
-                tangent_phi[index, :, -1] = -d_lengths[:, None, 0]  # phi(L) = -beta
+                tangent_phi[index], tangent_globals[index] = step_[2:]
             ph[..., 1:-1] += d_phi
             gl += d_globals
             ph[..., -1] = -gl[:, :1]
             step = np.maximum(np.abs(d_phi).max(axis=(1, 2)), np.abs(d_globals).max(axis=1))
-            runaway = ~(np.maximum(step, np.abs(gl).max(axis=1)) < _RUNAWAY)  # nan counts as runaway
+            runaway = ~(np.maximum(step, np.abs(gl).max(axis=1)) < RUNAWAY)  # nan counts as runaway
             # Error left ~ C step^2 with C = max(1, step / previous^2) (1 at the first step).
             left = np.maximum(step * step, step**3 / (previous * previous))
             done = ((step <= 0.5 * previous) & (left <= tol)) | (step <= floor)
@@ -294,7 +577,7 @@ def _newton(phi, globals_, lam, grid, tol, max_iter, tangent=False):
             status[index[done & ~runaway]] = 0
             status[index[runaway]] = 2
             keep = ~finished
-            index, ph, gl, lm, previous = index[keep], ph[keep], gl[keep], lm[keep], step[keep]
+            index, ph, gl, lm, ge, previous = index[keep], ph[keep], gl[keep], lm[keep], ge[keep], step[keep]
         else:
             previous = step
     if index.size and ph is not phi:
@@ -302,6 +585,74 @@ def _newton(phi, globals_, lam, grid, tol, max_iter, tangent=False):
     if tangent:
         return status, nit, tangent_phi, tangent_globals
     return status, nit
+
+
+def _sensitivities(phi, globals_, lam, geo, grid):
+    """d phi/d theta (M, 2, n, 4) and d globals/d theta (M, 3, 4) at converged states (theta = lam_a, lam_b, omega, kappa).
+
+    One evaluation of the Jacobian at the solution and the implicit-function theorem
+    (:func:`linear_solve`); the Newton step it also gives is not applied.
+    """
+    tangents = np.empty(phi.shape + (4,)), np.empty(globals_.shape + (4,))
+    for start in range(0, phi.shape[0], _CHUNK):
+        part = slice(start, start + _CHUNK)
+        equations = collocation_equations(phi[part], globals_[part], lam[part], geo[part], grid, with_jacobian=True, n_params=4)
+        tangents[0][part], tangents[1][part] = linear_solve(equations, lam[part], geo[part], 4)[2:]
+    return tangents
+
+
+def _pose_sensitivity(phi, lam, tangent_phi, tangent_globals, grid):
+    """d(x', z', beta)/d theta (M, 3, k), dimensionless: the elastic tips' midpoint M' (units of L_d) and beta.
+
+    With x'_p = lam_p W.cos(phi_p) and z'_p = z_p + lam_p W.sin(phi_p) (W the quadrature
+    weights), by the chain rule through phi(theta):
+
+        dx'/dtheta = 1/2 sum_p [W.cos(phi_p) dlam_p/dtheta - lam_p (W sin(phi_p)).dphi_p/dtheta],
+        dz'/dtheta = 1/2 sum_p [W.sin(phi_p) dlam_p/dtheta + lam_p (W cos(phi_p)).dphi_p/dtheta],
+
+    and dbeta/dtheta from d globals/d theta (``tangent_*`` from :func:`linear_solve`;
+    the first two parameters are the elastic lengths).
+    """
+    sin, cos = np.sin(phi), np.cos(phi)
+    weighted = 0.5 * lam[..., None] * grid.weights
+    out = np.empty(tangent_globals.shape)
+    out[:, 0] = -np.einsum("mpn,mpnk->mk", weighted * sin, tangent_phi)
+    out[:, 1] = np.einsum("mpn,mpnk->mk", weighted * cos, tangent_phi)
+    out[:, 0, :2] += 0.5 * (cos @ grid.weights)
+    out[:, 1, :2] += 0.5 * (sin @ grid.weights)
+    out[:, 2] = tangent_globals[:, 0]
+    return out
+
+
+def _physical_jacobians(sensitivity, beta, L_d, tip):
+    """d(x_M, z_M, beta)/d(L_a, L_b) (M, 3, 2) and /d(w, c_0, c_1, kappa) (M, 3, 4) from :func:`_pose_sensitivity`.
+
+    The pose in mm is P = L_d M'(theta) + (c_0 + c_1 cos(beta), -c_1 sin(beta)), beta(theta),
+    with theta = ((L_a - c_0 - c_1) / L_d, (L_b - c_0 - c_1) / L_d, w / L_d, kappa). With
+    K = dP/dtheta (including the platform clamp's turn with beta):
+    dP/dL_a = K_0 / L_d, dP/dL_b = K_1 / L_d, dP/dw = K_2 / L_d, dP/dkappa = K_3,
+    dP/dc_0 = -(K_0 + K_1) / L_d + (1, 0, 0), dP/dc_1 = -(K_0 + K_1) / L_d + (cos beta, -sin beta, 0).
+    ``sensitivity`` may have 2 parameters (the lengths only): then only the first result.
+    """
+    d_beta = sensitivity[:, 2]
+    full = np.empty(sensitivity.shape)
+    full[:, :2] = L_d[:, None, None] * sensitivity[:, :2]
+    full[:, 0] -= (tip * np.sin(beta))[:, None] * d_beta        # the platform clamp turns with beta
+    full[:, 1] -= (tip * np.cos(beta))[:, None] * d_beta
+    full[:, 2] = d_beta
+    lengths = full[..., :2] / L_d[:, None, None]
+    if sensitivity.shape[-1] == 2:
+        return lengths, None
+    geometry = np.empty(full.shape)
+    geometry[..., 0] = full[..., 2] / L_d[:, None]
+    clamp = -lengths.sum(axis=-1)
+    geometry[..., 1] = clamp
+    geometry[:, 0, 1] += 1.0
+    geometry[..., 2] = clamp
+    geometry[:, 0, 2] += np.cos(beta)
+    geometry[:, 1, 2] -= np.sin(beta)
+    geometry[..., 3] = full[..., 3]
+    return lengths, geometry
 
 
 def _solve(matrices, rhs):
@@ -323,26 +674,26 @@ def _solve_each(matrices, rhs):
     return out
 
 
-def _constant_curvature(lam, grid):
-    """Starting state: both panels bent uniformly by theta = (L_a - L_b) / L_d.
+def _constant_curvature(lam, geo, grid):
+    """Starting state: both panels bent uniformly by theta = (l_a - l_b) / L_d.
 
-    The panels' end moments, -theta / L each, are balanced by a force perpendicular
-    to AB (moment balance of the platform; in units of L_d).
+    The panels' end moments, -theta / l each (times each panel's stiffness), are balanced
+    by a force perpendicular to AB (moment balance of the platform; in units of L_d).
     """
     theta = lam[:, 0] - lam[:, 1]
     phi = np.empty(lam.shape + (grid.n_nodes,))
     phi[...] = (-theta[:, None] * grid.nodes)[:, None, :]
-    couple = -theta * (1 / lam).sum(axis=1)
+    couple = -theta * (geo[:, 1:] / lam).sum(axis=1) / geo[:, 0]
     return phi, np.stack([theta, couple * np.cos(theta), -couple * np.sin(theta)], axis=1)
 
 
-def _initial_state(lam, width, grid, initial, shape):
+def initial_state(lam, L_d, geo, geometry, grid, initial, shape):
     """Constant-curvature guess, or the state of a previous result (warm start).
 
     Poses of ``initial`` that failed (nan) start from the constant-curvature guess.
     """
     if initial is None:
-        return _constant_curvature(lam, grid)
+        return _constant_curvature(lam, geo, grid)
     if not isinstance(initial, ForwardResult):
         raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
     n_poses = lam.shape[0]
@@ -351,21 +702,21 @@ def _initial_state(lam, width, grid, initial, shape):
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
-        phi = _as_batch(previous, shape, 2).copy()
+        phi = as_batch(previous, shape, 2).copy()
         globals_ = np.empty((n_poses, 3))
-        globals_[:, 0] = _as_batch(initial.beta, shape, 0)
-        globals_[:, 1:] = _as_batch(initial.force, shape, 1)
+        globals_[:, 0] = as_batch(initial.beta, shape, 0)
+        globals_[:, 1:] = as_batch(initial.force, shape, 1)
     except ValueError:
         raise ValueError(
             f"initial has pose shape {np.shape(initial.beta)}, which does not broadcast to the "
             f"input shape {shape}"
         ) from None
-    globals_[:, 1:] *= width[:, None] ** 2                    # to units of EI / L_d^2
+    globals_[:, 1:] *= L_d[:, None] ** 2                      # to units of EI_A / L_d^2
     if initial.continuation is not None and n_previous == grid.n_nodes:
-        _predict(phi, globals_, lam, width, initial.continuation, shape)
+        _predict(phi, globals_, lam, L_d, geometry, initial.continuation, shape)
     unusable = ~(np.isfinite(phi).all(axis=(1, 2)) & np.isfinite(globals_).all(axis=1))
     if unusable.any():
-        cold_phi, cold_globals = _constant_curvature(lam[unusable], grid)
+        cold_phi, cold_globals = _constant_curvature(lam[unusable], geo[unusable], grid)
         phi[unusable], globals_[unusable] = cold_phi, cold_globals
     # The boundary conditions hold exactly in every iterate.
     phi[..., 0] = 0.0
@@ -373,7 +724,7 @@ def _initial_state(lam, width, grid, initial, shape):
     return phi, globals_
 
 
-def _as_batch(values, shape, trailing):
+def as_batch(values, shape, trailing):
     """``values`` with pose axes broadcast to ``shape`` and flattened; ``trailing`` axes kept."""
     values = np.asarray(values)
     tail = values.shape[values.ndim - trailing:] if trailing else ()
@@ -382,52 +733,111 @@ def _as_batch(values, shape, trailing):
     return values.reshape((-1,) + tail)
 
 
-def _predict(phi, globals_, lam, width, continuation, shape):
+def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
     """First-order predictor along a path: previous state + derivative x change of lengths.
 
-    Applied only where the previous solve used the same L_d and the lengths moved by less
-    than a quarter of L_d (beyond that the plain previous state is the safer start).
+    Applied only where the previous solve used the same L_d and geometry and the lengths
+    moved by less than a quarter of L_d (beyond that the plain previous state is the safer start).
     """
+    if len(continuation) != 5:
+        return
     try:
-        previous_width, previous_lam, d_phi, d_globals = (
-            _as_batch(a, shape, trailing) for a, trailing in zip(continuation, (0, 1, 3, 2))
+        previous_L_d, previous_lam, d_phi, d_globals, previous_geometry = (
+            as_batch(a, shape, trailing) for a, trailing in zip(continuation, (0, 1, 3, 2, 1))
         )
     except ValueError:
         return
     change = lam - previous_lam
-    usable = (previous_width == width) & (np.abs(change).max(axis=1) <= 0.25)
+    usable = (previous_L_d == L_d) & (np.abs(change).max(axis=1) <= 0.25) & (previous_geometry == geometry).all(axis=1)
     usable &= np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
     if usable.any():
         phi[usable] += (d_phi[usable] @ change[usable, None, :, None])[..., 0]
         globals_[usable] += (d_globals[usable] @ change[usable, :, None])[..., 0]
 
 
+def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
+    """Validate the lengths and the geometry; flatten them to a batch.
+
+    Returns the broadcast pose shape, L_d (M,), the elastic lengths lam (M, 2) in units
+    of L_d, geo (M, 3) = (w / L_d, 1, kappa) for :func:`collocation_equations` and geometry (M, 4) =
+    (w, c_0, c_1, kappa) in mm (and the ratio).
+    """
+    L_a = _positive_lengths("L_a", L_a)
+    L_b = _positive_lengths("L_b", L_b)
+    L_d = _positive_lengths("L_d", L_d)
+    width = L_d if platform_width is None else _positive_lengths("platform_width", platform_width)
+    base = _checked("base_clamp", base_clamp, allow_zero=True)
+    tip = _checked("platform_clamp", platform_clamp, allow_zero=True)
+    ratio = _checked("stiffness_ratio", stiffness_ratio, unit="")
+    clamps = base + tip
+    if np.any(clamps):
+        _check_elastic_parts({"L_a": L_a, "L_b": L_b}, clamps)
+    if L_a.ndim == L_b.ndim == L_d.ndim == width.ndim == clamps.ndim == ratio.ndim == 0:
+        # One pose (the common single call), without the broadcasting machinery.
+        L_d = L_d.reshape(1)
+        geometry = np.array([[width, base, tip, ratio]], dtype=float)
+        lam = np.array([[L_a - clamps, L_b - clamps]], dtype=float) / L_d
+        geo = np.array([[width / L_d[0], 1.0, ratio]], dtype=float)
+        return (), L_d, lam, geo, geometry
+    shape = broadcast_shape(L_a=L_a, L_b=L_b, L_d=L_d, platform_width=width, base_clamp=base, platform_clamp=tip,
+                            stiffness_ratio=ratio)
+    L_d = as_batch(L_d, shape, 0)
+    lam = np.empty((L_d.size, 2))
+    lam[:, 0], lam[:, 1] = as_batch(L_a, shape, 0), as_batch(L_b, shape, 0)
+    geometry = np.empty((L_d.size, 4))
+    for column, value in enumerate((width, base, tip, ratio)):
+        geometry[:, column] = value if value.ndim == 0 else as_batch(value, shape, 0)
+    if np.any(clamps):
+        lam -= (geometry[:, 1] + geometry[:, 2])[:, None]
+    lam /= L_d[:, None]
+    geo = np.empty((L_d.size, 3))
+    geo[:, 0] = geometry[:, 0] / L_d
+    geo[:, 1] = 1.0
+    geo[:, 2] = geometry[:, 3]
+    return shape, L_d, lam, geo, geometry
+
+
 def forward_kinematics(
-    L_a, L_b, *, L_d, n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30
+    L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
+    n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False,
 ):
     """The platform pose (x_M, z_M, beta) for given panel lengths: Eqs 1–10 as equilibrium.
 
     Solves the static equilibrium of the two elastic panels clamped at their rollers
     and to the rigid platform (see the module docstring): each panel obeys Eq 1 with
     the force the platform applies on it, the platform's width closes the loop, and the
-    platform's moments balance. EI cancels, so the pose depends on the lengths alone.
+    platform's moments balance. EI cancels, so the pose depends on the lengths alone
+    (and on the ratio of the panels' stiffnesses, if they differ).
 
     Parameters
     ----------
     L_a, L_b : float or array_like
-        Lengths of the top panel A and the bottom panel B, mm; broadcast together.
+        Lengths of the top panel A and the bottom panel B, mm; broadcast together. As
+        the paper measures them: from the rollers to the panel's clamp point on the
+        platform (A or B), clamps included.
     L_d : float or array_like
-        Distance C–D between the rollers, equal to the platform width |AB|, mm
-        (:data:`flexpanel.PAPER_L_D` for the paper's robot).
+        Distance C–D between the rollers, mm (:data:`flexpanel.PAPER_L_D` for the
+        paper's robot).
+    platform_width : float or array_like, optional
+        |AB|, the distance between the panels' clamp points on the platform, mm, > 0;
+        default L_d (the paper's robot).
+    base_clamp, platform_clamp : float or array_like
+        Straight rigid lengths of each panel (the same for both), mm, >= 0, default 0:
+        at the rollers (along +X from C and D) and at the platform (along the panel's
+        end tangent, at angle -beta, ending at A or B). Each panel's elastic part has
+        length L - base_clamp - platform_clamp, which must be positive.
+    stiffness_ratio : float or array_like
+        EI_B / EI_A, > 0, default 1 (EI itself still cancels).
     n_nodes : int
-        Chebyshev–Lobatto nodes per panel.
+        Chebyshev–Lobatto nodes per panel (on its elastic part).
     initial : ForwardResult, optional
         A previous solution to start Newton's method from (its poses must broadcast to
         the inputs); otherwise the constant-curvature guess: both panels bent
-        uniformly by (L_a - L_b) / L_d, with the force that balances their end moments.
-        A warm-started result also carries the derivative of the solution with respect
-        to the lengths, so that along a path of warm starts each start is predicted to
-        first order from the previous one (a predictor–corrector continuation).
+        uniformly by (l_a - l_b) / L_d (elastic lengths), with the force that balances
+        their end moments. A warm-started result also carries the derivative of the
+        solution with respect to the lengths, so that along a path of warm starts each
+        start is predicted to first order from the previous one (a predictor–corrector
+        continuation; only where the geometry is the previous one's).
     shapes : bool or int
         Also return the panel curves, at 101 points per panel (or this many points).
     tol : float
@@ -436,20 +846,30 @@ def forward_kinematics(
         radians, and lengths in units of L_d; 1e-12 is 2e-10 mm for L_d = 210 mm).
     max_iter : int
         Newton iterations at most.
+    jacobian : bool
+        Also return the exact sensitivities of the pose: ``jacobian``,
+        d(x_M, z_M, beta)/d(L_a, L_b), shape (..., 3, 2), and ``geometry_jacobian``,
+        d(x_M, z_M, beta)/d(platform_width, base_clamp, platform_clamp, stiffness_ratio),
+        shape (..., 3, 4) (order in ``geometry_parameters``), by the implicit-function
+        theorem on the converged equations (one more evaluation of their Jacobian,
+        about a Newton iteration's cost; no finite differences).
 
     Returns
     -------
     ForwardResult
         ``x_M``, ``z_M`` (mm, Eq 9), ``beta`` (rad, Eq 10), ``success``, ``status``,
-        ``message``, ``residual``, ``nit``, ``force`` (1/mm^2 per unit EI),
+        ``message``, ``residual``, ``nit``, ``force`` (1/mm^2 per unit EI_A),
         ``moment_A``, ``moment_B`` (1/mm per unit EI), tip points ``A``, ``B`` (mm),
-        ``shape_A``, ``shape_B`` and ``phi_nodes``.
+        ``shape_A``, ``shape_B``, ``phi_nodes`` and, with ``jacobian``, ``jacobian``
+        and ``geometry_jacobian``.
 
     Raises
     ------
     ValueError
-        If a length is not finite or not positive, naming it and its value; or for an
-        ``initial`` that does not fit.
+        If a length or a geometry parameter is not finite or out of its range
+        (lengths, platform_width and stiffness_ratio positive; the clamps
+        non-negative; a panel longer than its clamps), naming it and its value; or for
+        an ``initial`` that does not fit.
 
     Notes
     -----
@@ -468,108 +888,178 @@ def forward_kinematics(
     >>> far = forward_kinematics(1500.0, 100.0, L_d=210.0)
     >>> print(far.success, far.x_M, far.message)
     False nan diverged: the Newton iteration produced a non-finite or runaway state
+
+    Exact sensitivities: rows x_M, z_M, beta; columns L_a, L_b (mm/mm, rad/mm), then the
+    geometry parameters.
+
+    >>> s = forward_kinematics(250.0, 200.0, L_d=210.0, jacobian=True)
+    >>> print(np.round(s.jacobian, 4))
+    [[ 0.4106  0.58  ]
+     [-0.5867  0.4683]
+     [ 0.0048 -0.0048]]
+    >>> for name, column in zip(s.geometry_parameters, s.geometry_jacobian.T):
+    ...     print(f"{name:>15}: " + " ".join(f"{value:8.4f}" for value in column))
+     platform_width:   0.0318   0.2448  -0.0006
+         base_clamp:   0.0094   0.1184   0.0000
+     platform_clamp:  -0.0188  -0.1174   0.0000
+    stiffness_ratio:  -0.0046   0.0030  -0.0000
+
+    A base clamp c is the model of the elastic lengths L - c, shifted by (c, 0):
+
+    >>> clamped = forward_kinematics(250.0, 200.0, L_d=210.0, base_clamp=20.0)
+    >>> shorter = forward_kinematics(230.0, 180.0, L_d=210.0)
+    >>> print(f"{clamped.x_M - shorter.x_M:.9f} {abs(clamped.z_M - shorter.z_M):.9f} {clamped.beta - shorter.beta:.9f}")
+    20.000000000 0.000000000 0.000000000
     """
-    L_a = positive_array("L_a", L_a, "mm")
-    L_b = positive_array("L_b", L_b, "mm")
-    L_d = positive_array("L_d", L_d, "mm")
     positive_scalar("tol", tol)
     count("max_iter", max_iter, 1)
+    flag("jacobian", jacobian)
     if not isinstance(shapes, (bool, np.bool_)):
         count("shapes", shapes, 2)
     grid = chebyshev_grid(n_nodes)
-    shape = broadcast_shape(L_a=L_a, L_b=L_b, L_d=L_d)
-    width = _as_batch(L_d, shape, 0)
-    lam = np.empty((width.size, 2))
-    lam[:, 0], lam[:, 1] = _as_batch(L_a, shape, 0), _as_batch(L_b, shape, 0)
-    lam /= width[:, None]
+    shape, L_d, lam, geo, geometry = _prepare(
+        L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio
+    )
 
-    phi, globals_ = _initial_state(lam, width, grid, initial, shape)
+    phi, globals_ = initial_state(lam, L_d, geo, geometry, grid, initial, shape)
     # Newton's method is vectorised over the poses; large batches go in chunks, so that
     # the stacked Jacobians of a chunk stay in cache (about 1.5x faster for 10,000 poses).
     n_poses = lam.shape[0]
     status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
     # A warm-started solve is taken to be a step along a path: it also returns the
-    # solution's derivative with respect to the lengths, for the next step's predictor.
-    path = initial is not None
+    # solution's derivative with respect to the lengths, for the next step's predictor
+    # (with ``jacobian`` the exact one at the solution replaces it below).
+    path = initial is not None and not jacobian
     if path:
         tangent_phi = np.empty(phi.shape + (2,))
         tangent_globals = np.empty((n_poses, 3, 2))
     for start in range(0, n_poses, _CHUNK):
         part = slice(start, start + _CHUNK)
-        out = _newton(phi[part], globals_[part], lam[part], grid, tol, max_iter, tangent=path)
+        out = newton(phi[part], globals_[part], lam[part], geo[part], grid, tol, max_iter, tangent=path)
         status[part], nit[part] = out[:2]
         if path:
             tangent_phi[part], tangent_globals[part] = out[2:]
     with np.errstate(all="ignore"):
-        F, G = _equations(phi, globals_, lam, grid, with_jacobian=False)
+        F, G = collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
         residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
     residual = np.where(np.isfinite(residual), residual, np.nan)
-    limit = max(_RESIDUAL_LIMIT, _ROUNDOFF_FACTOR * np.abs(grid.D2).max())
+    limit = max(RESIDUAL_LIMIT, ROUNDOFF_FACTOR * np.abs(grid.D2).max())
     status[(status == 0) & ~(residual <= limit)] = 3
     success = status == 0
-    result = _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes)
-    if path:
+    result = forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, residual, nit, shape, shapes)
+    changes = {}
+    if jacobian:
+        with np.errstate(all="ignore"):
+            sens_phi, sens_globals = _sensitivities(phi, globals_, lam, geo, grid)
+            sensitivity = _pose_sensitivity(phi, lam, sens_phi, sens_globals, grid)
+            lengths, geometry_jacobian = _physical_jacobians(sensitivity, globals_[:, 0], L_d, geometry[:, 2])
         ok = success[:, None, None]
-        continuation = (
-            width.reshape(shape), lam.reshape(shape + (2,)),
-            np.where(ok[..., None], tangent_phi, np.nan).reshape(shape + phi.shape[1:] + (2,)),
-            np.where(ok, tangent_globals, np.nan).reshape(shape + (3, 2)),
-        )
-        result = replace(result, continuation=continuation)
-    return result
+        changes["jacobian"] = shaped(np.where(ok, lengths, np.nan), shape)
+        changes["geometry_jacobian"] = shaped(np.where(ok, geometry_jacobian, np.nan), shape)
+        tangent_phi, tangent_globals = sens_phi[..., :2], sens_globals[..., :2]
+    if path or jacobian:
+        changes["continuation"] = continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape)
+    return replace(result, **changes) if changes else result
 
 
-def _result(phi, globals_, lam, width, grid, success, status, residual, nit, shape, shapes):
+def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape):
+    """The warm-start data of a ForwardResult: L_d, lam, d phi/d lam, d globals/d lam, geometry (nan where failed)."""
+    ok = success[:, None, None]
+    return (
+        L_d.reshape(shape), lam.reshape(shape + (2,)),
+        np.where(ok[..., None], tangent_phi, np.nan).reshape(shape + tangent_phi.shape[1:]),
+        np.where(ok, tangent_globals, np.nan).reshape(shape + (3, 2)),
+        geometry.reshape(shape + (4,)),
+    )
+
+
+def forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, residual, nit, shape, shapes):
     """Turn the dimensionless solution into a ForwardResult in mm, nan where it failed."""
     if not success.all():
         phi = np.where(success[:, None, None], phi, np.nan)
         globals_ = np.where(success[:, None], globals_, np.nan)
-    length = lam * width[:, None]                             # (L_a, L_b) in mm
+    base, tip = geometry[:, 1], geometry[:, 2]
+    clamped = bool(np.any(base) or np.any(tip))
+    length = lam * L_d[:, None]                               # elastic lengths (l_a, l_b) in mm
     tips = np.empty(lam.shape + (2,))                         # (pose, panel, x/z)
     tips[..., 0] = length * (np.cos(phi) @ grid.weights)
-    tips[..., 1] = length * (np.sin(phi) @ grid.weights) + _BASE_Z * width[:, None]
+    tips[..., 1] = length * (np.sin(phi) @ grid.weights) + _BASE_Z * L_d[:, None]
+    if clamped:
+        end = -phi[:, 0, -1]                                   # beta: the clamps' direction is -beta
+        tips[..., 0] += (base + tip * np.cos(end))[:, None]
+        tips[..., 1] -= (tip * np.sin(end))[:, None]
     A, B = tips[:, 0], tips[:, 1]
     x_M, z_M = (A[:, 0] + B[:, 0]) / 2, (A[:, 1] + B[:, 1]) / 2           # Eq 9
     beta = np.arctan2(A[:, 0] - B[:, 0], A[:, 1] - B[:, 1])             # Eq 10
-    moments = (phi @ grid.D[-1]) / length                     # phi'(L) = phi_sigma(1) / L
-    force = globals_[:, 1:] / width[:, None] ** 2
+    moments = (phi @ grid.D[-1]) / length                     # phi'(l) = phi_sigma(1) / l
+    force = globals_[:, 1:] / L_d[:, None] ** 2
 
     shape_A = shape_B = None
     if shapes:
         n_points = _SHAPE_POINTS if shapes is True else int(shapes)
-        sigma = np.linspace(0.0, 1.0, n_points)
-        cumulative, interpolation = grid.cumulative(sigma), grid.interpolation(sigma)
-        panels = []
-        for panel in range(2):
-            L = length[:, panel, None]
-            panels.append(
-                PanelShape(
-                    s=_shaped(L * sigma, shape),
-                    x=_shaped(L * (np.cos(phi[:, panel]) @ cumulative.T), shape),
-                    z=_shaped(L * (np.sin(phi[:, panel]) @ cumulative.T) + _BASE_Z[panel] * width[:, None], shape),
-                    phi=_shaped(phi[:, panel] @ interpolation.T, shape),
-                )
-            )
-        shape_A, shape_B = panels
+        shape_A, shape_B = (
+            _panel_shape(phi[:, panel], length[:, panel], _BASE_Z[panel] * L_d, base, tip, grid, n_points, shape,
+                         clamped)
+            for panel in range(2)
+        )
 
     message = batch_message(status, STATUS_MESSAGES)
     return ForwardResult(
-        x_M=_shaped(x_M, shape),
-        z_M=_shaped(z_M, shape),
-        beta=_shaped(beta, shape),
-        success=_shaped(success, shape),
-        status=_shaped(status, shape),
+        x_M=shaped(x_M, shape),
+        z_M=shaped(z_M, shape),
+        beta=shaped(beta, shape),
+        success=shaped(success, shape),
+        status=shaped(status, shape),
         message=message,
-        residual=_shaped(residual, shape),
-        nit=_shaped(nit, shape),
-        force=_shaped(force, shape),
-        moment_A=_shaped(moments[:, 0], shape),
-        moment_B=_shaped(moments[:, 1], shape),
-        A=_shaped(A, shape),
-        B=_shaped(B, shape),
+        residual=shaped(residual, shape),
+        nit=shaped(nit, shape),
+        force=shaped(force, shape),
+        moment_A=shaped(moments[:, 0], shape),
+        moment_B=shaped(moments[:, 1], shape),
+        A=shaped(A, shape),
+        B=shaped(B, shape),
         shape_A=shape_A,
         shape_B=shape_B,
-        phi_nodes=_shaped(phi, shape),
+        phi_nodes=shaped(phi, shape),
+    )
+
+
+def _panel_shape(phi, elastic, base_z, base, tip, grid, n_points, shape, clamped):
+    """One panel's curve at ``n_points`` points uniform in arc length over its whole length (clamps included).
+
+    phi (M, n) on the elastic part of length ``elastic`` (M,), mm; the base clamp (length
+    ``base``) runs along +X from (0, base_z), the platform clamp (``tip``) along -beta.
+    """
+    sigma = np.linspace(0.0, 1.0, n_points)
+    if not clamped:
+        cumulative, interpolation = grid.cumulative(sigma), grid.interpolation(sigma)
+        L = elastic[:, None]
+        return PanelShape(
+            s=shaped(L * sigma, shape),
+            x=shaped(L * (np.cos(phi) @ cumulative.T), shape),
+            z=shaped(L * (np.sin(phi) @ cumulative.T) + base_z[:, None], shape),
+            phi=shaped(phi @ interpolation.T, shape),
+        )
+    total = (elastic + base + tip)[:, None]
+    s = total * sigma                                          # (M, n_points)
+    local = np.clip((s - base[:, None]) / elastic[:, None], 0.0, 1.0)   # sigma on the elastic part
+    beyond = np.maximum(s - (base + elastic)[:, None], 0.0)    # along the platform clamp
+    to_coefficients = grid._coefficients().T
+    t = 2 * local - 1
+
+    def evaluate(values, integrate):
+        coefficients = (values @ to_coefficients).T            # (n, M): Chebyshev coefficients in t
+        if integrate:
+            coefficients = chebyshev.chebint(coefficients, lbnd=-1, axis=0) / 2
+        return chebyshev.chebval(t, coefficients[:, :, None], tensor=False)
+
+    end = -phi[:, -1:]                                         # beta
+    return PanelShape(
+        s=shaped(s, shape),
+        x=shaped(np.minimum(s, base[:, None]) + elastic[:, None] * evaluate(np.cos(phi), True) + beyond * np.cos(end),
+                  shape),
+        z=shaped(base_z[:, None] + elastic[:, None] * evaluate(np.sin(phi), True) - beyond * np.sin(end), shape),
+        phi=shaped(evaluate(phi, False), shape),
     )
 
 
@@ -592,7 +1082,7 @@ def batch_message(status, messages):
     return f"{int(failed.sum())} of {status.size} poses failed ({kinds}); see status"
 
 
-def _shaped(values, shape):
+def shaped(values, shape):
     """Reshape a flat batch (with trailing axes) to the input shape; 0-d becomes a scalar."""
     out = values.reshape(shape + values.shape[1:])
     return out[()] if out.ndim == 0 else out

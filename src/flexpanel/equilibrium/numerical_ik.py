@@ -2,8 +2,9 @@
 
 The closed form of Eqs 18-22 (:func:`flexpanel.inverse_kinematics`) rests on two
 approximations (Eqs 19 and 20). This module inverts the forward model itself
-(:func:`flexpanel.forward_kinematics`, Eqs 1-10 as an equilibrium): it finds
-(L_a, L_b) such that the model's platform pose matches the target, by least squares,
+(:func:`flexpanel.forward_kinematics`, Eqs 1-10 as an equilibrium, with its geometry
+options): it finds (L_a, L_b) such that the model's platform pose matches the target,
+by least squares,
 
     minimise  (x_FK - x_M)^2 + (z_FK - z_M)^2 + w^2 (beta_FK - beta)^2,
 
@@ -16,25 +17,59 @@ Why w = L_d/2: the platform's end points are A, B = M +- (L_d/2)(sin beta, cos b
 w = L_d/2 the objective is, to first order in the angle error, the mean squared
 error of the two points an optical tracker measures (the paper's experiment).
 
-Method: Levenberg-Marquardt with a central-difference Jacobian, started from the
-closed form (with k = L_d, the constant-curvature model's own k). Each iteration
-evaluates the trial lengths and their four finite-difference neighbours in one
-batched forward_kinematics call, warm-started from the previous call; a batch of
-target poses is solved together, each pose with its own damping and its own
-convergence test.
+Method: Levenberg-Marquardt (Gauss-Newton while its steps succeed) with the exact
+Jacobian of the model, iterated on the forward model's collocation unknowns and the
+lengths together. Write u for the forward model's unknowns (the panels' nodal angles,
+beta and the force), R(u, lam) = 0 for its equations at the elastic lengths lam, and
+h(u, lam) for the pose. At an iterate (u, lam), one evaluation of R and its Jacobian
+gives, with the forward model's block elimination (:func:`flexpanel.equilibrium.forward.linear_solve`):
+
+- the Newton step at fixed lengths, du_0 = -R_u^-1 R;
+- the derivatives of the equilibrium with respect to the lengths, du/dlam = -R_u^-1 R_lam
+  (the implicit-function theorem; at a solution, exactly those of the model);
+- so the linearised pose at lam + dlam, h~ + J dlam, with h~ = h + h_u du_0 (the pose
+  after the Newton correction) and J = h_lam + h_u du/dlam (the pose Jacobian).
+
+The Levenberg-Marquardt step dlam minimises |S (h~ + J dlam - target)|^2 + damping
+(S = diag(1, 1, w)), and u moves by du_0 + du/dlam dlam: one Newton step of the
+forward model and one Gauss-Newton step of the lengths together, for the price of one
+forward Newton iteration. A trial is accepted when its own h~ is closer to the target
+(h~ is the equilibrium pose at the trial lengths to second order); rejected trials
+raise the damping. At convergence R = 0 and J is the model's exact Jacobian, so the
+fixed point is the least-squares solution of the model itself (for a target the model
+reaches, its lengths).
+
+Starts: the closed form (with k = L_d, the constant-curvature model's own k), where
+Newton's method on the forward model at those lengths first runs until its step is
+below 1e-3 (in the quadratic basin; the lengths then join the iteration), or a previous
+solution (a trajectory's previous pose), whose pose, Jacobian and du/dlam give the first
+step without any new evaluation (a first-order predictor). Along a trajectory sampled
+every millimetre a pose then costs two evaluations, from the closed form about five.
+A converged pose whose last step was not tiny is evaluated once more, so that its
+Jacobian is the solution's (implicit-function theorem at the converged state).
+
+Two implementations of the same iteration: a batch of targets is solved together (in
+chunks of 1024 poses, with the forward model's batched block elimination), each pose
+with its own damping and convergence test; one target given as numbers takes a lean
+path (:func:`_solve_one`, on :class:`flexpanel.forward._DenseModel`: one dense 41 x 41
+LAPACK solve per evaluation and the 2 x 2 algebra in Python floats), because numpy's
+cost per call, not arithmetic, dominates a single pose. Both give the same results
+(tests/test_numerical_ik_exact.py).
 """
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .._checks import count, positive_array, positive_scalar, real_array, unwrap
+from . import forward as fk
+from .._checks import count, nonnegative_array, positive_array, positive_scalar, real_array, unwrap
 from ..backbone.arc import backbone_arc
 from ..backbone.ik import inverse_kinematics
-from .forward import ForwardResult, batch_message, forward_kinematics
+from .collocation import chebyshev_grid
+from .forward import DEFAULT_NODES, ForwardResult, batch_message
 
 __all__ = ["NumericalIKResult", "inverse_kinematics_numerical", "NUMERICAL_IK_STATUS"]
 
@@ -46,17 +81,29 @@ NUMERICAL_IK_STATUS = {
     3: "not converged: no step reduces the pose error (damping exhausted)",
 }
 
-# Central-difference step, relative to L_d: 5e-5 L_d is about 0.01 mm for the paper's
-# robot. The Jacobian's truncation error is then ~1e-9 and the forward model's own
-# error (~1e-10 mm) divided by the step ~1e-8. That accuracy matters for a target the
-# model cannot reach (a measured pose): the least-squares lengths are off by about
-# (Jacobian error) x (pose error), which forward differences (~1e-6) would make
-# 1e-5 mm per mm of pose error.
-_RELATIVE_STEP = 5e-5
 # Levenberg-Marquardt damping: none while steps succeed (Gauss-Newton), raised
 # tenfold from this value after each rejected step, and a failure beyond the limit.
 _DAMPING_START = 1e-3
 _DAMPING_LIMIT = 1e10
+# The equilibrium state counts as converged (error estimate, dimensionless: radians and
+# units of L_d) below this, as in forward_kinematics.
+_STATE_TOL = 1e-12
+# Phase 1 of a cold start ends when the forward model's Newton step is below this
+# (dimensionless): in the quadratic basin, the error is then about its square.
+_SWITCH = 1e-3
+# ... and fails (status 2) when it runs away or has not got there after this many iterations.
+_START_ITERATIONS = 30
+# A converged pose whose last step exceeded this (dimensionless; or xtol / L_d if that is
+# coarser) is evaluated once more, so that its Jacobian is that of the solution: the
+# Jacobian returned is evaluated within this distance of it (relative error about 1e-8 of each row's largest entry, measured;
+# forward_kinematics(jacobian=True) at the returned lengths gives it to round-off).
+_REFRESH = 3e-9
+# Steps at round-off level end the iteration whatever the estimates say.
+_FLOOR = 1e-14
+# A length step is limited to this (units of L_d), and no step shortens an elastic
+# part by more than half: a crude trust region for far starts.
+_MAX_LENGTH_STEP = 0.25
+_CHUNK = 1024
 
 
 @dataclass(frozen=True)
@@ -68,8 +115,9 @@ class NumericalIKResult:
     Attributes
     ----------
     L_a, L_b : ndarray
-        Panel lengths, mm: the solution, or the last iterate where ``success`` is
-        False (nan if the forward model failed at the start).
+        Panel lengths, mm (clamps included, as ``forward_kinematics`` takes them): the
+        solution, or the last accepted iterate where ``success`` is False (nan if the
+        forward model failed at the start).
     success : ndarray of bool
     status : ndarray of int
         Key of :data:`NUMERICAL_IK_STATUS`.
@@ -85,16 +133,25 @@ class NumericalIKResult:
         weight; no angle term when fitting the position only). Zero for a pose the
         model reaches; for a full pose (three numbers, two inputs) generally not.
     nit : ndarray of int
-        Levenberg-Marquardt iterations (one trial step each).
+        Iterations per pose: evaluations of the model's equations with their Jacobian
+        (each one Newton iteration of the forward model), those of the start's forward
+        solve included.
     nfev : int
-        Batched forward_kinematics calls made (each evaluates every pose still
-        iterating at five pairs of lengths): the start (unless warm-started from a
-        previous result) plus one per iteration.
+        Batched evaluations of the model's equations with their Jacobian made (over all
+        chunks of a large batch; the start's forward solve included).
     jacobian : ndarray, shape (..., 3, 2)
-        d(x_M, z_M, beta)/d(L_a, L_b) of the model at (L_a, L_b) (mm/mm and rad/mm),
-        by central differences.
+        d(x_M, z_M, beta)/d(L_a, L_b) of the model at (L_a, L_b) (mm/mm and rad/mm), by
+        the implicit-function theorem at the last evaluation, which lies within
+        max(3e-9 L_d, xtol) of the solution (about 1e-8 relative; the central differences before were
+        ~1e-9-1e-8): ``forward_kinematics(L_a, L_b, ..., jacobian=True)`` gives it to round-off.
     forward : ForwardResult
-        The forward model at (L_a, L_b), for warm-starting the next call.
+        The forward model at (L_a, L_b), for warm-starting the next call (its
+        ``jacobian`` is this ``jacobian``; its ``geometry_jacobian`` is None: call
+        forward_kinematics with ``jacobian=True`` for that).
+    angle_weight : float
+        w, mm/rad (nan when fitting the position only).
+    geometry : tuple
+        (platform_width, base_clamp, platform_clamp, stiffness_ratio) used, mm and ratio.
     """
 
     L_a: np.ndarray
@@ -111,78 +168,45 @@ class NumericalIKResult:
     nfev: int
     jacobian: np.ndarray
     forward: ForwardResult
+    angle_weight: float = float("nan")
+    geometry: tuple = (float("nan"), 0.0, 0.0, 1.0)
 
 
-def _pose_arrays(value, leading):
-    """Whether ``value`` is an array (or a tuple of arrays) whose leading axes have shape ``leading``."""
-    if isinstance(value, np.ndarray):
-        return value.shape[: len(leading)] == leading
-    if isinstance(value, np.generic):
-        return leading == ()
-    if isinstance(value, tuple):
-        return bool(value) and all(_pose_arrays(item, leading) for item in value)
-    return False
+def _nonnegative_scalar(name, value):
+    """A finite float >= 0; TypeError or ValueError naming ``name`` otherwise (arrays of more than one number too)."""
+    array = nonnegative_array(name, value, "mm")
+    if array.size != 1:
+        raise TypeError(f"{name} must be a single number; got an array of shape {array.shape}")
+    return float(array.reshape(-1)[0])
 
 
-def _map_arrays(result, function, leading):
-    """A ForwardResult with ``function`` applied to every pose array (leading axes ``leading``).
+def _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
+    """Starting lengths from the closed form (Eqs 18-22), applied to the elastic parts.
 
-    Tuples of pose arrays (the forward model's warm-start data) are mapped item by item.
+    The clamps shift the pose by (c_0 + c_1 cos beta, -c_1 sin beta) (see
+    :mod:`flexpanel.forward`): the closed form is applied to the target minus that
+    shift, and the clamps added back to its lengths.
     """
-    changes = {}
-    for field in dataclasses.fields(result):
-        value = getattr(result, field.name)
-        if _pose_arrays(value, leading):
-            if isinstance(value, tuple):
-                changes[field.name] = tuple(function(np.asarray(item)) for item in value)
-            else:
-                changes[field.name] = function(np.asarray(value))
-    return dataclasses.replace(result, **changes)
-
-
-def _broadcast_poses(result, old, shape):
-    """The pose arrays of a ForwardResult (pose shape ``old``) broadcast to ``shape`` and flattened."""
-    n_poses = int(np.prod(shape, dtype=int))
-
-    def flattened(value):
-        trailing = value.shape[len(old):]
-        return np.broadcast_to(value, shape + trailing).reshape((n_poses,) + trailing)
-
-    return _map_arrays(result, flattened, old)
-
-
-#: Rows of a stacked evaluation: the lengths, then L_a -+ step, then L_b -+ step.
-_STENCIL = np.array([[0.0, 0.0], [-1.0, 0.0], [1.0, 0.0], [0.0, -1.0], [0.0, 1.0]])
-_ROWS = len(_STENCIL)
-
-
-def _stacked_evaluation(lengths, step, L_d, initial):
-    """forward_kinematics at lengths (n, 2) and at its central-difference neighbours: shape (5, n)."""
-    L_a = lengths[:, 0] + step * _STENCIL[:, :1]
-    L_b = lengths[:, 1] + step * _STENCIL[:, 1:]
-    return forward_kinematics(L_a, L_b, L_d=L_d, initial=initial)
-
-
-def _poses(evaluation):
-    """(x_M, z_M, beta) of a forward result, stacked on a last axis."""
-    return np.stack([evaluation.x_M, evaluation.z_M, evaluation.beta], axis=-1)
-
-
-def _pose_jacobian(poses, step):
-    """d(x_M, z_M, beta)/d(L_a, L_b), (n, 3, 2), by central differences from stacked poses (5, n, 3)."""
-    with np.errstate(invalid="ignore"):  # nan rows of failed evaluations stay nan
-        return np.stack([poses[2] - poses[1], poses[4] - poses[3]], axis=-1) / (2 * step)
+    if position_only:
+        beta = backbone_arc(x_M - base, z_M, L_d).theta
+    if base or tip:
+        x_M = x_M - base - tip * np.cos(beta)
+        z_M = z_M + tip * np.sin(beta)
+    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
+    return L_a + (base + tip), L_b + (base + tip)
 
 
 def inverse_kinematics_numerical(
-    x_M, z_M, beta, *, L_d, initial=None, k=None, angle_weight=None, xtol=1e-9, ftol=1e-14, max_iter=30
+    x_M, z_M, beta, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
+    initial=None, k=None, angle_weight=None, xtol=1e-9, ftol=1e-14, max_iter=30, n_nodes=DEFAULT_NODES,
 ):
     """Panel lengths (L_a, L_b) whose forward-model pose best matches a target pose.
 
     Least squares of :func:`flexpanel.forward_kinematics`'s platform pose (Eqs 1-10)
-    against the target, by Levenberg-Marquardt (module docstring): for a full pose,
-    minimise dx^2 + dz^2 + (w dbeta)^2 with w = ``angle_weight``; with ``beta=None``,
-    solve x_FK = x_M, z_FK = z_M (two equations, two unknowns).
+    against the target, by Levenberg-Marquardt with the model's exact Jacobian
+    (module docstring): for a full pose, minimise dx^2 + dz^2 + (w dbeta)^2 with
+    w = ``angle_weight``; with ``beta=None``, solve x_FK = x_M, z_FK = z_M (two
+    equations, two unknowns).
 
     Parameters
     ----------
@@ -193,13 +217,18 @@ def inverse_kinematics_numerical(
         follows from the model: the ``beta`` of the result).
     L_d : float, keyword-only
         Panel separation (mm), > 0.
+    platform_width, base_clamp, platform_clamp, stiffness_ratio : float, optional
+        The robot's geometry, single numbers, as in :func:`flexpanel.forward_kinematics`
+        (defaults: platform width L_d, no clamps, equal stiffnesses). The lengths
+        returned include the clamps.
     initial : NumericalIKResult or (L_a, L_b), optional
         Start here. A previous result (a trajectory's previous pose) also lends its
-        pose and Jacobian, so that the first step needs no new evaluation, and
-        warm-starts the forward model (a result with failed poses only warm-starts
-        the forward model; one whose lengths are nan cannot be a start). Default: the closed form,
-        :func:`flexpanel.inverse_kinematics` with ``k``; for the position only, with
-        beta the end angle of the backbone arc through (x_M, z_M).
+        pose, Jacobian and equilibrium state, so that the first step needs no new
+        evaluation (a result with failed poses, or one for another geometry, only
+        lends its lengths and warm-starts the forward model; one whose lengths are nan
+        cannot be a start). Default: the closed form, :func:`flexpanel.inverse_kinematics`
+        with ``k`` (applied to the elastic parts); for the position only, with beta the
+        end angle of the backbone arc through (x_M, z_M).
     k : float, optional
         Eq 20's k (mm/rad) for the closed-form start; default L_d (the
         constant-curvature model's k, see :func:`flexpanel.constant_curvature_pose`).
@@ -207,33 +236,39 @@ def inverse_kinematics_numerical(
         w (mm/rad), > 0; default L_d/2, which makes the objective the mean squared
         error of the platform's end points A and B, to first order.
     xtol : float
-        Converged when the next step changes neither length by more than this (mm)...
+        Converged when the error of the lengths left after the last step, estimated
+        from the observed rate of convergence, is below this (mm) and the equilibrium
+        has converged as in forward_kinematics...
     ftol : float
-        ... or when it would reduce the squared pose error by less than this fraction
-        (a target the model cannot reach exactly: the error is at its minimum, and
-        steps below the forward model's accuracy cannot reduce it further).
+        ... or when the next step would reduce the squared pose error by less than this
+        fraction (a target the model cannot reach exactly: the error is at its minimum).
     max_iter : int
-        Iterations at most (each one batched forward_kinematics call).
+        Iterations at most after the start (each one evaluation of the model's
+        equations and their Jacobian for every pose still iterating).
+    n_nodes : int
+        Collocation nodes per panel of the forward model.
 
     Returns
     -------
     NumericalIKResult
         ``L_a``, ``L_b`` (mm), ``success``, ``status``, ``message``, the reached pose
-        ``x_M``, ``z_M``, ``beta``, ``pose_error``, ``residual`` (mm), ``nit`` and
-        ``forward``.
+        ``x_M``, ``z_M``, ``beta``, ``pose_error``, ``residual`` (mm), ``nit``,
+        ``nfev``, ``jacobian`` and ``forward``.
 
     Raises
     ------
     ValueError
-        Naming the input: non-finite targets; L_d, k, angle_weight, xtol or ftol not
-        a positive number; max_iter not a positive integer, starting lengths <= 0, or a target
-        the closed-form start refuses (see :func:`flexpanel.inverse_kinematics`).
+        Naming the input: non-finite targets; L_d, k, angle_weight, xtol, ftol,
+        platform_width or stiffness_ratio not a positive number, a clamp negative;
+        max_iter not a positive integer, starting lengths <= 0 (or not longer than the
+        clamps), or a target the closed-form start refuses (see
+        :func:`flexpanel.inverse_kinematics`).
 
     Notes
     -----
     A pose whose iteration fails has ``success`` False and a nonzero ``status``; the
-    other poses of a batch are unaffected. The lengths are exact for the model only
-    to the forward model's own accuracy (about 1e-10 mm) plus ``xtol``.
+    other poses of a batch are unaffected. The lengths are exact for the model to the
+    forward model's own accuracy (about 1e-10 mm) plus ``xtol``.
 
     Examples
     --------
@@ -257,24 +292,44 @@ def inverse_kinematics_numerical(
     >>> at = inverse_kinematics_numerical(174.06, -120.79, None, L_d=210.0)
     >>> print(f"L_a = {at.L_a:.2f} mm, L_b = {at.L_b:.2f} mm, beta = {np.degrees(at.beta):.2f} deg")
     L_a = 194.02 mm, L_b = 156.01 mm, beta = 10.37 deg
+
+    With another geometry (clamps of 10 mm at both ends, a stiffer panel B):
+
+    >>> geometry = dict(base_clamp=10.0, platform_clamp=10.0, stiffness_ratio=1.2)
+    >>> pose = forward_kinematics(300.0, 200.0, L_d=210.0, **geometry)
+    >>> back = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=210.0, **geometry)
+    >>> print(f"L_a = {back.L_a:.6f} mm, L_b = {back.L_b:.6f} mm")
+    L_a = 300.000000 mm, L_b = 200.000000 mm
     """
+    fast = _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
+                      angle_weight, xtol, ftol, max_iter, n_nodes)
+    if fast is not None:
+        return fast
     x_M = real_array("x_M", x_M)
     z_M = real_array("z_M", z_M)
     position_only = beta is None
     beta = np.zeros(()) if position_only else real_array("beta", beta)
     L_d = positive_scalar("L_d", L_d)
+    width = L_d if platform_width is None else positive_scalar("platform_width", platform_width)
+    base = _nonnegative_scalar("base_clamp", base_clamp)
+    tip = _nonnegative_scalar("platform_clamp", platform_clamp)
+    ratio = positive_scalar("stiffness_ratio", stiffness_ratio)
+    geometry = (width, base, tip, ratio)
     k = L_d if k is None else positive_scalar("k", k)
     weight = L_d / 2 if angle_weight is None else positive_scalar("angle_weight", angle_weight)
     xtol, ftol = positive_scalar("xtol", xtol), positive_scalar("ftol", ftol)
     count("max_iter", max_iter, 1)
-    x_M, z_M, beta = np.broadcast_arrays(x_M, z_M, beta)
-    shape = x_M.shape
+    grid = chebyshev_grid(n_nodes)
+    if x_M.shape == z_M.shape == beta.shape:
+        shape = x_M.shape
+    else:
+        x_M, z_M, beta = np.broadcast_arrays(x_M, z_M, beta)
+        shape = x_M.shape
     n_poses = int(np.prod(shape, dtype=int))
 
     previous = initial if isinstance(initial, NumericalIKResult) else None
     if initial is None:
-        start_beta = backbone_arc(x_M, z_M, L_d).theta if position_only else beta
-        start = inverse_kinematics(x_M, z_M, start_beta, k=k, L_d=L_d)
+        start = _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip)
     elif previous is not None:
         start = (previous.L_a, previous.L_b)
     else:
@@ -289,81 +344,225 @@ def inverse_kinematics_numerical(
         start_a, start_b = (np.broadcast_to(value, shape).reshape(n_poses) for value in (start_a, start_b))
     except ValueError:
         raise ValueError(f"initial lengths of shape {np.shape(start[0])} do not broadcast to the target shape {shape}") from None
+    clamps = base + tip
+    if clamps:
+        for name, value in (("initial L_a", start_a), ("initial L_b", start_b)):
+            if np.any(value <= clamps):
+                raise ValueError(f"{name} must be longer than base_clamp + platform_clamp = {clamps!r}; "
+                                 f"got {name} = {float(value[value <= clamps][0])!r}")
 
-    columns = [x_M, z_M] if position_only else [x_M, z_M, beta]
-    target = np.stack([np.reshape(column, n_poses) for column in columns], axis=-1)  # (n, m)
-    scale = np.array([1.0, 1.0, weight])[: target.shape[1]]  # the angle weighted by a length
-    lengths = np.stack([start_a, start_b], axis=-1).astype(float)
-    step = _RELATIVE_STEP * L_d
-    status, nit = np.ones(n_poses, dtype=int), np.zeros(n_poses, dtype=int)
+    # Everything below is dimensionless, in units of L_d (forces in units of EI_A / L_d^2).
+    m = 2 if position_only else 3
+    target = np.empty((n_poses, m))
+    target[:, 0], target[:, 1] = np.reshape(x_M, n_poses), np.reshape(z_M, n_poses)
+    target[:, :2] /= L_d
+    if not position_only:
+        target[:, 2] = np.reshape(beta, n_poses)
+    scale = np.array([1.0, 1.0, weight / L_d])[:m]
+    lam = np.empty((n_poses, 2))
+    lam[:, 0], lam[:, 1] = start_a, start_b
+    lam -= clamps
+    lam /= L_d
+    geo = np.empty((n_poses, 3))
+    geo[:, 0], geo[:, 1], geo[:, 2] = width / L_d, 1.0, ratio
+    offsets = (base / L_d, tip / L_d)
+    L_d_batch = np.full(n_poses, L_d)
+    geometry_batch = np.empty((n_poses, 4))
+    geometry_batch[:] = geometry
 
-    if previous is not None and np.all(previous.success):
-        # Warm start from a previous solution: its pose and Jacobian at these lengths
-        # are known, so the first step needs no new evaluation.
+    warm = previous is not None and np.all(previous.success) and _same_model(previous, geometry, L_d, grid)
+    if warm:
+        # A previous solution: its state, pose, Jacobian and du/dlam at these lengths.
         old = np.shape(previous.L_a)
-        base = _broadcast_poses(previous.forward, old, shape)
-        pose_jacobian = np.broadcast_to(previous.jacobian, shape + (3, 2)).reshape(n_poses, 3, 2).copy()
-        evaluation = _map_arrays(base, lambda value: np.broadcast_to(value, (_ROWS,) + value.shape), (n_poses,))
-        nfev = 0
+        try:
+            base_point = _warm_base(previous, old, shape, lam, L_d)
+        except ValueError:
+            raise ValueError(f"initial of shape {old} does not broadcast to the target shape {shape}") from None
     else:
-        forward_start = None if previous is None else _broadcast_poses(previous.forward, np.shape(previous.L_a), shape)
-        evaluation = _stacked_evaluation(lengths, step, L_d, forward_start)
-        nfev = 1
-        failed_start = ~evaluation.success.all(axis=0)
-        status[failed_start] = 2
-        lengths[failed_start] = np.nan
-        base = _map_arrays(evaluation, lambda value: value[0], (_ROWS, n_poses))  # the model at `lengths`
-        pose_jacobian = _pose_jacobian(_poses(evaluation), step)
-    poses = _poses(base)
+        forward_start = None if previous is None else previous.forward
+        try:
+            phi, globals_ = fk.initial_state(lam, L_d_batch, geo, geometry_batch, grid, forward_start, shape)
+        except ValueError:
+            raise ValueError(f"initial of shape {np.shape(previous.L_a)} does not broadcast to the target shape "
+                             f"{shape}") from None
+        base_point = None
 
-    active = np.flatnonzero(status != 2)
-    if active.size < n_poses:
-        evaluation = _map_arrays(evaluation, lambda value: value[:, active], (_ROWS, n_poses))
-    damping = np.zeros(active.size)
-    for iteration in range(1, max_iter + 1):
-        current = (poses[active, : scale.size] - target[active]) * scale
-        jacobian = pose_jacobian[active, : scale.size] * scale[:, None]
-        delta = _damped_gauss_newton_step(jacobian, current, damping)
-        # Converged: a step below xtol, or one that would hardly reduce the squared error
-        # (a target the model cannot reach exactly: the error is then at its minimum).
-        squared_error = np.sum(current**2, axis=1)
-        predicted = squared_error - np.sum((current + np.einsum("nmi,ni->nm", jacobian, delta)) ** 2, axis=1)
-        converged = (np.abs(delta).max(axis=1) <= xtol) | (predicted <= ftol * squared_error)
-        stalled = ~converged & ((damping > _DAMPING_LIMIT) | ~np.isfinite(delta).all(axis=1))
-        status[active[converged]] = 0
-        status[active[stalled]] = 3
-        keep = ~(converged | stalled)
-        if not keep.all():
-            active, damping, delta, squared_error = active[keep], damping[keep], delta[keep], squared_error[keep]
-            evaluation = _map_arrays(evaluation, lambda value: value[:, keep], (_ROWS, keep.size))
-        if active.size == 0:
-            break
-        trial = lengths[active] + delta
-        positive = (trial > 0).all(axis=1)
-        trial[~positive] = lengths[active][~positive]  # refused below; keeps forward_kinematics' input valid
-        nit[active] = iteration
-        # One batched call: the trial lengths and their four neighbours, warm-started from the last call.
-        evaluation = _stacked_evaluation(trial, step, L_d, evaluation)
-        nfev += 1
-        trial_poses = _poses(evaluation)
-        trial_error = np.sum(((trial_poses[0, :, : scale.size] - target[active]) * scale) ** 2, axis=1)
-        better = positive & evaluation.success.all(axis=0) & (trial_error < squared_error)
-        # Accepted steps move on (and relax the damping); rejected ones raise it.
-        accepted = active[better]
-        lengths[accepted] = trial[better]
-        poses[accepted] = trial_poses[0, better]
-        pose_jacobian[accepted] = _pose_jacobian(trial_poses, step)[better]
-        base = _replace_poses(base, evaluation, accepted, better)
-        damping = np.where(better, damping / 10, np.maximum(_DAMPING_START, damping * 10))
-        damping[damping < _DAMPING_START] = 0.0
-
-    return _result(lengths, base, poses, pose_jacobian, target, scale, status, nit, nfev, shape)
+    out = _Solution(n_poses, grid.n_nodes)
+    nfev = 0
+    for begin in range(0, n_poses, _CHUNK):
+        part = slice(begin, begin + _CHUNK)
+        if warm:
+            chunk_base = {key: value[part] for key, value in base_point.items()}
+            chunk_phi = chunk_globals = None
+        else:
+            chunk_base, chunk_phi, chunk_globals = None, phi[part], globals_[part]
+        nfev += _solve_chunk(
+            out, part, lam[part], geo[part], offsets, target[part], scale, grid, chunk_base, chunk_phi,
+            chunk_globals, xtol / L_d, ftol, max_iter,
+        )
+    return _result(out, L_d_batch, geo, geometry_batch, offsets, target, scale, grid, shape, nfev,
+                   weight if not position_only else float("nan"), geometry)
 
 
-def _damped_gauss_newton_step(jacobian, residual, damping):
+def _is_number(value):
+    """A Python (or numpy) float or int that is not a bool."""
+    return isinstance(value, (float, int)) and not isinstance(value, bool)
+
+
+def _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
+               angle_weight, xtol, ftol, max_iter, n_nodes):
+    """One target given as numbers with valid options: the lean single-pose path; else None.
+
+    Anything it does not take (arrays, a bad value, an initial result of another shape
+    or geometry, or with failed poses) goes the general way, which also raises the errors.
+    """
+    position_only = beta is None
+    numbers = (x_M, z_M, L_d, base_clamp, platform_clamp, stiffness_ratio, xtol, ftol) + (() if position_only else (beta,))
+    if not all(_is_number(value) for value in numbers):
+        return None
+    optional = tuple(value for value in (platform_width, k, angle_weight) if value is not None)
+    if not all(_is_number(value) for value in optional):
+        return None
+    x_M, z_M, L_d, base, tip, ratio, xtol, ftol = (float(value) for value in numbers[:8])
+    beta = 0.0 if position_only else float(beta)
+    width = L_d if platform_width is None else float(platform_width)
+    k = L_d if k is None else float(k)
+    weight = L_d / 2 if angle_weight is None else float(angle_weight)
+    if not (math.isfinite(x_M) and math.isfinite(z_M) and math.isfinite(beta) and base >= 0 and tip >= 0
+            and all(0 < value < math.inf for value in (L_d, width, ratio, k, weight, xtol, ftol)) and base < math.inf
+            and tip < math.inf):
+        return None
+    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
+        return None
+    if isinstance(n_nodes, bool) or not isinstance(n_nodes, (int, np.integer)) or n_nodes < 3:
+        return None
+    grid = chebyshev_grid(n_nodes)
+    geometry = (width, base, tip, ratio)
+    clamps = base + tip
+    if isinstance(initial, NumericalIKResult):
+        if np.shape(initial.L_a) != () or not initial.success or not _same_model(initial, geometry, L_d, grid):
+            return None
+    elif initial is not None:
+        if not (isinstance(initial, (tuple, list)) and len(initial) == 2 and all(_is_number(v) for v in initial)):
+            return None
+        initial = (float(initial[0]), float(initial[1]))
+        if not all(clamps < value < math.inf for value in initial):
+            return None
+    try:
+        solution, nit = _single(x_M, z_M, beta, position_only, L_d, geometry, weight, k, initial, xtol, ftol,
+                                max_iter, grid)
+    except ValueError:
+        return None                                             # the closed form refuses: raise the general way
+    return _single_result(solution, nit, fk.dense_model(grid), x_M, z_M, beta, position_only, L_d, geometry, weight)
+
+
+def _same_model(previous, geometry, L_d, grid):
+    """Whether a previous result was solved for the same L_d, geometry and number of nodes."""
+    continuation = previous.forward.continuation
+    if continuation is None or len(continuation) != 5:
+        return False
+    if np.ndim(continuation[0]) == 0:                          # one pose: without array reductions
+        return (np.shape(previous.forward.phi_nodes)[-1] == grid.n_nodes and float(continuation[0]) == L_d
+                and tuple(continuation[4].tolist()) == tuple(geometry))
+    return (
+        np.shape(previous.forward.phi_nodes)[-1] == grid.n_nodes
+        and np.all(np.asarray(continuation[0]) == L_d)
+        and np.all(np.asarray(continuation[4]) == np.asarray(geometry))
+    )
+
+
+def _warm_base(previous, old, shape, lam, L_d):
+    """The base point of the iteration from a previous solution (flattened to the target's poses).
+
+    Its state and lengths, its pose (dimensionless) as the Newton-corrected pose h~, its
+    Jacobian and du/dlam, and a zero Newton step: the first step needs no evaluation.
+    """
+    forward = previous.forward
+    continuation = forward.continuation
+
+    def flat(value, trailing):
+        return fk.as_batch(np.asarray(value, dtype=float), shape, trailing)
+
+    phi = flat(forward.phi_nodes, 2).copy()
+    globals_ = np.empty((lam.shape[0], 3))
+    globals_[:, 0] = -phi[:, 0, -1]                            # the state's beta (the tips' -phi)
+    globals_[:, 1:] = flat(forward.force, 1) * L_d**2
+    lam[:] = flat(continuation[1], 1)                         # the elastic lengths solved for, exactly
+    pose = np.empty((lam.shape[0], 3))
+    pose[:, 0], pose[:, 1], pose[:, 2] = flat(forward.x_M, 0) / L_d, flat(forward.z_M, 0) / L_d, flat(forward.beta, 0)
+    jacobian = flat(previous.jacobian, 2).copy()
+    jacobian[:, 2] *= L_d                                      # d beta / d lam
+    return {
+        "phi": phi, "globals": globals_, "pose": pose, "jacobian": jacobian,
+        "tangent_phi": flat(continuation[2], 3), "tangent_globals": flat(continuation[3], 2),
+    }
+
+
+class _Solution:
+    """Per-pose outputs of the chunks: lengths, state, linearisation, status and iterations."""
+
+    def __init__(self, n_poses, n_nodes):
+        self.lam = np.full((n_poses, 2), np.nan)
+        self.phi = np.full((n_poses, 2, n_nodes), np.nan)
+        self.globals = np.full((n_poses, 3), np.nan)
+        self.jacobian = np.full((n_poses, 3, 2), np.nan)
+        self.tangent_phi = np.full((n_poses, 2, n_nodes, 2), np.nan)
+        self.tangent_globals = np.full((n_poses, 3, 2), np.nan)
+        self.status = np.ones(n_poses, dtype=int)
+        self.nit = np.zeros(n_poses, dtype=int)
+        self.settle = np.zeros(n_poses, dtype=bool)            # state left at a non-converged iterate
+
+
+def _linearise(phi, globals_, lam, geo, offsets, grid):
+    """One evaluation: the Newton step at fixed lengths, du/dlam, the corrected pose h~ and J = dh/dlam.
+
+    Returns (d_phi (M, 2, n) over all nodes, d_globals (M, 3), tangent_phi (M, 2, n, 2),
+    tangent_globals (M, 3, 2), corrected pose (M, 3), J (M, 3, 2)), dimensionless.
+    The pose is h = (x_M, z_M) / L_d and beta, with x_M = (x_A + x_B)/2 + c_0 + c_1 cos(beta)
+    and z_M = (z_A + z_B)/2 - c_1 sin(beta) from the elastic tips (see
+    :mod:`flexpanel.forward`); its derivatives are taken along the Newton step (for h~)
+    and along du/dlam (for J), as in :func:`flexpanel.forward._pose_sensitivity`.
+    """
+    equations = fk.collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=True, n_params=2)
+    step_interior, d_globals, tangent_phi, tangent_globals = fk.linear_solve(equations, lam, geo, 2)
+    n_poses = phi.shape[0]
+    # The Newton step as a third "direction" beside the two lengths.
+    directions = np.empty(tangent_phi.shape[:3] + (3,))
+    directions[..., 1:] = tangent_phi
+    directions[:, :, 0, 0] = 0.0
+    directions[:, :, 1:-1, 0] = step_interior
+    directions[:, :, -1, 0] = -d_globals[:, None, 0]
+    sin, cos = np.sin(phi), np.cos(phi)
+    weighted = 0.5 * lam[..., None] * grid.weights
+    sin_w, cos_w = weighted * sin, weighted * cos
+    base, tip = offsets
+    beta = globals_[:, 0]
+    pose = np.empty((n_poses, 3))
+    pose[:, 0] = cos_w.sum(axis=(1, 2)) + base
+    pose[:, 1] = sin_w.sum(axis=(1, 2)) - 0.5
+    pose[:, 2] = beta
+    change = np.empty((n_poses, 3, 3))
+    change[:, 0] = -np.einsum("mpn,mpnk->mk", sin_w, directions)
+    change[:, 1] = np.einsum("mpn,mpnk->mk", cos_w, directions)
+    change[:, 0, 1:] += 0.5 * (cos @ grid.weights)
+    change[:, 1, 1:] += 0.5 * (sin @ grid.weights)
+    change[:, 2, 0] = d_globals[:, 0]
+    change[:, 2, 1:] = tangent_globals[:, 0]
+    if tip:
+        pose[:, 0] += tip * np.cos(beta)
+        pose[:, 1] -= tip * np.sin(beta)
+        change[:, 0] -= (tip * np.sin(beta))[:, None] * change[:, 2]
+        change[:, 1] -= (tip * np.cos(beta))[:, None] * change[:, 2]
+    corrected = pose + change[..., 0]
+    d_phi = directions[..., 0]
+    return d_phi, d_globals, tangent_phi, tangent_globals, corrected, change[..., 1:]
+
+
+def _lm_step(jacobian, residual, damping):
     """Levenberg-Marquardt step -(J^T J + damping diag(J^T J))^-1 J^T r, per pose (2 x 2, explicitly).
 
-    A singular system gives a non-finite step (reported as stalled), not an exception.
+    Returns the step (M, 2) and the reduction of |r|^2 the linear model predicts. A
+    singular system gives a non-finite step (reported as stalled), not an exception.
     """
     normal = np.einsum("nmi,nmj->nij", jacobian, jacobian)
     gradient = np.einsum("nmi,nm->ni", jacobian, residual)
@@ -372,43 +571,446 @@ def _damped_gauss_newton_step(jacobian, residual, damping):
     b = normal[:, 0, 1]
     with np.errstate(all="ignore"):
         determinant = a * d - b * b
-        return -np.stack([d * gradient[:, 0] - b * gradient[:, 1], a * gradient[:, 1] - b * gradient[:, 0]], axis=1) / determinant[:, None]
+        step = np.empty(gradient.shape)
+        step[:, 0] = (b * gradient[:, 1] - d * gradient[:, 0]) / determinant
+        step[:, 1] = (b * gradient[:, 0] - a * gradient[:, 1]) / determinant
+        predicted = np.sum(residual**2, axis=1) - np.sum((residual + np.einsum("nmi,ni->nm", jacobian, step)) ** 2,
+                                                         axis=1)
+    return step, predicted
 
 
-def _replace_poses(base, evaluation, where, rows):
-    """``base`` (n poses) with the poses ``where`` taken from row 0 of ``evaluation`` (its poses ``rows``)."""
-    if where.size == 0:
-        return base
+# Per-pose arrays of the iteration, compacted together as poses finish.
+_BASE_KEYS = ("phi", "globals", "lam", "d_phi", "d_globals", "tangent_phi", "tangent_globals", "pose", "jacobian")
 
-    def replaced(old, new):
-        old = np.array(old)
-        old[where] = np.asarray(new)[0][rows]
-        return old
 
-    n_poses = base.beta.shape[0]
-    changes = {}
-    for field in dataclasses.fields(base):
-        value, new = getattr(base, field.name), getattr(evaluation, field.name)
-        if _pose_arrays(value, (n_poses,)) and _pose_arrays(new, (_ROWS, rows.size)):
-            if isinstance(value, tuple):
-                changes[field.name] = tuple(replaced(old, item) for old, item in zip(value, new))
+def _converged(size_state, size_length, previous_step, predicted, squared_error, length_tol, ftol):
+    """The convergence test on a proposed step (arrays; :func:`_solve_one` applies it to floats); see :func:`_solve_chunk`.
+
+    The equilibrium: the joint step is a Newton step of R(u, lam) = 0, so R is
+    O(size^2) after it: the error left is C size^2 with C = 1 (about 0.5 for this
+    problem, as in forward_kinematics). The lengths: Gauss-Newton converges linearly for
+    a target the model does not reach, so their error left is estimated as size x rate,
+    the rate from the last two steps (conservative where the convergence is quadratic);
+    without a contracting history (a first step, or rate > 1/2) the step itself must be
+    below the tolerance. Or the step would hardly reduce the squared pose error (ftol).
+    Steps at round-off level always end the iteration.
+    """
+    size = np.maximum(size_state, size_length)
+    with np.errstate(all="ignore"):
+        rate = size / previous_step
+    left_length = np.where(rate <= 0.5, size_length * rate, size_length)
+    return (size <= _FLOOR) | (
+        (size * size <= _STATE_TOL) & ((left_length <= length_tol) | (predicted <= ftol * squared_error))
+    )
+
+
+def _solve_chunk(out, part, lam, geo, offsets, target, scale, grid, base_point, phi, globals_, length_tol, ftol,
+                 max_iter):
+    """Solve one chunk of poses; write the results into ``out`` at ``part``. Returns the evaluations made.
+
+    Each pose goes through two phases:
+
+    1. (cold starts) Newton's method on the forward model at the starting lengths, from
+       ``phi``, ``globals_``, until its Newton step is below 1e-3 (in the quadratic basin;
+       status 2 if it runs away or does not get there in 30 iterations);
+    2. the joint iteration (module docstring): at a base point (the last evaluation of
+       phase 1, or ``base_point``, a previous solution's state and linearisation for a
+       warm start), a Levenberg-Marquardt step in the lengths with the Newton step of
+       the state; the trial it gives is evaluated, and becomes the base if its corrected
+       pose is closer to the target (else the damping rises), until :func:`_converged`.
+       ``max_iter`` trials at most (status 1), damping beyond 1e10 status 3.
+    """
+    n_poses = lam.shape[0]
+    index = np.arange(n_poses)
+    where = np.arange(part.start, part.start + n_poses)
+    status, nit = out.status[part], out.nit[part]
+    nfev = 0
+    m = target.shape[1]
+    damping = np.zeros(n_poses)
+    previous_step = np.full(n_poses, np.inf)
+    trials = np.zeros(n_poses, dtype=int)
+    if base_point is None:
+        state = None
+        free = np.zeros(n_poses, dtype=bool)                   # phase 2 (the lengths move)
+        merit = np.full(n_poses, np.inf)
+        trial = (phi.copy(), globals_.copy(), lam.copy())
+    else:
+        state = dict(base_point)
+        state["lam"] = lam
+        state["d_phi"] = np.zeros_like(state["phi"])
+        state["d_globals"] = np.zeros_like(state["globals"])
+        free = np.ones(n_poses, dtype=bool)
+        merit = np.sum(((state["pose"][:, :m] - target) * scale) ** 2, axis=1)
+        trial = None
+    while True:
+        if trial is not None:
+            t_phi, t_globals, t_lam = trial
+            linear = _linearise(t_phi, t_globals, t_lam, geo, offsets, grid)
+            nfev += 1
+            nit[index] += 1
+            new = dict(zip(_BASE_KEYS, (t_phi, t_globals, t_lam) + linear))
+            with np.errstate(all="ignore"):
+                t_merit = np.sum(((linear[4][:, :m] - target) * scale) ** 2, axis=1)
+                finite = np.isfinite(t_merit) & np.isfinite(linear[3]).all(axis=(1, 2))
+                newton_step = np.maximum(np.abs(linear[0]).max(axis=(1, 2)), np.abs(linear[1]).max(axis=1))
+                finite &= np.maximum(newton_step, np.abs(t_globals).max(axis=1)) < fk.RUNAWAY
+            if state is None:
+                state = {key: value.copy() for key, value in new.items()}
+            # Phase 1: Newton at the starting lengths until in the quadratic basin.
+            starting = ~free
+            switch = starting & finite & (newton_step <= _SWITCH)
+            failed = starting & ~switch & (~finite | (nit[index] >= _START_ITERATIONS))
+            # Phase 2: accept a better trial; a phase-1 pose always moves to its new point.
+            better = (free & finite & (t_merit < merit)) | starting
+            if better.all():
+                state = new
+            elif better.any():
+                for key in _BASE_KEYS:
+                    state[key][better] = new[key][better]
+            merit = np.where(better, t_merit, merit)
+            damping = np.where(free, np.where(better, damping / 10, np.maximum(_DAMPING_START, damping * 10)), damping)
+            damping[damping < _DAMPING_START] = 0.0
+            previous_step = np.where(better & free, previous_step, np.inf)
+            trials += free
+            free |= switch
+            status[index[failed]] = 2
+        else:
+            failed = np.zeros(index.size, dtype=bool)
+        # The step from the base point: Newton at fixed lengths plus the length step.
+        with np.errstate(all="ignore"):
+            residual = (state["pose"][:, :m] - target) * scale
+            step, predicted = _lm_step(state["jacobian"][:, :m] * scale[:, None], residual, damping)
+            step[~free] = 0.0
+            limit = np.minimum(_MAX_LENGTH_STEP, 0.5 * state["lam"])
+            shrink = np.minimum(1.0, (limit / np.abs(step)).min(axis=1))
+            step *= shrink[:, None]
+            step_phi = state["d_phi"] + (state["tangent_phi"] @ step[:, None, :, None])[..., 0]
+            step_globals = state["d_globals"] + (state["tangent_globals"] @ step[:, :, None])[..., 0]
+            size_state = np.maximum(np.abs(step_phi).max(axis=(1, 2)), np.abs(step_globals).max(axis=1))
+            size_length = np.abs(step).max(axis=1)
+            converged = free & _converged(size_state, size_length, previous_step, predicted,
+                                          np.sum(residual**2, axis=1), length_tol, ftol)
+            stalled = free & ~converged & ((damping > _DAMPING_LIMIT) | ~np.isfinite(size_state + size_length))
+        stalled |= free & ~converged & (trials >= max_iter)      # out of iterations: status 1 below
+        finished = converged | stalled | failed
+        if finished.any():
+            done = np.flatnonzero(finished & ~failed)
+            rows = index[done]
+            good = converged[done]
+            # Converged poses take their last (tiny) step; the others stay at the base point.
+            phi_final = state["phi"][done].copy()
+            globals_final = state["globals"][done].copy()
+            lam_final = state["lam"][done].copy()
+            phi_final[good] += step_phi[done][good]
+            globals_final[good] += step_globals[done][good]
+            lam_final[good] += step[done][good]
+            targets = where[rows]
+            out.phi[targets], out.globals[targets], out.lam[targets] = phi_final, globals_final, lam_final
+            out.jacobian[targets] = state["jacobian"][done]
+            out.tangent_phi[targets] = state["tangent_phi"][done]
+            out.tangent_globals[targets] = state["tangent_globals"][done]
+            # Where the last step was not tiny, the derivatives of its base point are not
+            # those of the solution: one more evaluation there (the implicit-function theorem
+            # at the converged state; its own Newton step is at round-off and not applied).
+            stale = good & (np.maximum(size_state, size_length)[done] > max(_REFRESH, length_tol))
+            if stale.any():
+                linear = _linearise(phi_final[stale], globals_final[stale], lam_final[stale], geo[done][stale],
+                                    offsets, grid)
+                nfev += 1
+                nit[rows[stale]] += 1
+                fresh = targets[stale]
+                out.tangent_phi[fresh], out.tangent_globals[fresh], out.jacobian[fresh] = linear[2], linear[3], linear[5]
+            code = np.where(good, 0, np.where(damping[done] > _DAMPING_LIMIT, 3, 1))
+            code[~good & ~np.isfinite(size_state[done] + size_length[done])] = 3
+            status[rows] = code
+            out.settle[targets[~good]] = True
+            keep = ~finished
+            if not keep.any():
+                break
+            index, geo, target, free, trials = index[keep], geo[keep], target[keep], free[keep], trials[keep]
+            state = {key: value[keep] for key, value in state.items()}
+            damping, merit = damping[keep], merit[keep]
+            previous_step = np.maximum(size_state, size_length)[keep]
+            step, step_phi, step_globals = step[keep], step_phi[keep], step_globals[keep]
+        else:
+            previous_step = np.where(free, np.maximum(size_state, size_length), previous_step)
+        # The next trial: the base point plus the step (phase 1: the Newton step alone).
+        t_phi = state["phi"] + step_phi
+        t_phi[..., 0] = 0.0
+        t_phi[..., -1] = -(state["globals"][:, :1] + step_globals[:, :1])
+        trial = (t_phi, state["globals"] + step_globals, state["lam"] + step)
+    return nfev
+
+
+def _solve_one(model, target, scale, lam_a, lam_b, omega, kappa, base, tip, warm, u, length_tol, ftol, max_iter):
+    """One target by the same iteration as :func:`_solve_chunk`, on the dense single-pose model.
+
+    ``model`` is the :class:`flexpanel.forward._DenseModel` of the grid; ``target`` and
+    ``scale`` are lists (2 or 3 floats, dimensionless), the lengths and the clamps are in
+    units of L_d. A warm start passes ``warm`` = (u, lam_a, lam_b, pose, J, du/dlam) of
+    a previous solution; a cold one the starting state ``u``. Returns (status, nit, u,
+    lam_a, lam_b, J, du/dlam) at the end (J and du/dlam from the last accepted point;
+    u and the lengths with the converged pose's last step, or the last accepted point).
+    """
+    m = len(target)
+    damping, previous_step, trials, nit = 0.0, math.inf, 0, 0
+    if warm is not None:
+        u, lam_a, lam_b, pose, jacobian, tangent = warm
+        d_state = None                                           # no Newton step at a solution
+        free = True
+        merit = sum(((pose[i] - target[i]) * scale[i]) ** 2 for i in range(m))
+        trial = None
+    else:
+        free, merit, trial = False, math.inf, (u, lam_a, lam_b)
+    while True:
+        if trial is not None:
+            t_u, t_a, t_b = trial
+            t_step, t_tangent, t_pose, t_jacobian = model.linearise(t_u, t_a, t_b, omega, kappa, base, tip)
+            nit += 1
+            t_merit = sum(((t_pose[i] - target[i]) * scale[i]) ** 2 for i in range(m))
+            newton_step = float(np.abs(t_step).max())
+            finite = (math.isfinite(t_merit + float(t_tangent.sum())) and newton_step < fk.RUNAWAY
+                      and float(np.abs(t_u[-3:]).max()) < fk.RUNAWAY)
+            if not free:
+                # Phase 1: Newton at the starting lengths until in the quadratic basin.
+                u, lam_a, lam_b, d_state, tangent, pose, jacobian = t_u, t_a, t_b, t_step, t_tangent, t_pose, t_jacobian
+                if finite and newton_step <= _SWITCH:
+                    free, merit = True, t_merit
+                elif not finite or nit >= _START_ITERATIONS:
+                    return 2, nit, None, None, None, None, None
+                else:
+                    trial = (u + d_state, lam_a, lam_b)
+                    continue
             else:
-                changes[field.name] = replaced(value, new)
-        elif value is None and _pose_arrays(new, (_ROWS, rows.size)) and where.size == n_poses:
-            changes[field.name] = tuple(np.asarray(item)[0][rows] for item in new)  # every pose replaced
-        elif isinstance(value, tuple) or isinstance(new, tuple):
-            changes[field.name] = None  # warm-start data that no longer matches: start without it
-    return dataclasses.replace(base, **changes)
+                trials += 1
+                if finite and t_merit < merit:
+                    u, lam_a, lam_b, d_state, tangent, pose, jacobian = (t_u, t_a, t_b, t_step, t_tangent, t_pose,
+                                                                          t_jacobian)
+                    merit = t_merit
+                    damping = damping / 10 if damping / 10 >= _DAMPING_START else 0.0
+                else:
+                    damping = max(_DAMPING_START, damping * 10)
+                    previous_step = math.inf
+        # The Levenberg-Marquardt step (2 x 2, in floats) and the joint step of the state.
+        r = [(pose[i] - target[i]) * scale[i] for i in range(m)]
+        A = [(jacobian[i][0] * scale[i], jacobian[i][1] * scale[i]) for i in range(m)]
+        n00 = sum(a[0] * a[0] for a in A)
+        n11 = sum(a[1] * a[1] for a in A)
+        n01 = sum(a[0] * a[1] for a in A)
+        g0 = sum(a[0] * ri for a, ri in zip(A, r))
+        g1 = sum(a[1] * ri for a, ri in zip(A, r))
+        a, d = n00 * (1 + damping), n11 * (1 + damping)
+        determinant = a * d - n01 * n01
+        if determinant == 0 or not math.isfinite(determinant):
+            s0 = s1 = math.nan
+        else:
+            s0 = (n01 * g1 - d * g0) / determinant
+            s1 = (n01 * g0 - a * g1) / determinant
+        shrink = 1.0
+        for value, length in ((s0, lam_a), (s1, lam_b)):
+            limit = min(_MAX_LENGTH_STEP, 0.5 * length)
+            if abs(value) > limit:
+                shrink = min(shrink, limit / abs(value))
+        s0, s1 = s0 * shrink, s1 * shrink
+        squared_error = sum(ri * ri for ri in r)
+        predicted = squared_error - sum((ri + ai[0] * s0 + ai[1] * s1) ** 2 for ri, ai in zip(r, A))
+        step_state = tangent @ (s0, s1)
+        if d_state is not None:
+            step_state += d_state
+        size_state = float(np.abs(step_state).max())
+        size_length = max(abs(s0), abs(s1))
+        size = max(size_state, size_length)
+        rate = size / previous_step
+        left_length = size_length * rate if rate <= 0.5 else size_length
+        if size <= _FLOOR or (size * size <= _STATE_TOL
+                              and (left_length <= length_tol or predicted <= ftol * squared_error)):
+            u, lam_a, lam_b = u + step_state, lam_a + s0, lam_b + s1
+            if size > max(_REFRESH, length_tol):                # the derivatives at the solution itself
+                _, tangent, _, jacobian = model.linearise(u, lam_a, lam_b, omega, kappa, base, tip)
+                nit += 1
+            return 0, nit, u, lam_a, lam_b, jacobian, tangent
+        if not math.isfinite(size) or damping > _DAMPING_LIMIT:
+            return 3, nit, u, lam_a, lam_b, jacobian, tangent
+        if trials >= max_iter:
+            return 1, nit, u, lam_a, lam_b, jacobian, tangent
+        previous_step = size
+        trial = (u + step_state, lam_a + s0, lam_b + s1)
 
 
-def _result(lengths, base, poses, pose_jacobian, target, scale, status, nit, nfev, shape):
-    """Assemble the NumericalIKResult in the target's shape."""
+def _single(x_M, z_M, beta, position_only, L_d, geometry, weight, k, initial, xtol, ftol, max_iter, grid):
+    """One target (Python floats) on the lean path: :func:`_solve_one`, results built directly."""
+    width, base, tip, ratio = geometry
+    clamps = base + tip
+    model = fk.dense_model(grid)
+    target = [x_M / L_d, z_M / L_d] if position_only else [x_M / L_d, z_M / L_d, beta]
+    scale = [1.0, 1.0] if position_only else [1.0, 1.0, weight / L_d]
+    omega = width / L_d
+    warm = None
+    if isinstance(initial, NumericalIKResult):
+        forward = initial.forward
+        continuation = forward.continuation
+        lam_a, lam_b = (float(value) for value in continuation[1])
+        phi = np.asarray(forward.phi_nodes)
+        force_x, force_z = (float(value) * L_d**2 for value in forward.force)
+        u = model.state(phi, -float(phi[0, -1]), force_x, force_z)
+        pose = [float(forward.x_M) / L_d, float(forward.z_M) / L_d, float(forward.beta)]
+        jacobian = np.asarray(initial.jacobian).tolist()
+        jacobian[2] = [jacobian[2][0] * L_d, jacobian[2][1] * L_d]
+        tangent = np.concatenate((np.asarray(continuation[2])[:, 1:-1].reshape(-1, 2), continuation[3]))
+        warm = (u, lam_a, lam_b, pose, jacobian, tangent)
+        start = None
+    else:
+        if initial is None:
+            start = _closed_form_start_scalar(x_M, z_M, beta, position_only, k, L_d, base, tip)
+        else:
+            start = initial
+        lam_a, lam_b = (start[0] - clamps) / L_d, (start[1] - clamps) / L_d
+        theta = lam_a - lam_b
+        couple = -theta * (1.0 / lam_a + ratio / lam_b) / omega
+        m = model.m
+        u = np.empty(model.size)
+        u[:m] = -theta * grid.nodes[1:-1]
+        u[m:2 * m] = u[:m]
+        u[2 * m:] = (theta, couple * math.cos(theta), -couple * math.sin(theta))
+    status, nit, u, lam_a, lam_b, jacobian, tangent = _solve_one(
+        model, target, scale, lam_a, lam_b, omega, ratio, base / L_d, tip / L_d, warm, u, xtol / L_d, ftol, max_iter
+    )
+    if status == 2:
+        return None, nit
+    if status != 0:
+        # Stopped short: the forward model solved at the last accepted lengths.
+        phi = model.angles(u)[None].copy()
+        globals_ = u[None, 2 * model.m:].copy()
+        geo = np.array([[omega, 1.0, ratio]])
+        fk.newton(phi, globals_, np.array([[lam_a, lam_b]]), geo, grid, _STATE_TOL, 30)
+        u = model.state(phi[0], *globals_[0])
+    return (status, nit, u, lam_a, lam_b, jacobian, tangent), nit
+
+
+def _closed_form_start_scalar(x_M, z_M, beta, position_only, k, L_d, base, tip):
+    """:func:`_closed_form_start` for Python floats (the array path where it would refuse)."""
+    if position_only:
+        x_arc = x_M - base
+        offset = z_M + L_d / 2
+        if not (x_arc > 0 and abs(offset) <= x_arc):
+            return _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip)
+        beta = 2.0 * math.atan2(-offset, x_arc) + 0.0
+    if base or tip:
+        x_M, z_M = x_M - base - tip * math.cos(beta), z_M + tip * math.sin(beta)
+    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
+    return float(L_a) + base + tip, float(L_b) + base + tip
+
+
+def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geometry, weight):
+    """The NumericalIKResult (and its ForwardResult) of :func:`_single`, built from floats."""
+    width, base, tip, ratio = geometry
+    grid = model.grid
+    nan = math.nan
+    if solution is None:                                        # the forward model failed at the start
+        status = 2
+        phi = np.full((2, model.n), nan)
+        lam_a = lam_b = force_x = force_z = residual = nan
+        tangent = np.full((model.size, 2), nan)
+        jacobian = [[nan, nan]] * 3
+        forward_ok = False
+        x_A = z_A = x_B = z_B = slope_a = slope_b = nan
+    else:
+        status, nit, u, lam_a, lam_b, jacobian, tangent = solution
+        omega = width / L_d
+        residual, phi, cosines, sines, (slope_a, slope_b) = model.residual(u, lam_a, lam_b, omega, ratio, details=True)
+        end = float(u[2 * model.m])
+        shift_x, shift_z = base + tip * math.cos(end), -tip * math.sin(end)
+        x_A, z_A = L_d * lam_a * cosines[0] + shift_x, L_d * lam_a * sines[0] + shift_z
+        x_B, z_B = L_d * lam_b * cosines[1] + shift_x, L_d * (lam_b * sines[1] - 1.0) + shift_z
+        force_x, force_z = float(u[-2]), float(u[-1])
+        limit = max(fk.RESIDUAL_LIMIT, fk.ROUNDOFF_FACTOR * np.abs(grid.D2).max())
+        forward_ok = residual <= limit
+    if not forward_ok:
+        jacobian = [[nan, nan]] * 3
+    f = np.float64
+    forward_status = 0 if forward_ok else (2 if status == 2 else 3)
+    reached_x, reached_z = (x_A + x_B) / 2, (z_A + z_B) / 2
+    reached_beta = math.atan2(x_A - x_B, z_A - z_B) if forward_ok else nan
+    if not forward_ok:
+        reached_x = reached_z = nan
+    jacobian_mm = np.array(jacobian, dtype=float)
+    jacobian_mm[2] /= L_d
+    tangent_phi = np.zeros((2, model.n, 2))
+    tangent_phi[:, 1:-1] = tangent[:2 * model.m].reshape(2, model.m, 2)
+    tangent_phi[:, -1] = -tangent[2 * model.m]
+    if not forward_ok:
+        tangent_phi[:] = nan
+    lam = np.array([lam_a, lam_b])
+    length = lam * L_d
+    forward = ForwardResult(
+        x_M=f(reached_x), z_M=f(reached_z), beta=f(reached_beta), success=np.bool_(forward_ok),
+        status=np.int64(forward_status), message=fk.STATUS_MESSAGES[forward_status],
+        residual=f(residual), nit=np.int64(nit),
+        force=np.array([force_x, force_z]) / L_d**2 if forward_ok else np.full(2, nan),
+        moment_A=f(slope_a / length[0] if forward_ok else nan), moment_B=f(slope_b / length[1] if forward_ok else nan),
+        A=np.array([x_A, z_A]) if forward_ok else np.full(2, nan), B=np.array([x_B, z_B]) if forward_ok else np.full(2, nan),
+        shape_A=None, shape_B=None, phi_nodes=phi if forward_ok else np.full((2, model.n), nan),
+        continuation=(np.array(L_d), lam, tangent_phi, tangent[2 * model.m:] if forward_ok else np.full((3, 2), nan),
+                      np.array(geometry, dtype=float)),
+        jacobian=jacobian_mm,
+    )
+    lengths = (nan, nan) if status == 2 else (L_d * lam_a + base + tip, L_d * lam_b + base + tip)
+    error = np.array([reached_x - x_M, reached_z - z_M, nan if position_only else reached_beta - beta])
+    weighted = error[0] ** 2 + error[1] ** 2 + (0.0 if position_only else (weight * error[2]) ** 2)
+    return NumericalIKResult(
+        L_a=f(lengths[0]), L_b=f(lengths[1]), success=np.bool_(status == 0), status=np.int64(status),
+        message=NUMERICAL_IK_STATUS[status], x_M=f(reached_x), z_M=f(reached_z), beta=f(reached_beta),
+        pose_error=error, residual=f(math.sqrt(weighted)), nit=np.int64(nit), nfev=nit, jacobian=jacobian_mm,
+        forward=forward, angle_weight=nan if position_only else weight, geometry=geometry,
+    )
+
+
+def _result(out, L_d, geo, geometry, offsets, target, scale, grid, shape, nfev, weight, geometry_tuple):
+    """Assemble the NumericalIKResult in the target's shape (and the ForwardResult at its lengths)."""
+    phi, globals_, lam = out.phi, out.globals, out.lam
+    started = out.status != 2
+    settle = out.settle & started
+    if settle.any():
+        # Poses that stopped short: the forward model solved at their last accepted lengths.
+        rows = np.flatnonzero(settle)
+        sub_phi, sub_globals = phi[rows], globals_[rows]
+        fk.newton(sub_phi, sub_globals, lam[rows], geo[rows], grid, _STATE_TOL, 30)
+        phi[rows], globals_[rows] = sub_phi, sub_globals
+    with np.errstate(all="ignore"):
+        F, G = fk.collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
+        residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
+    limit = max(fk.RESIDUAL_LIMIT, fk.ROUNDOFF_FACTOR * np.abs(grid.D2).max())
+    forward_ok = started & (residual <= limit)
+    forward_status = np.where(forward_ok, 0, np.where(started, 3, 2))
+    residual = np.where(np.isfinite(residual), residual, np.nan)
+    forward = fk.forward_result(phi, globals_, lam, L_d, geometry, grid, forward_ok, forward_status, residual, out.nit,
+                          shape, False)
+    jacobian = out.jacobian.copy()
+    jacobian[:, 2] /= L_d[:, None]                             # d beta / d L (rad/mm)
+    jacobian[~forward_ok] = np.nan
+    continuation = fk.continuation_data(L_d, lam, out.tangent_phi, out.tangent_globals, geometry, forward_ok, shape)
+    forward = replace(forward, continuation=continuation, jacobian=fk.shaped(jacobian, shape))
+
+    status = out.status
+    lengths = lam * L_d[:, None] + (offsets[0] + offsets[1]) * L_d[:, None]
+    lengths[~started] = np.nan
+    poses = np.empty((lam.shape[0], 3))
+    poses[:, 0] = np.reshape(forward.x_M, -1)
+    poses[:, 1] = np.reshape(forward.z_M, -1)
+    poses[:, 2] = np.reshape(forward.beta, -1)
+    m = target.shape[1]
     error = np.full(poses.shape, np.nan)
-    error[:, : scale.size] = poses[:, : scale.size] - target
-    residual = np.sqrt(np.sum((error[:, : scale.size] * scale) ** 2, axis=1))
+    error[:, :2] = poses[:, :2] - target[:, :2] * L_d[:, None]
+    if m == 3:
+        error[:, 2] = poses[:, 2] - target[:, 2]
+    mm_scale = np.array([1.0, 1.0, weight])[:m]
+    residual_mm = np.sqrt(np.sum((error[:, :m] * mm_scale) ** 2, axis=1))
     success = status == 0
     message = batch_message(status, NUMERICAL_IK_STATUS)
-    shaped = lambda value: unwrap(value.reshape(shape + value.shape[1:]))  # noqa: E731
+
+    def shaped(value):
+        return unwrap(value.reshape(shape + value.shape[1:]))
+
     return NumericalIKResult(
         L_a=shaped(lengths[:, 0]),
         L_b=shaped(lengths[:, 1]),
@@ -419,9 +1021,11 @@ def _result(lengths, base, poses, pose_jacobian, target, scale, status, nit, nfe
         z_M=shaped(poses[:, 1]),
         beta=shaped(poses[:, 2]),
         pose_error=shaped(error),
-        residual=shaped(residual),
-        nit=shaped(nit),
+        residual=shaped(residual_mm),
+        nit=shaped(out.nit),
         nfev=nfev,
-        jacobian=shaped(pose_jacobian),
-        forward=_map_arrays(base, lambda value: value.reshape(shape + value.shape[1:])[()], (lengths.shape[0],)),
+        jacobian=shaped(jacobian),
+        forward=forward,
+        angle_weight=weight,
+        geometry=geometry_tuple,
     )

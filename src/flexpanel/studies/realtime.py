@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from .._checks import positive_scalar, real_array
+from ..backbone.arc import constant_curvature_pose
 from ..backbone.ik import ik_error_parts, inverse_kinematics
 from ..equilibrium.forward import forward_kinematics
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
@@ -21,6 +22,7 @@ __all__ = [
     "REAL_TIME_BUDGETS",
     "BENCHMARK_TARGETS",
     "PATH_XTOL",
+    "sample_poses",
     "model_grid",
     "model_path",
     "solve_path",
@@ -49,6 +51,17 @@ BENCHMARK_TARGETS = {
 #: Gauss-Newton step from the previous solution already lands this close, so each pose
 #: costs one forward_kinematics call instead of two.
 PATH_XTOL = 1e-4
+
+
+def sample_poses(n, *, L_d, seed=6):
+    """n constant-curvature poses of lengths uniform in [150, 400] mm (both bending directions), seeded.
+
+    Returns
+    -------
+    x_M, z_M, beta : ndarray, shape (n,)
+    """
+    lengths = np.random.default_rng(seed).uniform(150.0, 400.0, size=(2, n))
+    return constant_curvature_pose(lengths[0], lengths[1], L_d=L_d)
 
 
 def model_grid(*, L_d, step=10.0):
