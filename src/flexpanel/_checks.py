@@ -22,6 +22,8 @@ Every check returns the converted value, so that a caller writes
 
 from __future__ import annotations
 
+import functools
+import inspect
 import numbers
 
 import numpy as np
@@ -41,6 +43,7 @@ __all__ = [
     "finite_result",
     "refuse_where",
     "one_dimensional",
+    "nan_outside_domain",
     "unwrap",
 ]
 
@@ -286,3 +289,33 @@ def one_dimensional(name, array, minimum=1):
 def unwrap(array):
     """A 0-d result as a numpy scalar, anything else unchanged (results keep the input's shape)."""
     return array[()] if np.ndim(array) == 0 else array
+
+
+def nan_outside_domain(domain, arrays):
+    """Decorator: check the array arguments named ``arrays`` and raise where the function's result is NaN.
+
+    For closed forms that are NaN outside their domain (an elliptic integral past its
+    modulus, a square root of a negative number). The decorated function refuses
+    non-real arguments (TypeError) and non-finite ones (ValueError), and raises
+    ValueError, naming the arguments at the first NaN (or infinity) of the result, where
+    the inputs lie outside ``domain`` (a text for the message). The function as written,
+    NaN and all, stays available as ``.unchecked``, for solvers that use NaN as a penalty.
+    """
+    def decorate(function):
+        signature = inspect.signature(function)
+
+        @functools.wraps(function)
+        def checked(*args, **kwargs):
+            bound = signature.bind(*args, **kwargs)
+            bound.apply_defaults()
+            values = {name: real_array(name, bound.arguments[name]) for name in arrays}
+            result = function(**{**bound.arguments, **values})
+            for part in (result if isinstance(result, tuple) else (result,)):
+                refuse_where(f"{function.__name__} is undefined here (its domain: {domain})", ~np.isfinite(part),
+                             **values)
+            return result
+
+        checked.unchecked = function
+        return checked
+
+    return decorate

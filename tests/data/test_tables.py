@@ -88,6 +88,20 @@ def test_default_path_is_data_table1():
             id="negative-length",
         ),
         pytest.param(lambda ls: ls[:1], r"no data rows", id="header-only"),
+        pytest.param(lambda ls: [ls[0]] + [line + ",1" for line in ls[1:]],
+                     r"line 2 \(row 1\) has 8 cells, the header has 7", id="one-cell-more-per-row"),
+        pytest.param(lambda ls: ls[:5] + [ls[5].rsplit(",", 1)[0]] + ls[6:],
+                     r"line 6 \(row 5\) has 6 cells, the header has 7", id="one-cell-less"),
+        pytest.param(lambda ls: [ls[0].replace("x_M", "z_M")] + ls[1:],
+                     r"line 1: column name\(s\) \['z_M'\] appear more than once", id="duplicated-column-name"),
+        pytest.param(lambda ls: ls[:3] + ["", "  "] + ls[3:6] + [replace_cell(ls, 6, "x_M", "x")[6]] + ls[7:],
+                     r"row 6 \(line 9\), column 'x_M'", id="line-numbers-after-blank-lines"),
+        pytest.param(lambda ls: replace_cell(ls, 3, "z_M", "-1e-400"),
+                     r"row 3 \(line 4\), column 'z_M': '-1e-400' underflows to 0", id="underflow"),
+        pytest.param(lambda ls: replace_cell(ls, 4, "series", "1.5"),
+                     r"row 4 \(line 5\), column 'series': '1.5' is not an integer", id="non-integer-series"),
+        pytest.param(lambda ls: [ls[0]] + [ls[1].replace("174.06", '"174.06')] + ls[2:],
+                     r"cannot be read as CSV", id="tokenizer-error"),
         pytest.param(lambda ls: [], r"the file is empty", id="empty-file"),
     ],
 )
@@ -101,3 +115,22 @@ def test_bad_table1_is_refused_by_name(tmp_path, edit, expected):
 def test_missing_file(tmp_path):
     with pytest.raises(ValueError, match="no such file"):
         load_table1(tmp_path / "absent.csv")
+
+
+def test_a_file_that_is_not_utf8_is_named_with_its_line(tmp_path):
+    bad = tmp_path / "latin1.csv"
+    bad.write_bytes(TABLE1.read_bytes().replace(b"series", b"s\xe9ries", 1))
+    with pytest.raises(ValueError, match=r"latin1.csv: line 1: not UTF-8 text"):
+        load_table1(bad)
+
+
+def test_zero_is_not_underflow(tmp_path):
+    ok = write_variant(tmp_path, lambda ls: replace_cell(ls, 3, "z_M", "-0.000e0"))
+    assert load_table1(ok).z_M.iloc[2] == 0.0
+
+
+def test_a_relative_path_is_found_from_the_repository_root(monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)  # as from notebooks/: data/table1.csv is not below the working directory
+    assert len(load_table1("data/table1.csv")) == 15
+    with pytest.raises(ValueError, match="data/absent.csv: no such file"):
+        load_table1("data/absent.csv")

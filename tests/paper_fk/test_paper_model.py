@@ -90,10 +90,21 @@ def test_closed_forms_solve_the_differential_equation_of_eq1(panel, lam, theta):
     np.testing.assert_allclose(curvature_end, end_curvature(F, lam, theta, panel), rtol=1e-7)
 
 
-def test_domains_give_nan():
-    assert np.isnan(panel1_length(F, 0.5, 0.3))  # Eq 2's printed domain 0 < lambda_1 < 1
-    assert np.isnan(panel2_length(F, -0.5, 1.2))  # beyond arccos(-lambda): would need an inflection
-    assert np.isnan(panel2_z(F, -1.5, 0.1))
+@pytest.mark.parametrize("function, args, what", [
+    (panel1_length, (F, 0.5, 0.3), "lambda_1 > 1"),  # Eq 2's printed domain 0 < lambda_1 < 1
+    (panel2_length, (F, -0.5, 1.2), "lambda_2 \\+ cos"),  # beyond arccos(-lambda): would need an inflection
+    (panel2_z, (F, -1.5, 0.1), "lambda_2 > -1"),
+])
+def test_outside_the_domain_is_refused_and_unchecked_gives_nan(function, args, what):
+    with pytest.raises(ValueError, match=f"{function.__name__} is undefined here .*{what}.* for f = 2e-05, lam ="):
+        function(*args)
+    assert np.isnan(function.unchecked(*args))
+
+
+@pytest.mark.parametrize("bad, error", [("0.3", TypeError), (None, TypeError), (np.nan, ValueError), (True, TypeError)])
+def test_closed_forms_refuse_bad_arguments(bad, error):
+    with pytest.raises(error, match="theta"):
+        panel1_length(F, 1.3, bad)
 
 
 def test_printed_forms_where_they_depart():

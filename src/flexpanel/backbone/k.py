@@ -59,6 +59,26 @@ def _pairs(delta_L, beta, minimum):
     return delta_L, beta
 
 
+def _scaled(delta_L, beta):
+    """The pairs divided by their largest magnitudes, and the factor that turns a k of them into mm/rad.
+
+    Every estimator is a ratio of sums of products; on values of magnitude <= 1 those sums
+    neither overflow nor underflow, whatever the units of the caller.
+    """
+    scale_L = float(np.max(np.abs(delta_L))) or 1.0
+    scale_beta = float(np.max(np.abs(beta)))
+    return delta_L / scale_L, beta / scale_beta, scale_L / scale_beta
+
+
+def _in_range(name, scaled, factor):
+    """``scaled * factor`` as a float; ValueError if it overflows, or underflows to 0 from a non-zero ``scaled``."""
+    value = scaled * factor
+    if not np.isfinite(value) or (value == 0 and scaled != 0):
+        raise ValueError(f"{name} = {float(scaled)!r} x {float(factor)!r} is out of the range of double precision (overflow "
+                         "or underflow): rescale delta_L or beta")
+    return float(value)
+
+
 def fit_k(delta_L, beta):
     """k of Eq 20, L_a - L_b = k beta, by least squares through the origin.
 
@@ -87,8 +107,8 @@ def fit_k(delta_L, beta):
     >>> print(f"{fit_k([50.0, 100.0], np.radians([13.38, 27.55])):.2f} mm/rad")
     209.14 mm/rad
     """
-    delta_L, beta = _pairs(delta_L, beta, 1)
-    return float(np.dot(beta, delta_L) / np.dot(beta, beta))
+    delta_L, beta, factor = _scaled(*_pairs(delta_L, beta, 1))
+    return _in_range("k", np.dot(beta, delta_L) / np.dot(beta, beta), factor)
 
 
 def k_standard_error(delta_L, beta):
@@ -101,10 +121,10 @@ def k_standard_error(delta_L, beta):
     >>> print(f"{k_standard_error([50.0, 100.0, 150.0], [0.25, 0.5, 0.75]):.3f}")
     0.000
     """
-    delta_L, beta = _pairs(delta_L, beta, 2)
-    k = fit_k(delta_L, beta)
+    delta_L, beta, factor = _scaled(*_pairs(delta_L, beta, 2))
+    k = np.dot(beta, delta_L) / np.dot(beta, beta)
     residual_variance = np.sum((delta_L - k * beta) ** 2) / (delta_L.size - 1)
-    return float(np.sqrt(residual_variance / np.dot(beta, beta)))
+    return _in_range("the standard error of k", np.sqrt(residual_variance / np.dot(beta, beta)), factor)
 
 
 def k_mean_ratio(delta_L, beta):
@@ -120,7 +140,9 @@ def k_mean_ratio(delta_L, beta):
     delta_L, beta = _pairs(delta_L, beta, 1)
     if np.any(beta == 0):
         raise ValueError("k_mean_ratio needs every beta non-zero; got beta = 0.0")
-    return float(np.mean(delta_L / beta))
+    scaled_L, scaled_beta, factor = _scaled(delta_L, beta)
+    ratios = scaled_L / scaled_beta  # each at most 1 / min|beta/max|beta||: may overflow for wild ranges
+    return _in_range("the mean ratio", float(np.mean(ratios)), factor)
 
 
 def fit_k_with_intercept(delta_L, beta):
@@ -140,9 +162,12 @@ def fit_k_with_intercept(delta_L, beta):
     delta_L, beta = _pairs(delta_L, beta, 2)
     if np.ptp(beta) == 0:
         raise ValueError("fit_k_with_intercept needs at least two distinct beta values")
-    beta_mean, delta_mean = beta.mean(), delta_L.mean()
-    slope = np.dot(beta - beta_mean, delta_L - delta_mean) / np.dot(beta - beta_mean, beta - beta_mean)
-    return float(slope), float(delta_mean - slope * beta_mean)
+    scaled_L, scaled_beta, factor = _scaled(delta_L, beta)
+    beta_mean, delta_mean = scaled_beta.mean(), scaled_L.mean()
+    slope = np.dot(scaled_beta - beta_mean, scaled_L - delta_mean) / np.dot(scaled_beta - beta_mean,
+                                                                          scaled_beta - beta_mean)
+    scale_L = float(np.max(np.abs(delta_L))) or 1.0
+    return _in_range("k", slope, factor), float((delta_mean - slope * beta_mean) * scale_L)
 
 
 def fit_k_reversed(delta_L, beta):
@@ -155,11 +180,11 @@ def fit_k_reversed(delta_L, beta):
     >>> print(f"{fit_k_reversed([50.0, 100.0], [0.25, 0.5]):.1f}")
     200.0
     """
-    delta_L, beta = _pairs(delta_L, beta, 1)
+    delta_L, beta, factor = _scaled(*_pairs(delta_L, beta, 1))
     cross = np.dot(delta_L, beta)
     if cross == 0:
         raise ValueError("sum(delta_L * beta) is zero: the reversed fit is undetermined")
-    return float(np.dot(delta_L, delta_L) / cross)
+    return _in_range("k", np.dot(delta_L, delta_L) / cross, factor)
 
 
 def leave_one_out_k(delta_L, beta):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import positive_scalar
+from .._checks import nan_outside_domain, positive_scalar
 from ..data import differs_from_printed
 from .arc import backbone_arc, backbone_length_eq18
 
@@ -47,6 +47,7 @@ __all__ = [
 ]
 
 
+@nan_outside_domain("away from the straight pose, 2 z_M + L_d != 0", ("x_M", "z_M", "L_d"))
 def centre_offset_eq12(x_M, z_M, L_d):
     """z_o solved from Eq 12 as printed, (L_d/2 - z_o)^2 = x_M^2 + (z_M + z_o)^2.
 
@@ -59,6 +60,7 @@ def centre_offset_eq12(x_M, z_M, L_d):
     return (L_d**2 / 4 - x_M**2 - z_M**2) / (2 * z_M + L_d)
 
 
+@nan_outside_domain("away from the straight pose, 2 z_M + L_d != 0", ("x_M", "z_M", "L_d"))
 def centre_offset_eq13(x_M, z_M, L_d):
     """Eq 13 as printed, z_o = (x_M^2 + z_M^2 - L_d^2/4) / (2 z_M + L_d): the centre's Z.
 
@@ -69,6 +71,7 @@ def centre_offset_eq13(x_M, z_M, L_d):
     return (x_M**2 + z_M**2 - L_d**2 / 4) / (2 * z_M + L_d)
 
 
+@nan_outside_domain("away from the straight pose, 2 z_M + L_d != 0", ("z_o", "L_d"))
 def radius_eq14_printed(z_o, L_d):
     """Eq 14 as printed, r = -(z_o - L_d/2).
 
@@ -78,6 +81,7 @@ def radius_eq14_printed(z_o, L_d):
     return -(np.asarray(z_o, float) - L_d / 2)
 
 
+@nan_outside_domain("away from the straight pose, 2 z_M + L_d != 0", ("z_o", "L_d"))
 def radius_eq14_corrected(z_o, L_d):
     """Eq 14 with the sign of L_d/2 corrected, r = -(z_o + L_d/2), for a centre (0, z_o) below M'.
 
@@ -87,6 +91,7 @@ def radius_eq14_corrected(z_o, L_d):
     return -(np.asarray(z_o, float) + L_d / 2)
 
 
+@nan_outside_domain("away from the straight pose, 2 z_M + L_d != 0", ("x_M", "z_M", "z_o"))
 def end_angle_eq16(x_M, z_M, z_o):
     """Eq 16 as printed, theta = arctan(x_M / (z_M - z_o)).
 
@@ -97,6 +102,7 @@ def end_angle_eq16(x_M, z_M, z_o):
     return np.arctan(x_M / (z_M - np.asarray(z_o, float)))
 
 
+@nan_outside_domain("away from the straight pose, 2 z_M + L_d != 0", ("x_M", "z_M", "L_d"))
 def backbone_length_eq18_printed(x_M, z_M, L_d):
     """Eq 18 character for character, arctan numerator "2 x_M z_M + L_d" included.
 

@@ -31,7 +31,7 @@ import pandas as pd
 from scipy.optimize import minimize
 from scipy.special import ellipeinc, ellipkinc
 
-from .._checks import choice, count, positive_scalar, real_array
+from .._checks import choice, count, nan_outside_domain, positive_scalar, real_array
 
 __all__ = [
     "panel1_length",
@@ -67,6 +67,7 @@ def _panel1_amplitude(lam, theta):
     return np.arcsin(np.sqrt(np.clip((lam + 1) * half / (lam - np.cos(theta)), 0.0, 1.0)))
 
 
+@nan_outside_domain("f > 0, lambda_1 > 1", ("f", "lam", "theta"))
 def panel1_length(f, lam, theta):
     """Arc length of the tension panel (panel 1) with end slope theta (Eq 2).
 
@@ -87,7 +88,12 @@ def panel1_length(f, lam, theta):
     Returns
     -------
     ndarray
-        Length (mm). NaN outside the domain.
+        Length (mm).
+
+    Raises
+    ------
+    ValueError
+        Outside the domain (``.unchecked`` returns NaN there instead).
 
     Examples
     --------
@@ -101,6 +107,7 @@ def panel1_length(f, lam, theta):
     return np.where((lam > 1) & (f > 0), out, np.nan)
 
 
+@nan_outside_domain("f > 0, lambda_1 > 1", ("f", "lam", "theta"))
 def panel1_x(f, lam, theta):
     """X extent of the tension panel (panel 1), x = int cos(theta) ds (Eq 5, re-derived).
 
@@ -123,6 +130,7 @@ def panel1_x(f, lam, theta):
     return np.where((lam > 1) & (f > 0), out, np.nan)
 
 
+@nan_outside_domain("f > 0, lambda_1 >= 1", ("f", "lam", "theta"))
 def panel1_z(f, lam, theta):
     """Deflection of the tension panel toward the bending side (Eq 7).
 
@@ -170,6 +178,7 @@ def _panel2_branches(f, lam, theta):
     return length, x
 
 
+@nan_outside_domain("f > 0, lambda_2 > -1, lambda_2 + cos(theta) >= 0", ("f", "lam", "theta"))
 def panel2_length(f, lam, theta):
     """Arc length of the compression panel (panel 2) with end slope theta (Eq 3).
 
@@ -190,7 +199,12 @@ def panel2_length(f, lam, theta):
     Returns
     -------
     ndarray
-        Length (mm); NaN outside the domain.
+        Length (mm).
+
+    Raises
+    ------
+    ValueError
+        Outside the domain (``.unchecked`` returns NaN there instead).
 
     Examples
     --------
@@ -200,6 +214,7 @@ def panel2_length(f, lam, theta):
     return _panel2_branches(*_as_arrays(f, lam, theta))[0]
 
 
+@nan_outside_domain("f > 0, lambda_2 > -1, lambda_2 + cos(theta) >= 0", ("f", "lam", "theta"))
 def panel2_x(f, lam, theta):
     """X extent of the compression panel (panel 2), both branches of Eq 6.
 
@@ -216,6 +231,7 @@ def panel2_x(f, lam, theta):
     return _panel2_branches(*_as_arrays(f, lam, theta))[1]
 
 
+@nan_outside_domain("f > 0, lambda_2 > -1, lambda_2 + cos(theta) >= 0", ("f", "lam", "theta"))
 def panel2_z(f, lam, theta):
     """Deflection of the compression panel toward the bending side (Eq 8 without L_d).
 
@@ -234,6 +250,7 @@ def panel2_z(f, lam, theta):
     return np.where((lam > -1) & (f > 0) & (lam + np.cos(theta) >= 0), out, np.nan)
 
 
+@nan_outside_domain("f > 0 and a non-negative first integral at the end", ("f", "lam", "theta"))
 def end_curvature(f, lam, theta, panel):
     """End moment per unit EI, M_{i,L}/EI = sqrt(2 f (lambda_1 - cos theta)) or sqrt(2 f (lambda_2 + cos theta)).
 
@@ -300,6 +317,7 @@ def moment_balance(kappa_1, kappa_2, f, L_d, beta, form="derived"):
     raise ValueError(f"form must be 'derived' or 'printed', got {form!r}")
 
 
+@nan_outside_domain("the domains of Eqs 5-8 for both panels", ("f", "theta_1", "theta_2", "lambda_1", "lambda_2"))
 def end_points(f, theta_1, theta_2, lambda_1, lambda_2, *, L_d, side):
     """End points A and B of the two panels (Eqs 5–8 in this module's reading).
 
@@ -327,8 +345,8 @@ def end_points(f, theta_1, theta_2, lambda_1, lambda_2, *, L_d, side):
     """
     if side not in (-1, 1):
         raise ValueError(f"side must be -1 or +1, got {side!r}")
-    inside = np.array([panel1_x(f, lambda_1, theta_1), side * panel1_z(f, lambda_1, theta_1)], dtype=float)
-    outside = np.array([panel2_x(f, lambda_2, theta_2), side * panel2_z(f, lambda_2, theta_2)], dtype=float)
+    inside = np.array([panel1_x.unchecked(f, lambda_1, theta_1), side * panel1_z.unchecked(f, lambda_1, theta_1)], dtype=float)
+    outside = np.array([panel2_x.unchecked(f, lambda_2, theta_2), side * panel2_z.unchecked(f, lambda_2, theta_2)], dtype=float)
     if side > 0:  # bend toward +Z: A (base C) is inside, B (base D) outside
         return inside, outside + [0.0, -L_d]
     return outside, inside + [0.0, -L_d]
@@ -338,7 +356,7 @@ def _lambda_for_length(panel, f, theta, length):
     """lambda_i that gives panel i the given length at end slope theta (a 1-D root of Eq 2 or 3)."""
     from scipy.optimize import brentq
 
-    fun = panel1_length if panel == 1 else panel2_length
+    fun = panel1_length.unchecked if panel == 1 else panel2_length.unchecked
     low = 1.0 + 1e-14 if panel == 1 else max(-1.0, -np.cos(theta)) + 1e-14
     g = lambda lam: float(fun(f, lam, theta)) - length  # noqa: E731  (length falls as lambda grows)
     high = 2.0
@@ -392,7 +410,7 @@ def tip_slope_closure(L_a, L_b, f, *, L_d):
     def state(theta):
         lam1 = _lambda_for_length(1, f, theta, L_in)
         lam2 = _lambda_for_length(2, f, theta, L_out)
-        A, B = end_points(f, theta, theta, lam1, lam2, L_d=L_d, side=side)
+        A, B = end_points.unchecked(f, theta, theta, lam1, lam2, L_d=L_d, side=side)
         tangent = np.array([np.cos(theta), side * np.sin(theta)])
         normal = np.array([-side * np.sin(theta), np.cos(theta)])
         return lam1, lam2, (A - B) @ tangent, (A - B) @ normal - L_d
@@ -406,7 +424,7 @@ def tip_slope_closure(L_a, L_b, f, *, L_d):
     i = change[0]
     theta = brentq(lambda t: state(t)[2], grid[i], grid[i + 1], xtol=1e-14)
     lam1, lam2, _, gap = state(theta)
-    k1, k2 = end_curvature(f, lam1, theta, 1), end_curvature(f, lam2, theta, 2)
+    k1, k2 = end_curvature.unchecked(f, lam1, theta, 1), end_curvature.unchecked(f, lam2, theta, 2)
     return {"theta": theta, "lambda_1": lam1, "lambda_2": lam2, "normal_gap": float(gap),
             "moment_residual": float(moment_balance(k1, k2, f, L_d, theta))}
 
@@ -564,10 +582,10 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
             v = _to_lambdas(u)
             p, th1, th2, lam1, lam2 = v
             f = p / L_d**2
-            A, B = end_points(f, th1, th2, lam1, lam2, L_d=L_d, side=side)
+            A, B = end_points.unchecked(f, th1, th2, lam1, lam2, L_d=L_d, side=side)  # NaN: SLSQP's penalty below
             beta = platform_pose(A, B)[2]
-            k1, k2 = end_curvature(f, lam1, th1, 1), end_curvature(f, lam2, th2, 2)
-            lengths = (panel1_length(f, lam1, th1), panel2_length(f, lam2, th2))
+            k1, k2 = end_curvature.unchecked(f, lam1, th1, 1), end_curvature.unchecked(f, lam2, th2, 2)
+            lengths = (panel1_length.unchecked(f, lam1, th1), panel2_length.unchecked(f, lam2, th2))
             evaluated[key] = (v, f, A, B, beta, k1, k2, lengths)
         return evaluated[key]
 

@@ -3,7 +3,8 @@
 Only for the comparison in notebook 05b: the model itself is :mod:`flexpanel.paper_fk.model`.
 Per unit EI: ``f = F_x/EI`` (1/mm^2); k denotes the modulus as printed, passed as the
 parameter m = k^2 (also m > 1, through the reciprocal-modulus transformation, so that a
-printed form is evaluated wherever it is real). NaN where the printed form is not real.
+printed form is evaluated wherever it is real). Where a printed form is not real it is refused
+(ValueError; ``.unchecked`` gives NaN).
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import pandas as pd
 from scipy.integrate import quad
 from scipy.special import ellipeinc, ellipkinc
 
-from .._checks import choice, positive_scalar, real_scalar
+from .._checks import choice, nan_outside_domain, positive_scalar, real_scalar
 from . import model
 
 __all__ = ["eq2_printed_length", "eq3_printed_length", "eq5_printed_x", "eq6_printed_x_branch2", "eq8_printed_z",
@@ -51,6 +52,7 @@ def _ellipf(phi, m):
     return np.where(m > 1, high, ellipkinc(phi, np.minimum(m, 1.0)))
 
 
+@nan_outside_domain("where the printed form is real", ("f", "lam", "theta"))
 def eq2_printed_length(f, lam, theta):
     """Eq 2, second form: sqrt(2/f)/sqrt(lam+1) F(arcsin sqrt((lam+1)(1-cos)/(2(lam-cos))), sqrt(2/(1+lam))).
 
@@ -65,6 +67,7 @@ def eq2_printed_length(f, lam, theta):
         return np.sqrt(2 / f) / np.sqrt(lam + 1) * _ellipf(phi, 2 / (1 + lam))
 
 
+@nan_outside_domain("where the printed form is real", ("f", "lam", "theta"))
 def eq3_printed_length(f, lam, theta):
     """Eq 3, second form: sqrt(2/f)/sqrt(lam+1) F(theta/2, k = sqrt((1+lam)/2)).
 
@@ -77,6 +80,7 @@ def eq3_printed_length(f, lam, theta):
         return np.sqrt(2 / f) / np.sqrt(lam + 1) * _ellipf(0.5 * theta, (1 + lam) / 2)
 
 
+@nan_outside_domain("where the printed form is real", ("f", "lam", "theta"))
 def eq5_printed_x(f, lam, theta):
     """Eq 5 with its symbol "Π" read as F (the only elliptic integral of its argument list printed
     elsewhere): sqrt(2/(f(lam+1))) (1 - lam) F(phi, sqrt(2/(1+lam))), phi as in Eq 2.
@@ -92,6 +96,7 @@ def eq5_printed_x(f, lam, theta):
         return np.sqrt(2 / (f * (lam + 1))) * (1 - lam) * _ellipf(phi, 2 / (1 + lam))
 
 
+@nan_outside_domain("where the printed form is real", ("f", "lam", "theta"))
 def eq6_printed_x_branch2(f, lam, theta):
     """Eq 6, second branch: sqrt(2/f) {2 E(b, sqrt((1+lam)/2)) - F(b, sqrt((1+lam)/2))},
     b = arcsin sqrt((1 - cos theta)/(lam + 1)) (the missing arcsin of the printed F restored).
@@ -107,6 +112,7 @@ def eq6_printed_x_branch2(f, lam, theta):
         return np.sqrt(2 / f) * (2 * ellipeinc(b, n) - ellipkinc(b, n))
 
 
+@nan_outside_domain("where the printed form is real", ("f", "lam", "theta", "L_d"))
 def eq8_printed_z(f, lam, theta, L_d):
     """Eq 8: sqrt(2/f) (sqrt(lam + cos theta) - sqrt(lam + 1)) - L_d.
 
