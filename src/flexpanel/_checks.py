@@ -43,6 +43,8 @@ __all__ = [
     "finite_result",
     "refuse_where",
     "one_dimensional",
+    "within_scale",
+    "SCALE_RANGE",
     "nan_outside_domain",
     "unwrap",
 ]
@@ -291,6 +293,31 @@ def unwrap(array):
     return array[()] if np.ndim(array) == 0 else array
 
 
+#: The scales a dimensionless model is solved for: a length between 1e-3 and 1e3 times the reference.
+SCALE_RANGE = (1e-3, 1e3)
+
+
+def within_scale(name, value, reference, reference_name, *, low=SCALE_RANGE[0], high=SCALE_RANGE[1]):
+    """ValueError unless low <= |value| / reference <= high everywhere (``low=0`` for quantities that may vanish).
+
+    The models are solved in units of a reference length (L_d); far outside these
+    scales the arithmetic overflows or underflows long before the mechanics means
+    anything, so such inputs are refused by name rather than solved into nan.
+
+    >>> within_scale("L_a", 3e6, 210.0, "L_d")
+    Traceback (most recent call last):
+    ...
+    ValueError: L_a / L_d = 14285.714285714286 is outside [0.001, 1000.0], the scales this model is solved for
+    """
+    with np.errstate(all="ignore"):
+        ratio = np.abs(np.asarray(value, dtype=float)) / np.asarray(reference, dtype=float)
+    bad = ~((ratio >= low) & (ratio <= high))
+    if bad.any():
+        first = float(np.ravel(np.broadcast_to(ratio, bad.shape)[bad])[0])
+        raise ValueError(f"{name} / {reference_name} = {first!r} is outside [{low}, {high}], the scales this model is "
+                         "solved for")
+
+
 def nan_outside_domain(domain, arrays):
     """Decorator: check the array arguments named ``arrays`` and raise where the function's result is NaN.
 
@@ -309,7 +336,8 @@ def nan_outside_domain(domain, arrays):
             bound = signature.bind(*args, **kwargs)
             bound.apply_defaults()
             values = {name: real_array(name, bound.arguments[name]) for name in arrays}
-            result = function(**{**bound.arguments, **values})
+            with np.errstate(all="ignore"):  # an overflow shows as a non-finite result, refused below
+                result = function(**{**bound.arguments, **values})
             for part in (result if isinstance(result, tuple) else (result,)):
                 refuse_where(f"{function.__name__} is undefined here (its domain: {domain})", ~np.isfinite(part),
                              **values)

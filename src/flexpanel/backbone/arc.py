@@ -157,24 +157,26 @@ def backbone_arc(x_M, z_M, L_d):
     L_d = positive_array("L_d", L_d, "mm")
     x_M, z_M, L_d = broadcast(x_M=x_M, z_M=z_M, L_d=L_d)
 
-    offset = z_M + L_d / 2  # w: height of M above the start point M'
-    if np.any(np.abs(offset) > x_M):
-        bad = np.flatnonzero(np.ravel(np.abs(offset) > x_M))[0]
-        raise ValueError(
-            f"z_M = {float(np.ravel(z_M)[bad])!r} with x_M = {float(np.ravel(x_M)[bad])!r}, "
-            f"L_d = {float(np.ravel(L_d)[bad])!r}: "
-            "the arc from M' would turn by more than pi/2 (|z_M + L_d/2| > x_M), outside Eq 15's range"
-        )
-    # The tangent-chord angle is half the arc's turning angle; "+ 0.0" turns -0.0 into 0.0.
-    theta = 2.0 * np.arctan2(-offset, x_M) + 0.0
-    L_m = finite_result("L_m", arc_length(x_M, z_M, L_d), x_M=x_M, z_M=z_M, L_d=L_d)  # Eq 17, chord form
-    curvature = theta / L_m
-    refuse_where("the curvature theta / L_m underflows to 0", (curvature == 0) & (theta != 0), x_M=x_M, z_M=z_M, L_d=L_d)
-    straight = curvature == 0
-    safe = np.where(straight, 1.0, curvature)  # never divide by zero, so never warn
-    r = np.where(straight, np.inf, 1.0 / np.abs(safe))  # Eq 14, sign corrected
-    # Eq 13: the centre lies on the side the arc bends to; at infinity when straight.
-    z_o = np.where(straight, -np.inf, -L_d / 2 - 1.0 / safe)
+    with np.errstate(all="ignore"):  # an overflow of huge inputs is refused by name, below
+        offset = finite_result("z_M + L_d/2", z_M + L_d / 2, z_M=z_M, L_d=L_d)  # w: M's height above M'
+        if np.any(np.abs(offset) > x_M):
+            bad = np.flatnonzero(np.ravel(np.abs(offset) > x_M))[0]
+            raise ValueError(
+                f"z_M = {float(np.ravel(z_M)[bad])!r} with x_M = {float(np.ravel(x_M)[bad])!r}, "
+                f"L_d = {float(np.ravel(L_d)[bad])!r}: "
+                "the arc from M' would turn by more than pi/2 (|z_M + L_d/2| > x_M), outside Eq 15's range"
+            )
+        # The tangent-chord angle is half the arc's turning angle; "+ 0.0" turns -0.0 into 0.0.
+        theta = 2.0 * np.arctan2(-offset, x_M) + 0.0
+        L_m = finite_result("L_m", arc_length(x_M, z_M, L_d), x_M=x_M, z_M=z_M, L_d=L_d)  # Eq 17, chord form
+        curvature = theta / L_m
+        refuse_where("the curvature theta / L_m underflows to 0", (curvature == 0) & (theta != 0), x_M=x_M, z_M=z_M,
+                     L_d=L_d)
+        straight = curvature == 0
+        safe = np.where(straight, 1.0, curvature)  # never divide by zero, so never warn
+        r = np.where(straight, np.inf, 1.0 / np.abs(safe))  # Eq 14, sign corrected
+        # Eq 13: the centre lies on the side the arc bends to; at infinity when straight.
+        z_o = np.where(straight, -np.inf, -L_d / 2 - 1.0 / safe)
     return BackboneArc(z_o=unwrap(z_o), r=unwrap(r), theta=unwrap(theta), L_m=unwrap(L_m), curvature=unwrap(curvature))
 
 
@@ -217,13 +219,15 @@ def backbone_length_eq18(x_M, z_M, L_d):
     z_M = real_array("z_M", z_M)
     L_d = positive_array("L_d", L_d, "mm")
     x_M, z_M, L_d = broadcast(x_M=x_M, z_M=z_M, L_d=L_d)
-    twice_offset = 2 * z_M + L_d
-    if np.any(twice_offset == 0):
-        raise ValueError(f"z_M = -L_d/2 = {float(np.ravel(z_M)[np.ravel(twice_offset == 0)][0])!r}: Eq 18 is 0/0 there")
-    if np.any(np.abs(twice_offset) >= 2 * x_M):
-        raise ValueError("|z_M + L_d/2| >= x_M: theta >= pi/2, outside Eq 18's arctan branch")
-    radius_signed = -(x_M**2 + (z_M + L_d / 2) ** 2) / twice_offset
-    theta_signed = np.arctan(x_M * twice_offset / ((z_M + L_d / 2) ** 2 - x_M**2))
+    with np.errstate(all="ignore"):  # an overflow of huge inputs is refused by name, below
+        twice_offset = 2 * z_M + L_d
+        if np.any(twice_offset == 0):
+            raise ValueError(f"z_M = -L_d/2 = {float(np.ravel(z_M)[np.ravel(twice_offset == 0)][0])!r}: Eq 18 is 0/0 there")
+        if np.any(np.abs(twice_offset) >= 2 * x_M):
+            raise ValueError("|z_M + L_d/2| >= x_M: theta >= pi/2, outside Eq 18's arctan branch")
+        radius_signed = -(x_M**2 + (z_M + L_d / 2) ** 2) / twice_offset
+        theta_signed = np.arctan(x_M * twice_offset / ((z_M + L_d / 2) ** 2 - x_M**2))
+        finite_result("Eq 18's L_m", radius_signed * theta_signed, x_M=x_M, z_M=z_M, L_d=L_d)
     return unwrap(radius_signed * theta_signed)
 
 
@@ -269,11 +273,14 @@ def arc_pose(L_m, theta, L_d):
     if np.any(np.abs(theta) >= np.pi):
         raise ValueError(f"theta must satisfy |theta| < pi; got theta = {float(np.ravel(theta)[np.ravel(np.abs(theta) >= np.pi)][0])!r}")
     L_m, theta, L_d = broadcast(L_m=L_m, theta=theta, L_d=L_d)
-    half = theta / 2
-    chord_ratio = np.sinc(half / np.pi)  # sin(theta/2)/(theta/2) = chord / L_m
-    x_M = L_m * chord_ratio * np.cos(half)
-    # 1 - cos(theta) = 2 sin^2(theta/2): no cancellation for small theta.
-    z_M = -L_d / 2 - L_m * chord_ratio * np.sin(half)
+    with np.errstate(all="ignore"):  # an overflow of huge inputs is refused by name, below
+        half = theta / 2
+        chord_ratio = np.sinc(half / np.pi)  # sin(theta/2)/(theta/2) = chord / L_m
+        x_M = L_m * chord_ratio * np.cos(half)
+        # 1 - cos(theta) = 2 sin^2(theta/2): no cancellation for small theta.
+        z_M = -L_d / 2 - L_m * chord_ratio * np.sin(half)
+    for name, value in (("x_M", x_M), ("z_M", z_M)):
+        finite_result(name, value, L_m=L_m, theta=theta, L_d=L_d)
     return unwrap(x_M), unwrap(z_M)
 
 
@@ -316,10 +323,11 @@ def constant_curvature_pose(L_a, L_b, *, L_d):
     L_a = positive_array("L_a", L_a, "mm")
     L_b = positive_array("L_b", L_b, "mm")
     L_d = positive_array("L_d", L_d, "mm")
-    theta = (L_a - L_b) / L_d
-    if np.any(np.abs(theta) >= np.pi):
+    with np.errstate(all="ignore"):  # an overflow shows as |theta| = inf, refused below
+        theta = (L_a - L_b) / L_d
+    if np.any(~(np.abs(theta) < np.pi)):
         raise ValueError(
-            f"|L_a - L_b| / L_d must be < pi; got (L_a - L_b)/L_d = {float(np.ravel(theta)[np.ravel(np.abs(theta) >= np.pi)][0])!r}"
+            f"|L_a - L_b| / L_d must be < pi; got (L_a - L_b)/L_d = {float(np.ravel(theta)[np.ravel(~(np.abs(theta) < np.pi))][0])!r}"
         )
     x_M, z_M = arc_pose((L_a + L_b) / 2, theta, L_d)
     return x_M, z_M, unwrap(np.broadcast_to(theta, np.shape(x_M)).copy())
@@ -352,5 +360,9 @@ def platform_points(x_M, z_M, beta, L_d):
     """
     x_M, z_M, beta = real_array("x_M", x_M), real_array("z_M", z_M), real_array("beta", beta)
     half = positive_array("L_d", L_d, "mm") / 2
-    dx, dz = half * np.sin(beta), half * np.cos(beta)
-    return (unwrap(x_M + dx), unwrap(z_M + dz)), (unwrap(x_M - dx), unwrap(z_M - dz))
+    with np.errstate(all="ignore"):  # an overflow of huge inputs is refused by name, below
+        dx, dz = half * np.sin(beta), half * np.cos(beta)
+        points = (x_M + dx, z_M + dz, x_M - dx, z_M - dz)
+    for name, value in zip(("x_A", "z_A", "x_B", "z_B"), points):
+        finite_result(name, value, x_M=x_M, z_M=z_M, beta=beta, L_d=L_d)
+    return (unwrap(points[0]), unwrap(points[1])), (unwrap(points[2]), unwrap(points[3]))

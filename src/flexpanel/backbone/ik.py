@@ -203,7 +203,11 @@ def ik_percent_errors(x_M, z_M, beta, L_a, L_b, *, k, L_d):
     """
     L_a, L_b = positive_array("L_a", L_a, "mm"), positive_array("L_b", L_b, "mm")
     ik_a, ik_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
-    return unwrap(100 * (ik_a - L_a) / L_a), unwrap(100 * (ik_b - L_b) / L_b)
+    with np.errstate(all="ignore"):  # an overflow of huge inputs is refused by name, below
+        errors = 100 * (ik_a - L_a) / L_a, 100 * (ik_b - L_b) / L_b
+    for name, error in zip(("error_a", "error_b"), errors):
+        finite_result(name, error, L_a=L_a, L_b=L_b)
+    return unwrap(errors[0]), unwrap(errors[1])
 
 
 def ik_error_parts(x_M, z_M, beta, L_a, L_b, *, k, L_d):
@@ -226,8 +230,13 @@ def ik_error_parts(x_M, z_M, beta, L_a, L_b, *, k, L_d):
     """
     L_a, L_b = positive_array("L_a", L_a, "mm"), positive_array("L_b", L_b, "mm")
     beta = real_array("beta", beta)
-    e_L = backbone_arc(x_M, z_M, L_d).L_m - (L_a + L_b) / 2  # Eq 19's error
-    half_residual = (positive_scalar("k", k, "mm/rad") * beta - (L_a - L_b)) / 2  # Eq 20's, halved
+    k = positive_scalar("k", k, "mm/rad")
+    L_m = backbone_arc(x_M, z_M, L_d).L_m
+    with np.errstate(all="ignore"):  # an overflow of huge inputs is refused by name, below
+        e_L = L_m - (L_a + L_b) / 2  # Eq 19's error
+        half_residual = (k * beta - (L_a - L_b)) / 2  # Eq 20's, halved
+    finite_result("e_L", e_L, L_a=L_a, L_b=L_b)
+    finite_result("the half residual of Eq 20", half_residual, beta=beta, L_a=L_a, L_b=L_b)
     return unwrap(e_L), unwrap(half_residual)
 
 

@@ -58,7 +58,7 @@ import numpy as np
 from numpy.polynomial import chebyshev
 from scipy.linalg.lapack import dgesv as _dgesv
 
-from .._checks import broadcast_shape, count, flag, nonnegative_array, positive_array, positive_scalar
+from .._checks import broadcast_shape, count, flag, nonnegative_array, positive_array, positive_scalar, within_scale
 from .collocation import chebyshev_grid
 from .elastica import elastica_rows
 
@@ -769,6 +769,11 @@ def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffnes
     base = _checked("base_clamp", base_clamp, allow_zero=True)
     tip = _checked("platform_clamp", platform_clamp, allow_zero=True)
     ratio = _checked("stiffness_ratio", stiffness_ratio, unit="")
+    for name, value in (("L_a", L_a), ("L_b", L_b), ("platform_width", width)):
+        within_scale(name, value, L_d, "L_d")
+    for name, value in (("base_clamp", base), ("platform_clamp", tip)):
+        within_scale(name, value, L_d, "L_d", low=0.0)
+    within_scale("stiffness_ratio", ratio, 1.0, "1", low=1e-6, high=1e6)
     clamps = base + tip
     if np.any(clamps):
         _check_elastic_parts({"L_a": L_a, "L_b": L_b}, clamps)

@@ -65,7 +65,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import forward as fk
-from .._checks import count, nonnegative_array, positive_array, positive_scalar, real_array, unwrap
+from .._checks import SCALE_RANGE, count, nonnegative_array, positive_array, positive_scalar, real_array, unwrap
+from .._checks import within_scale
 from ..backbone.arc import backbone_arc
 from ..backbone.ik import inverse_kinematics
 from .collocation import chebyshev_grid
@@ -310,6 +311,8 @@ def inverse_kinematics_numerical(
     position_only = beta is None
     beta = np.zeros(()) if position_only else real_array("beta", beta)
     L_d = positive_scalar("L_d", L_d)
+    for name, value in (("x_M", x_M), ("z_M", z_M)):
+        within_scale(name, value, L_d, "L_d", low=0.0)
     width = L_d if platform_width is None else positive_scalar("platform_width", platform_width)
     base = _nonnegative_scalar("base_clamp", base_clamp)
     tip = _nonnegative_scalar("platform_clamp", platform_clamp)
@@ -423,11 +426,18 @@ def _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, 
     optional = tuple(value for value in (platform_width, k, angle_weight) if value is not None)
     if not all(_is_number(value) for value in optional):
         return None
-    x_M, z_M, L_d, base, tip, ratio, xtol, ftol = (float(value) for value in numbers[:8])
-    beta = 0.0 if position_only else float(beta)
-    width = L_d if platform_width is None else float(platform_width)
-    k = L_d if k is None else float(k)
-    weight = L_d / 2 if angle_weight is None else float(angle_weight)
+    try:
+        x_M, z_M, L_d, base, tip, ratio, xtol, ftol = (float(value) for value in numbers[:8])
+        beta = 0.0 if position_only else float(beta)
+        width = L_d if platform_width is None else float(platform_width)
+        k = L_d if k is None else float(k)
+        weight = L_d / 2 if angle_weight is None else float(angle_weight)
+    except OverflowError:  # an int beyond float range: the general path refuses it by name
+        return None
+    low, high = SCALE_RANGE
+    if not (max(abs(x_M), abs(z_M)) <= high * L_d and low * L_d <= width <= high * L_d
+            and max(base, tip) <= high * L_d and 1e-6 <= ratio <= 1e6):
+        return None
     if not (math.isfinite(x_M) and math.isfinite(z_M) and math.isfinite(beta) and base >= 0 and tip >= 0
             and all(0 < value < math.inf for value in (L_d, width, ratio, k, weight, xtol, ftol)) and base < math.inf
             and tip < math.inf):

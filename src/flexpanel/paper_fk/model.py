@@ -31,7 +31,7 @@ import pandas as pd
 from scipy.optimize import minimize
 from scipy.special import ellipeinc, ellipkinc
 
-from .._checks import choice, count, nan_outside_domain, positive_scalar, real_array
+from .._checks import choice, count, nan_outside_domain, positive_scalar, real_array, within_scale
 
 __all__ = [
     "panel1_length",
@@ -343,8 +343,9 @@ def end_points(f, theta_1, theta_2, lambda_1, lambda_2, *, L_d, side):
     >>> print(f"A = ({A[0]:.2f}, {A[1]:.2f}), B = ({B[0]:.2f}, {B[1]:.2f})")
     A = (193.24, -20.03), B = (151.20, -224.88)
     """
-    if side not in (-1, 1):
+    if side not in (-1, 1) or isinstance(side, bool):
         raise ValueError(f"side must be -1 or +1, got {side!r}")
+    L_d = positive_scalar("L_d", L_d, "mm")
     inside = np.array([panel1_x.unchecked(f, lambda_1, theta_1), side * panel1_z.unchecked(f, lambda_1, theta_1)], dtype=float)
     outside = np.array([panel2_x.unchecked(f, lambda_2, theta_2), side * panel2_z.unchecked(f, lambda_2, theta_2)], dtype=float)
     if side > 0:  # bend toward +Z: A (base C) is inside, B (base D) outside
@@ -564,6 +565,8 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
     """
     L_a, L_b = positive_scalar("L_a", L_a, "mm"), positive_scalar("L_b", L_b, "mm")
     L_d = positive_scalar("L_d", L_d, "mm")
+    within_scale("L_a", L_a, L_d, "L_d")
+    within_scale("L_b", L_b, L_d, "L_d")
     if L_a == L_b:
         raise ValueError(f"L_a = L_b = {L_a!r}: the straight pose, where Eqs 2–8 degenerate (F = 0)")
     choice("variant", variant, VARIANTS)
