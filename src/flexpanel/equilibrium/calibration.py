@@ -1,0 +1,323 @@
+"""Calibration: the geometry of the real robot fitted to measured poses, with the exact Jacobian.
+
+The equilibrium model (:func:`flexpanel.forward_kinematics`) has four geometry parameters
+beyond the paper's (its defaults give the idealised robot): the platform width, a
+straight clamp at the rollers and at the platform, and the stiffness ratio of the two
+panels. :func:`calibrate` fits a chosen subset of them to measured poses by
+:func:`scipy.optimize.least_squares`, with the exact sensitivities of the model
+(``forward_kinematics(..., jacobian=True)``), and returns the fit with its standard
+errors, the correlation of the parameters, the residuals per pose before and after,
+and leave-one-out predictions (each pose predicted by a fit to the others).
+
+The residual of a pose is (x_M, z_M, w beta) of the model at the commanded lengths minus
+the measured ones, in mm: the angle is weighted by a length w (default L_d/2, which
+makes the sum, to first order, the mean squared error of the platform's two end points,
+the points the tracker measured). :func:`identifiability` says which parameters a set
+of poses can tell apart: the singular values of the scaled Jacobian and the
+correlations of all four.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import least_squares
+
+from .._checks import choice, positive_scalar, real_array
+from ..data import pose_arrays
+from .forward import GEOMETRY_PARAMETERS, forward_kinematics
+from .numerical_ik import inverse_kinematics_numerical
+
+__all__ = ["calibrate", "identifiability", "CalibrationResult", "DEFAULT_GEOMETRY", "PARAMETER_UNITS", "pose_errors",
+           "ik_length_errors", "OBJECTIVES"]
+
+#: What a calibration minimises: the model's pose errors at the commanded lengths ("pose"), or the percent errors
+#: of the lengths the model's numerical IK returns for the measured poses ("ik_lengths", Figure 6's measure).
+OBJECTIVES = ("pose", "ik_lengths")
+
+#: The idealised robot (the paper's geometry), per geometry parameter; platform_width None means L_d.
+DEFAULT_GEOMETRY = {"platform_width": None, "base_clamp": 0.0, "platform_clamp": 0.0, "stiffness_ratio": 1.0}
+#: Units of the parameters, for tables.
+PARAMETER_UNITS = {"platform_width": "mm", "base_clamp": "mm", "platform_clamp": "mm", "stiffness_ratio": ""}
+#: Typical sizes used to scale the Jacobian's columns (mm, mm, mm, 1) for the singular values.
+_TYPICAL = {"platform_width": 10.0, "base_clamp": 10.0, "platform_clamp": 10.0, "stiffness_ratio": 0.1}
+#: Bounds of the fit: a positive width and ratio, clamps from zero.
+_BOUNDS = {"platform_width": (1e-3, np.inf), "base_clamp": (0.0, np.inf), "platform_clamp": (0.0, np.inf),
+           "stiffness_ratio": (1e-3, 1e3)}
+
+
+@dataclass(frozen=True)
+class CalibrationResult:
+    """A geometry fitted to measured poses (see :func:`calibrate`).
+
+    Attributes
+    ----------
+    parameters : dict
+        The full geometry: the fitted parameters' values and the others' fixed values
+        (``platform_width`` in mm, never None).
+    fitted : tuple of str
+        The names of the fitted parameters.
+    standard_errors : dict
+        Standard error of each fitted parameter, from s^2 (J^T J)^-1 with s^2 the residual
+        variance (RSS / (3n - p)).
+    correlation : pandas.DataFrame
+        Correlation matrix of the fitted parameters.
+    residuals : pandas.DataFrame
+        Per pose: ``dx_mm``, ``dz_mm``, ``dbeta_deg`` (model minus measured) and
+        ``position_mm``, before (``*_before``) and after the fit.
+    summary : pandas.DataFrame
+        rms and max of the position error (mm) and of |dbeta| (deg), indexed by
+        ``before`` (default geometry), ``after`` and, if computed, ``leave-one-out``.
+    loo : pandas.DataFrame or None
+        Per pose: the pose predicted by a fit to the other poses (``dx_mm`` ...), and each
+        refit's parameters.
+    cost : float
+        Half the sum of squared weighted residuals (mm^2).
+    success : bool
+    message : str
+    """
+
+    parameters: dict
+    fitted: tuple
+    standard_errors: dict
+    correlation: pd.DataFrame
+    residuals: pd.DataFrame
+    summary: pd.DataFrame
+    loo: pd.DataFrame | None
+    cost: float
+    success: bool
+    message: str
+
+
+def _geometry(values, fitted, fixed, L_d):
+    geometry = {**DEFAULT_GEOMETRY, **fixed, **dict(zip(fitted, values))}
+    if geometry["platform_width"] is None:
+        geometry["platform_width"] = L_d
+    return geometry
+
+
+def pose_errors(poses, geometry, *, L_d, jacobian=False):
+    """The model at each pose's commanded lengths, minus the measured pose: (dx, dz, dbeta) in mm, mm, rad.
+
+    Returns
+    -------
+    (errors, forward) : (ndarray, shape (n, 3), ForwardResult)
+    """
+    p = pose_arrays(poses)
+    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, jacobian=jacobian, **geometry)
+    if not np.all(forward.success):
+        raise ValueError(f"the forward model fails at the poses' lengths with geometry {geometry}: {forward.message}")
+    errors = np.stack([forward.x_M - p.x_M, forward.z_M - p.z_M, forward.beta - p.beta], axis=-1)
+    return errors, forward
+
+
+def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
+    """The model's numerical IK of each measured pose (full pose), minus the commanded lengths, in percent.
+
+    Returns
+    -------
+    errors : ndarray, shape (n, 2)
+        100 (L_IK - L) / L for L_a and L_b.
+    d_errors : ndarray, shape (n, 2, 4), only with ``jacobian``
+        Their derivatives with respect to the geometry parameters (order
+        :data:`~flexpanel.equilibrium.forward.GEOMETRY_PARAMETERS`), from the model's exact
+        sensitivities at the IK's solution: the lengths minimise |W (pose(L, g) - target)|^2,
+        so dL/dg = -(J_L^T W^2 J_L)^-1 J_L^T W^2 J_g (Gauss-Newton: exact when the model
+        reaches the pose, first order in its residual otherwise).
+    """
+    p = pose_arrays(poses)
+    weights = _weights(weights, L_d)
+    ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
+                                      **geometry)
+    if not np.all(ik.success):
+        raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}: {ik.message}")
+    commanded = np.stack([p.L_a, p.L_b], axis=-1)
+    lengths = np.stack([ik.L_a, ik.L_b], axis=-1)
+    errors = 100 * (lengths - commanded) / commanded
+    if not jacobian:
+        return errors
+    forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, **geometry)
+    w2 = (weights**2)[None, :, None]
+    normal = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.jacobian)  # J_L^T W^2 J_L
+    cross = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.geometry_jacobian)  # J_L^T W^2 J_g
+    d_lengths = -np.linalg.solve(normal, cross)  # (n, 2, 4)
+    return errors, 100 * d_lengths / commanded[..., None]
+
+
+def _weights(weights, L_d):
+    weights = (1.0, 1.0, L_d / 2) if weights is None else tuple(float(w) for w in real_array("weights", weights))
+    if len(weights) != 3 or not all(w > 0 for w in weights):
+        raise ValueError(f"weights must be three positive numbers (x_M, z_M: 1; beta: mm/rad); got {weights}")
+    return np.array(weights)
+
+
+def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
+    """least_squares on the objective's residuals, with the model's exact geometry Jacobian."""
+    columns = [GEOMETRY_PARAMETERS.index(name) for name in fitted]
+    cache = {}
+
+    def evaluate(values):
+        key = values.tobytes()
+        if key not in cache:
+            cache.clear()
+            geometry = _geometry(values, fitted, fixed, L_d)
+            if objective == "pose":
+                errors, forward = pose_errors(poses, geometry, L_d=L_d, jacobian=True)
+                residual, jacobian = errors * weights, forward.geometry_jacobian * weights[:, None]  # (n, 3, 4)
+            else:
+                residual, jacobian = ik_length_errors(poses, geometry, L_d=L_d, weights=weights, jacobian=True)
+            cache[key] = (residual.ravel(), jacobian[..., columns].reshape(-1, len(fitted)))
+        return cache[key]
+
+    bounds = np.array([_BOUNDS[name] for name in fitted]).T
+    return least_squares(lambda v: evaluate(v)[0], start, jac=lambda v: evaluate(v)[1], bounds=bounds,
+                         x_scale=[_TYPICAL[name] for name in fitted], xtol=1e-12, ftol=1e-12, gtol=1e-12)
+
+
+def _frame(errors, suffix=""):
+    return pd.DataFrame({f"dx_mm{suffix}": errors[:, 0], f"dz_mm{suffix}": errors[:, 1],
+                         f"dbeta_deg{suffix}": np.degrees(errors[:, 2]),
+                         f"position_mm{suffix}": np.hypot(errors[:, 0], errors[:, 1])})
+
+
+def _summary(rows):
+    return pd.DataFrame({name: {"position_rms_mm": float(np.sqrt(np.mean(np.hypot(e[:, 0], e[:, 1]) ** 2))),
+                                "position_max_mm": float(np.max(np.hypot(e[:, 0], e[:, 1]))),
+                                "beta_rms_deg": float(np.degrees(np.sqrt(np.mean(e[:, 2] ** 2)))),
+                                "beta_max_deg": float(np.degrees(np.max(np.abs(e[:, 2]))))}
+                         for name, e in rows.items()}).T
+
+
+def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, objective="pose", leave_one_out=True):
+    """Fit geometry parameters of the equilibrium model to measured poses.
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        Measured poses with commanded lengths: columns ``L_a``, ``L_b``, ``x_M``, ``z_M``
+        (mm) and ``beta_deg``, as :func:`flexpanel.load_table1`.
+    L_d : float, keyword-only
+        Distance C–D between the rollers (mm).
+    fit : sequence of str
+        The parameters to fit, among ``platform_width``, ``base_clamp``,
+        ``platform_clamp``, ``stiffness_ratio`` (see :func:`identifiability` for which a
+        set of poses can tell apart).
+    fixed : dict, optional
+        Values of the other parameters (default: the idealised robot).
+    weights : (float, float, float), optional
+        Weights of the pose components (x_M, z_M: dimensionless; beta: mm/rad);
+        default (1, 1, L_d/2). With ``objective="ik_lengths"`` they weight the IK's pose
+        match (its angle weight is weights[2] / weights[0]).
+    objective : {"pose", "ik_lengths"}
+        Minimise the weighted pose errors of the model at the commanded lengths (the
+        forward model fitted to the measurements), or the percent errors of the lengths
+        that the model's numerical IK returns for the measured poses (the model fitted
+        for use as an IK, Figure 6's measure; :func:`ik_length_errors`).
+    leave_one_out : bool
+        Also predict each pose with the parameters fitted to the other poses.
+
+    Returns
+    -------
+    CalibrationResult
+
+    Raises
+    ------
+    ValueError
+        For an unknown or repeated parameter, bad weights, or a forward model that fails
+        at a pose's lengths.
+
+    Examples
+    --------
+    Poses made by the model with a 15 mm clamp at the rollers give the clamp back:
+
+    >>> from flexpanel import forward_kinematics
+    >>> import pandas as pd
+    >>> L_a, L_b = np.array([250.0, 300.0, 350.0, 300.0]), np.array([200.0, 200.0, 250.0, 150.0])
+    >>> made = forward_kinematics(L_a, L_b, L_d=210.0, base_clamp=15.0)
+    >>> poses = pd.DataFrame({"L_a": L_a, "L_b": L_b, "x_M": made.x_M, "z_M": made.z_M,
+    ...                       "beta_deg": np.degrees(made.beta)})
+    >>> result = calibrate(poses, L_d=210.0, fit=("base_clamp",), leave_one_out=False)
+    >>> print(f"{result.parameters['base_clamp']:.6f} mm")
+    15.000000 mm
+    """
+    L_d = positive_scalar("L_d", L_d, "mm")
+    fitted = tuple(fit)
+    for name in fitted:
+        choice("fit", name, GEOMETRY_PARAMETERS)
+    if not fitted or len(set(fitted)) != len(fitted):
+        raise ValueError(f"fit must name one or more different parameters of {GEOMETRY_PARAMETERS}; got {fitted}")
+    fixed = dict(fixed or {})
+    for name in fixed:
+        choice("fixed", name, GEOMETRY_PARAMETERS)
+        if name in fitted:
+            raise ValueError(f"{name} is both fitted and fixed")
+    weights = _weights(weights, L_d)
+    choice("objective", objective, OBJECTIVES)
+    start_geometry = _geometry([], (), fixed, L_d)
+    start = np.array([start_geometry[name] for name in fitted], dtype=float)
+    before, _ = pose_errors(poses, start_geometry, L_d=L_d)
+
+    solution = _fit(poses, fitted, fixed, start, weights, L_d, objective)
+    geometry = _geometry(solution.x, fitted, fixed, L_d)
+    after, _ = pose_errors(poses, geometry, L_d=L_d)
+    n_residuals, n_parameters = solution.fun.size, len(fitted)
+    variance = 2 * solution.cost / max(n_residuals - n_parameters, 1)
+    jacobian = solution.jac
+    covariance = variance * np.linalg.pinv(jacobian.T @ jacobian)
+    errors = np.sqrt(np.diag(covariance))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        correlation = covariance / np.outer(errors, errors)
+
+    rows = {"before": before, "after": after}
+    loo = None
+    if leave_one_out:
+        predicted, refits = np.empty_like(after), []
+        for i in range(len(poses)):
+            others = poses.drop(index=poses.index[i])
+            refit = _fit(others, fitted, fixed, solution.x, weights, L_d, objective)
+            refits.append(dict(zip(fitted, refit.x)))
+            predicted[i] = pose_errors(poses.iloc[[i]], _geometry(refit.x, fitted, fixed, L_d), L_d=L_d)[0][0]
+        loo = pd.concat([_frame(predicted), pd.DataFrame(refits)], axis=1)
+        rows["leave-one-out"] = predicted
+    residuals = pd.concat([_frame(after), _frame(before, "_before")], axis=1)
+    return CalibrationResult(
+        parameters=geometry, fitted=fitted, standard_errors=dict(zip(fitted, errors)),
+        correlation=pd.DataFrame(correlation, index=list(fitted), columns=list(fitted)),
+        residuals=residuals, summary=_summary(rows), loo=loo, cost=float(solution.cost),
+        success=bool(solution.success), message=str(solution.message),
+    )
+
+
+def identifiability(poses, *, L_d, at=None, weights=None):
+    """Which geometry parameters a set of poses can tell apart: the scaled Jacobian's singular values.
+
+    The weighted pose errors' Jacobian with respect to all four parameters, at ``at``
+    (default: the idealised robot), each column scaled by a typical size of its
+    parameter (10 mm for the lengths, 0.1 for the stiffness ratio). A singular value
+    near zero is a combination of parameters the poses cannot see; the correlation of
+    all four (from the same Jacobian) names which ones are confounded.
+
+    Returns
+    -------
+    (singular, correlation) : (pandas.DataFrame, pandas.DataFrame)
+        ``singular``: per singular value (largest first) its value (mm per typical step)
+        and the direction (the right singular vector, one column per parameter);
+        ``correlation``: the parameters' correlation matrix, were all four fitted.
+    """
+    L_d = positive_scalar("L_d", L_d, "mm")
+    weights = _weights(weights, L_d)
+    geometry = _geometry([], (), dict(at or {}), L_d)
+    _, forward = pose_errors(poses, geometry, L_d=L_d, jacobian=True)
+    jacobian = (forward.geometry_jacobian * weights[:, None]).reshape(-1, len(GEOMETRY_PARAMETERS))
+    scaled = jacobian * np.array([_TYPICAL[name] for name in GEOMETRY_PARAMETERS])
+    _, values, directions = np.linalg.svd(scaled, full_matrices=False)
+    singular = pd.DataFrame(directions, columns=list(GEOMETRY_PARAMETERS))
+    singular.insert(0, "singular_value", values)
+    information = jacobian.T @ jacobian
+    covariance = np.linalg.pinv(information)
+    spread = np.sqrt(np.diag(covariance))
+    correlation = pd.DataFrame(covariance / np.outer(spread, spread), index=list(GEOMETRY_PARAMETERS),
+                               columns=list(GEOMETRY_PARAMETERS))
+    return singular, correlation
