@@ -173,7 +173,7 @@ def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
 
     bounds = np.array([_BOUNDS[name] for name in fitted]).T
     return least_squares(lambda v: evaluate(v)[0], start, jac=lambda v: evaluate(v)[1], bounds=bounds,
-                         x_scale=[_TYPICAL[name] for name in fitted], xtol=1e-12, ftol=1e-12, gtol=1e-12)
+                         x_scale=[_TYPICAL[name] for name in fitted], xtol=1e-10, ftol=1e-10, gtol=1e-10)
 
 
 def _frame(errors, suffix=""):

@@ -1,0 +1,225 @@
+"""The model-based inverse kinematics on the paper's own data (notebook 09), against the simplified IK.
+
+The paper trades accuracy for speed: its closed form (Eqs 18-22) instead of inverting a
+mechanics model, which it calls too slow for real time. Here the equilibrium model is
+calibrated on the measured poses (:func:`flexpanel.calibrate`) and inverted exactly
+(:func:`flexpanel.inverse_kinematics_numerical`), and every method predicts each Table 1
+pose's lengths from its measured (x_M, z_M, beta) with parameters fitted *without* that
+pose (leave-one-out), the honest measure of an IK calibrated once and used on poses it
+was not fitted to.
+
+Which geometry parameters to fit is decided by this project's criterion, computed
+(:func:`candidate_fits`, :func:`select_fit`): a set of parameters is identifiable when
+every pair of them correlates by less than :data:`MAX_CORRELATION`, each has a relative
+standard error below :data:`MAX_RELATIVE_SE` and none sits on its bound; among the
+identifiable sets, the smallest whose leave-one-out error is within 5 % of the best
+(:data:`PARSIMONY`) is chosen: fewer parameters unless more clearly predict better.
+A calibration on the poses is scored by its leave-one-out pose error, one for the IK by
+the leave-one-out length error of the model's exact IK.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ..backbone.arc import arc_length
+from ..backbone.ik import ik_percent_errors
+from ..backbone.k import fit_k, leave_one_out_k
+from ..data import pose_arrays
+from ..equilibrium.calibration import calibrate, ik_length_errors
+from ..equilibrium.numerical_ik import inverse_kinematics_numerical
+
+__all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "PARSIMONY", "candidate_fits", "select_fit", "loo_model_ik",
+           "fit_k_beta", "closed_form_k_beta", "ik_comparison", "METHODS"]
+
+#: The parameter sets tried: each parameter alone and the pairs a reader might expect.
+CANDIDATES = (("platform_width",), ("base_clamp",), ("platform_clamp",), ("stiffness_ratio",),
+              ("base_clamp", "platform_width"), ("base_clamp", "stiffness_ratio"),
+              ("platform_width", "stiffness_ratio"))
+#: This project's criteria for a set of parameters the poses can identify.
+MAX_CORRELATION = 0.9
+MAX_RELATIVE_SE = 0.5
+#: Parsimony: the smallest identifiable set whose leave-one-out rms is within this factor of the best one's.
+PARSIMONY = 1.05
+#: The methods of :func:`ik_comparison`, in order (row labels of ``figures/ik_model_vs_simplified.csv``).
+METHODS = {
+    "simplified": "simplified IK (Eqs 18-22), k leave-one-out",
+    "corrected": "closed form with k(beta) = k0 + k2 beta^2, leave-one-out",
+    "idealised": "exact IK, idealised model (no parameter fitted)",
+    "pose_fit": "exact IK, model calibrated on the poses, leave-one-out",
+    "ik_fit": "exact IK, model calibrated for the IK, leave-one-out",
+}
+
+
+def loo_model_ik(poses, fit, *, L_d, objective):
+    """Percent length errors of the model's exact IK for each pose, the geometry fitted to the other poses.
+
+    Returns
+    -------
+    (errors, parameters) : (ndarray, shape (n, 2), list of dict)
+    """
+    errors, parameters = np.empty((len(poses), 2)), []
+    for i in range(len(poses)):
+        others = calibrate(poses.drop(index=poses.index[i]), L_d=L_d, fit=fit, objective=objective,
+                           leave_one_out=False)
+        parameters.append({name: float(others.parameters[name]) for name in fit})
+        errors[i] = ik_length_errors(poses.iloc[[i]], others.parameters, L_d=L_d)[0]
+    return errors, parameters
+
+
+def _score(errors):
+    return float(np.max(np.abs(errors))), float(np.sqrt(np.mean(errors**2)))
+
+
+def _pose_score(errors, weight):
+    """Largest and rms weighted pose error, sqrt(dx^2 + dz^2 + (w dbeta)^2), mm."""
+    size = np.sqrt(errors["dx_mm"] ** 2 + errors["dz_mm"] ** 2 + (weight * np.radians(errors["dbeta_deg"])) ** 2)
+    return float(size.max()), float(np.sqrt(np.mean(size**2)))
+
+
+def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES):
+    """Each candidate set of parameters fitted to all poses, its identifiability, and (if identifiable) its LOO error.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per candidate (``parameters``, names joined by "+"): ``values`` and
+        ``standard_errors`` (text), ``max_correlation``, ``max_relative_se``,
+        ``at_bound`` (a parameter on its bound), ``identifiable`` (this project's
+        criterion), and the objective's error: ``fit_max``, ``fit_rms`` (all poses
+        fitted) and, for identifiable sets, ``loo_max``, ``loo_rms`` (leave-one-out), in
+        mm of weighted pose error (objective "pose") or in percent of length (objective
+        "ik_lengths"), as ``unit`` says.
+    """
+    rows = []
+    for fit in candidates:
+        result = calibrate(poses, L_d=L_d, fit=fit, objective=objective, leave_one_out=False)
+        values = np.array([result.parameters[name] for name in fit], dtype=float)
+        errors = np.array([result.standard_errors[name] for name in fit])
+        correlation = result.correlation.to_numpy()
+        off_diagonal = np.abs(correlation[~np.eye(len(fit), dtype=bool)]) if len(fit) > 1 else np.zeros(1)
+        lower = np.array([1e-3 if name == "stiffness_ratio" else 0.0 for name in fit])
+        at_bound = bool(np.any(values - lower < 1e-6))
+        with np.errstate(all="ignore"):
+            relative = np.where(values - lower > 1e-6, errors / np.abs(values), np.inf)
+        identifiable = (off_diagonal.max() < MAX_CORRELATION) and (relative.max() < MAX_RELATIVE_SE) and not at_bound
+        row = {"parameters": "+".join(fit),
+               "values": ", ".join(f"{v:.4g}" for v in values), "standard_errors": ", ".join(f"{e:.2g}" for e in errors),
+               "max_correlation": float(off_diagonal.max()), "max_relative_se": float(relative.max()),
+               "at_bound": at_bound, "identifiable": bool(identifiable),
+               "unit": "mm" if objective == "pose" else "%"}
+        if objective == "pose":
+            row["fit_max"], row["fit_rms"] = _pose_score(result.residuals, L_d / 2)
+        else:
+            row["fit_max"], row["fit_rms"] = _score(ik_length_errors(poses, result.parameters, L_d=L_d))
+        row["loo_max"] = row["loo_rms"] = np.nan
+        if identifiable:
+            if objective == "pose":
+                loo = calibrate(poses, L_d=L_d, fit=fit, objective="pose").loo
+                row["loo_max"], row["loo_rms"] = _pose_score(loo, L_d / 2)
+            else:
+                row["loo_max"], row["loo_rms"] = _score(loo_model_ik(poses, fit, L_d=L_d, objective=objective)[0])
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def select_fit(candidates):
+    """The smallest identifiable candidate whose leave-one-out rms is within :data:`PARSIMONY` of the best.
+
+    Returns
+    -------
+    tuple of str
+
+    Raises
+    ------
+    ValueError
+        If no candidate is identifiable.
+    """
+    identifiable = candidates[candidates["identifiable"]]
+    if identifiable.empty:
+        raise ValueError("no candidate set of parameters is identifiable by this project's criterion")
+    good = identifiable[identifiable["loo_rms"] <= PARSIMONY * identifiable["loo_rms"].min()]
+    size = good["parameters"].str.count(r"\+")
+    chosen = good[size == size.min()].sort_values("loo_rms").iloc[0]
+    return tuple(chosen["parameters"].split("+"))
+
+
+def fit_k_beta(delta_L, beta):
+    """(k0, k2) of L_a - L_b = (k0 + k2 beta^2) beta by least squares: Eq 20 with the growth of k that the model shows.
+
+    >>> k0, k2 = fit_k_beta([50.0, 100.0, 150.0], [0.2381, 0.4755, 0.7104])
+    >>> print(f"{k0:.1f} {k2:.1f}")
+    210.2 0.6
+    """
+    delta_L, beta = np.asarray(delta_L, float), np.asarray(beta, float)
+    design = np.column_stack([beta, beta**3])
+    k0, k2 = np.linalg.lstsq(design, delta_L, rcond=None)[0]
+    return float(k0), float(k2)
+
+
+def closed_form_k_beta(x_M, z_M, beta, *, k0, k2, L_d):
+    """Eqs 18-22 with k(beta) = k0 + k2 beta^2 in Eq 20 (one multiplication more than the simplified IK)."""
+    L_m = arc_length(x_M, z_M, L_d)  # Eqs 13-18; Eq 19: (L_a + L_b)/2
+    half_difference = (k0 + k2 * beta**2) * beta / 2  # Eq 20 with k(beta), halved
+    return L_m + half_difference, L_m - half_difference  # Eqs 21, 22
+
+
+def ik_comparison(poses, *, L_d, pose_fit, ik_fit):
+    """Every method's percent errors of L_a and L_b on the measured poses, each fitted without the predicted pose.
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        :func:`flexpanel.load_table1`.
+    L_d : float, keyword-only
+    pose_fit, ik_fit : tuple of str
+        The parameters of the model calibrated on the poses and of the model calibrated
+        for the IK (from :func:`select_fit`).
+
+    Returns
+    -------
+    (per_pose, summary) : (pandas.DataFrame, pandas.DataFrame)
+        ``per_pose``: ``L_a``, ``L_b`` and, for each method key of :data:`METHODS`,
+        ``<key>_a_pct`` and ``<key>_b_pct``. ``summary`` (``figures/ik_model_vs_simplified.csv``):
+        one row per method (``method``, labelled by :data:`METHODS`), ``parameters``
+        (what each fit determined), ``max_abs_error_pct``, ``rms_error_pct`` over the 30
+        lengths, and ``worst`` (the pose and panel of the largest error).
+    """
+    p = pose_arrays(poses)
+    delta_L = p.L_a - p.L_b
+    errors = {}
+    k_loo = leave_one_out_k(delta_L, p.beta)
+    errors["simplified"] = np.column_stack([np.r_[ik_percent_errors(p.x_M[i], p.z_M[i], p.beta[i], p.L_a[i], p.L_b[i],
+                                                                     k=k_i, L_d=L_d)] for i, k_i in enumerate(k_loo)]).T
+    corrected = np.empty((len(poses), 2))
+    for i in range(len(poses)):
+        keep = np.arange(len(poses)) != i
+        k0, k2 = fit_k_beta(delta_L[keep], p.beta[keep])
+        a, b = closed_form_k_beta(p.x_M[i], p.z_M[i], p.beta[i], k0=k0, k2=k2, L_d=L_d)
+        corrected[i] = 100 * (a - p.L_a[i]) / p.L_a[i], 100 * (b - p.L_b[i]) / p.L_b[i]
+    errors["corrected"] = corrected
+    ideal = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d)
+    errors["idealised"] = np.column_stack([100 * (ideal.L_a - p.L_a) / p.L_a, 100 * (ideal.L_b - p.L_b) / p.L_b])
+    errors["pose_fit"], pose_parameters = loo_model_ik(poses, pose_fit, L_d=L_d, objective="pose")
+    errors["ik_fit"], ik_parameters = loo_model_ik(poses, ik_fit, L_d=L_d, objective="ik_lengths")
+    per_pose = pd.DataFrame({"L_a": p.L_a, "L_b": p.L_b})
+    for key, values in errors.items():
+        per_pose[f"{key}_a_pct"], per_pose[f"{key}_b_pct"] = values[:, 0], values[:, 1]
+
+    def spread(parameters, names):
+        return "; ".join(f"{name} {min(q[name] for q in parameters):.4g} to {max(q[name] for q in parameters):.4g}"
+                         for name in names)
+
+    described = {"simplified": f"k {k_loo.min():.2f} to {k_loo.max():.2f} mm/rad", "corrected": "k0, k2 per pose",
+                 "idealised": "none", "pose_fit": spread(pose_parameters, pose_fit),
+                 "ik_fit": spread(ik_parameters, ik_fit)}
+    rows = []
+    for key, values in errors.items():
+        worst = np.unravel_index(np.argmax(np.abs(values)), values.shape)
+        rows.append({"method": METHODS[key], "parameters": described[key],
+                     "max_abs_error_pct": float(np.max(np.abs(values))),
+                     "rms_error_pct": float(np.sqrt(np.mean(values**2))),
+                     "worst": f"{'L_a' if worst[1] == 0 else 'L_b'} at L_a = {p.L_a[worst[0]]:.0f}, "
+                              f"L_b = {p.L_b[worst[0]]:.0f} mm"})
+    return per_pose, pd.DataFrame(rows)
