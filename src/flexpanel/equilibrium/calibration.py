@@ -172,6 +172,10 @@ def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
         return cache[key]
 
     bounds = np.array([_BOUNDS[name] for name in fitted]).T
+    # A start on a bound (a clamp of 0) can end the trust-region iteration at once: start a tenth of a
+    # typical size inside.
+    inside = np.array([0.1 * _TYPICAL[name] for name in fitted])
+    start = np.clip(start, bounds[0] + inside, bounds[1])
     return least_squares(lambda v: evaluate(v)[0], start, jac=lambda v: evaluate(v)[1], bounds=bounds,
                          x_scale=[_TYPICAL[name] for name in fitted], xtol=1e-10, ftol=1e-10, gtol=1e-10)
 

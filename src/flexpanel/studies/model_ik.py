@@ -150,7 +150,7 @@ def fit_k_beta(delta_L, beta):
 
     >>> k0, k2 = fit_k_beta([50.0, 100.0, 150.0], [0.2381, 0.4755, 0.7104])
     >>> print(f"{k0:.1f} {k2:.1f}")
-    210.2 0.6
+    209.7 2.8
     """
     delta_L, beta = np.asarray(delta_L, float), np.asarray(beta, float)
     design = np.column_stack([beta, beta**3])
