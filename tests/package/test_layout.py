@@ -14,7 +14,7 @@ ALLOWED = {
     "data": set(),
     "backbone": {"data"},
     "paper_fk": set(),
-    "equilibrium": {"backbone"},
+    "equilibrium": {"data", "backbone"},
     "prbm": set(),
     "studies": {"data", "backbone", "paper_fk", "equilibrium", "prbm"},
     "report": {"data", "backbone", "paper_fk", "equilibrium", "prbm", "studies"},

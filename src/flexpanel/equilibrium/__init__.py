@@ -4,12 +4,16 @@
 - :mod:`.elastica`: one panel's collocation equations (Eq 1 with a general end force)
   and the exact solutions that test them (Bisshopp-Drucker, the pure-moment arc);
 - :mod:`.forward`: the forward kinematics (Eqs 1-10 as one boundary-value problem);
-- :mod:`.numerical_ik`: the forward model inverted by least squares.
+- :mod:`.numerical_ik`: the forward model inverted by least squares;
+- :mod:`.calibration`: the robot's geometry fitted to measured poses.
 
-May import: :mod:`flexpanel._checks`, :mod:`flexpanel.backbone` (the closed-form start of the numerical IK).
+May import: :mod:`flexpanel._checks`, :mod:`flexpanel.data` (the measured poses' columns, for the calibration),
+:mod:`flexpanel.backbone` (the closed-form start of the numerical IK).
 """
 
+from .calibration import CalibrationResult, calibrate
 from .forward import ForwardResult, forward_kinematics
 from .numerical_ik import NumericalIKResult, inverse_kinematics_numerical
 
-__all__ = ["forward_kinematics", "ForwardResult", "inverse_kinematics_numerical", "NumericalIKResult"]
+__all__ = ["forward_kinematics", "ForwardResult", "inverse_kinematics_numerical", "NumericalIKResult", "calibrate",
+           "CalibrationResult"]
