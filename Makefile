@@ -38,10 +38,13 @@ BENCHMARKS := $(sort $(wildcard benchmarks/bench_*.py))
 bench: $(STAMP)
 	@for script in $(BENCHMARKS); do echo "== $$script"; $(BIN)/python $$script || exit 1; done
 
-# Record new IK medians in benchmarks/results_ik.csv (shown by notebooks 07 and 00), then
-# re-execute the notebooks so that their stored outputs show them; commit both.
+# Record new medians in benchmarks/results_forward.csv and results_ik.csv (shown by notebooks 07
+# and 00), rewrite the README's speed tables from them, then re-execute the notebooks so that
+# their stored outputs show them; commit all of it.
 bench-record: $(STAMP)
+	$(BIN)/python benchmarks/bench_forward.py --record
 	$(BIN)/python benchmarks/bench_ik.py --record
+	$(BIN)/python benchmarks/readme_speed.py
 	$(MAKE) reproduce
 
 # Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).

@@ -1,27 +1,33 @@
-"""Benchmark of flexpanel.forward_kinematics, run by `make bench`.
+"""Benchmark of flexpanel.forward_kinematics, run by `make bench` (prints) and `make bench-record` (records).
 
-Medians over repeats, on whatever machine runs it (the figures in the README were taken
-on the 2-core development machine, shared with other work: expect noise):
+Medians over repeats, on whatever machine runs it, wall time and CPU time side by side;
+each time per pose also as a multiple of one cold solve timed in the same run, with the
+Newton iterations it took (both carry over to other machines):
 
-(a) one cold solve (constant-curvature start), this benchmark's target <= 2 ms;
-(b) warm-started solves along a path of poses, per pose, target <= 0.5 ms; the path is
-    sampled finely (0.1 mm of L_a per step: a 1 kHz loop moving a panel at 100 mm/s) and
-    coarsely (1.5 mm per step);
-(c) a batch of 10,000 poses in one call, poses per second, target >= 20,000 /s;
-(d) for scale, plain shooting: scipy.integrate.solve_ivp inside scipy.optimize.least_squares
-    for one pose (two repeats).
+- one cold solve (constant-curvature start), this benchmark's target <= 2 ms;
+- warm-started solves along a path of poses, per pose, target <= 0.5 ms; the path is
+  sampled finely (0.1 mm of L_a per step: a 1 kHz loop moving a panel at 100 mm/s) and
+  coarsely (1.5 mm per step);
+- a batch of 10,000 poses in one call, poses per second, target >= 20,000 /s;
+- plain scipy shooting (solve_ivp inside least_squares) for one pose: the yardstick of
+  the machine (``timing.shooting``).
 
-Usage: python benchmarks/bench_forward.py [--quick]
+With --record it writes the medians, with the date and the machine, to
+benchmarks/results_forward.csv (the README's speed table is rendered from it).
+
+Usage: python benchmarks/bench_forward.py [--quick] [--record]   (--quick: rough, never recorded)
 """
 
 import sys
 
 import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.optimize import least_squares
 
 from flexpanel import PAPER_L_D, forward_kinematics
-from flexpanel.timing import median_time
+from timing import BENCHMARKS_DIR, machine, median_time, result_row, shooting, with_forward_solves, write_results
+
+RESULTS_FILE = BENCHMARKS_DIR / "results_forward.csv"
+#: This benchmark's targets, wall time per pose (s).
+TARGETS = {"forward_cold": 2e-3, "forward_warm_fine": 0.5e-3, "forward_warm_coarse": 0.5e-3, "forward_batch": 1 / 20_000}
 
 L_D = PAPER_L_D
 
@@ -54,77 +60,62 @@ def batch_poses(n=10_000, seed=5):
     return lengths[0], lengths[1]
 
 
-def shooting(L_a, L_b):
-    """Plain shooting: integrate both panels from the rollers with solve_ivp, and let
-    least_squares find the start curvatures, beta and the force that close the loop."""
-
-    def panel(curvature, sign, p_x, p_z, length):
-        def rhs(s, y):
-            return [y[1], sign * (p_x * np.sin(y[0]) - p_z * np.cos(y[0])), np.cos(y[0]), np.sin(y[0])]
-
-        return solve_ivp(rhs, (0.0, length), [0.0, curvature, 0.0, 0.0], rtol=1e-10, atol=1e-12).y[:, -1]
-
-    def residual(u):
-        k_a, k_b, beta, p_x, p_z = u[0] / L_D, u[1] / L_D, u[2], u[3] / L_D**2, u[4] / L_D**2
-        a = panel(k_a, 1.0, p_x, p_z, L_a)
-        b = panel(k_b, -1.0, p_x, p_z, L_b)
-        return [
-            a[0] + beta, b[0] + beta,
-            (a[2] - b[2]) / L_D - np.sin(beta), (a[3] - b[3] + L_D) / L_D - np.cos(beta),
-            (a[1] + b[1]) * L_D + np.sin(beta) * p_z * L_D**2 - np.cos(beta) * p_x * L_D**2,
-        ]
-
-    theta = (L_a - L_b) / L_D
-    guess = [-theta * L_D / L_a, -theta * L_D / L_b, theta, 0.0, 0.0]
-    solution = least_squares(residual, guess, xtol=1e-12, ftol=1e-12, gtol=1e-12)
-    return solution
-
-
-def main(quick=False):
+def measure(quick=False):
+    """Every measurement of this benchmark, as rows of a results file."""
     scale = 0.2 if quick else 1.0
     rows = []
     forward_kinematics(300.0, 200.0, L_d=L_D)  # warm up caches (grids, imports)
-
-    cold, cold_cpu = median_time(cold_solve, max(20, int(300 * scale)))
-    rows.append(("(a) one cold solve", f"{cold * 1e3:.3f} ms", f"{cold_cpu * 1e3:.3f} ms", "<= 2 ms", cold <= 2e-3))
-
-    for step, label in ((0.1, "fine path, 0.1 mm steps"), (1.5, "coarse path, 1.5 mm steps")):
+    repeats = max(20, int(300 * scale))
+    cold, cold_cpu = median_time(cold_solve, repeats)
+    nit = int(forward_kinematics(300.0, 200.0, L_d=L_D).nit)
+    rows.append(result_row("forward_cold", "one cold solve (constant-curvature start)", cold, cold_cpu, "ms", 1e3,
+                           cold, target="<= 2 ms", met=cold <= TARGETS["forward_cold"], repeats=repeats,
+                           evaluations=nit))
+    for quantity, step, label in (("forward_warm_fine", 0.1, "0.1 mm"), ("forward_warm_coarse", 1.5, "1.5 mm")):
         L_a, L_b = path(step)
         iterations = warm_path(L_a, L_b)
-        per_pose, per_pose_cpu = (
-            t / (len(L_a) - 1) for t in median_time(lambda: warm_path(L_a, L_b), 3 if quick else 7)
-        )
-        rows.append((
-            f"(b) warm start, {label} ({iterations:.1f} iterations/pose)",
-            f"{per_pose * 1e3:.3f} ms/pose", f"{per_pose_cpu * 1e3:.3f} ms/pose", "<= 0.5 ms", per_pose <= 0.5e-3,
-        ))
-
+        repeats = 3 if quick else 7
+        per_pose, per_pose_cpu = (t / (len(L_a) - 1) for t in median_time(lambda: warm_path(L_a, L_b), repeats))
+        rows.append(result_row(quantity, f"warm starts along a path sampled every {label} of L_a, per pose",
+                               per_pose, per_pose_cpu, "ms", 1e3, per_pose, target="<= 0.5 ms",
+                               met=per_pose <= TARGETS[quantity], repeats=repeats, evaluations=iterations))
     L_a, L_b = batch_poses()
     result = forward_kinematics(L_a, L_b, L_d=L_D)
-    failed = int((~result.success).sum())
-    batch, batch_cpu = median_time(lambda: forward_kinematics(L_a, L_b, L_d=L_D), 3 if quick else 7)
-    rate = len(L_a) / batch
-    rows.append((
-        f"(c) batch of {len(L_a)} poses ({failed} failed, mean {result.nit.mean():.2f} iterations)",
-        f"{rate:,.0f} poses/s", f"{len(L_a) / batch_cpu:,.0f} poses/s", ">= 20,000 /s", rate >= 2e4,
-    ))
-
+    repeats = 3 if quick else 7
+    batch, batch_cpu = median_time(lambda: forward_kinematics(L_a, L_b, L_d=L_D), repeats)
+    rows.append(result_row("forward_batch", f"a batch of {len(L_a):,} random poses in the paper's range, one call "
+                           f"({int(result.success.sum()):,} converged)", len(L_a) / batch, len(L_a) / batch_cpu,
+                           "poses/s", 1.0, batch / len(L_a), target=">= 20,000 poses/s",
+                           met=batch / len(L_a) <= TARGETS["forward_batch"], repeats=repeats,
+                           evaluations=result.nit.mean()))
     reference = forward_kinematics(300.0, 200.0, L_d=L_D)
     solution = shooting(300.0, 200.0)
-    shot, shot_cpu = median_time(lambda: shooting(300.0, 200.0), 1 if quick else 2)
-    beta_gap = abs(solution.x[2] - reference.beta)
-    rows.append((
-        f"(d) scipy shooting (solve_ivp in least_squares), one pose; |beta - FK| = {beta_gap:.1e} rad",
-        f"{shot:.3f} s", f"{shot_cpu:.3f} s", "(for scale)", None,
-    ))
+    repeats = 1 if quick else 3
+    shot, shot_cpu = median_time(lambda: shooting(300.0, 200.0), repeats)
+    gap = abs(solution.x[2] - reference.beta)
+    rows.append(result_row("shooting_reference", f"scipy shooting (solve_ivp in least_squares), one pose, the "
+                           f"yardstick of this machine (|beta - forward model| = {gap:.0e} rad)", shot, shot_cpu, "s",
+                           1.0, shot, repeats=repeats))
+    return with_forward_solves(rows, cold)
 
-    width = max(len(r[0]) for r in rows)
-    print(f"{'benchmark':<{width}}  {'median wall':>16}  {'median CPU':>16}  {'target (wall)':>13}  met")
-    for name, value, cpu, target, met in rows:
-        verdict = "" if met is None else ("yes" if met else "NO")
-        print(f"{name:<{width}}  {value:>16}  {cpu:>16}  {target:>13}  {verdict}")
-    print(f"speed-up of (a) over (d): {shot / cold:,.0f}x (wall)")
+
+def main(quick=False, record=False):
+    where = machine()
+    rows = measure(quick=quick)
+    print(f"{where['date']}; {where['machine']}; {where['cpus']} CPUs; Python {where['python']}, NumPy {where['numpy']}")
+    width = max(len(row["description"]) for row in rows)
+    print(f"{'measurement':<{width}}  {'median wall':>12}  {'median CPU':>12}  {'unit':<7}  {'/ cold':>8}  "
+          f"{'iter.':>5}  {'target':<18}  met")
+    for row in rows:
+        iterations = f"{row['evaluations']:5.2f}" if row["evaluations"] == row["evaluations"] else " " * 5
+        print(f"{row['description']:<{width}}  {row['wall']:>12.4g}  {row['cpu']:>12.4g}  {row['unit']:<7}  "
+              f"{row['forward_solves']:>8.3g}  {iterations}  {row['target']:<18}  {row['met']}")
+    print("/ cold: wall time per pose over one cold solve's, same run; iter.: Newton iterations per pose")
+    if quick or not record:
+        print(f"(not recorded: --record writes {RESULTS_FILE.relative_to(BENCHMARKS_DIR.parent)})")
+        return
+    print(f"written: {write_results(RESULTS_FILE, rows, where).relative_to(BENCHMARKS_DIR.parent)}")
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv[1:])
+    main(quick="--quick" in sys.argv[1:], record="--record" in sys.argv[1:])

@@ -18,11 +18,17 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import least_squares
 
+from flexpanel import PAPER_L_D
 from flexpanel.report.recorded import RESULT_COLUMNS
 
-__all__ = ["BENCHMARKS_DIR", "median_time", "machine", "write_results"]
+__all__ = ["BENCHMARKS_DIR", "median_time", "machine", "write_results", "shooting", "L_D", "result_row",
+           "with_forward_solves"]
 
+#: The paper's roller separation (mm), which every benchmark uses.
+L_D = PAPER_L_D
 #: Folder of the benchmark scripts and their recorded results.
 BENCHMARKS_DIR = Path(__file__).resolve().parent
 
@@ -81,8 +87,42 @@ def machine():
     }
 
 
+def result_row(quantity, description, wall, cpu, unit, scale, seconds_per_pose, *, target="", met=None, repeats="",
+               evaluations=float("nan")):
+    """One measurement as a row of a results file: medians ``wall`` and ``cpu`` (s) shown times ``scale`` in ``unit``.
+
+    ``met`` is True, False or None (no target); ``forward_solves`` is left nan for
+    :func:`with_forward_solves`.
+
+    >>> row = result_row("q", "a thing", 2e-3, 1e-3, "ms", 1e3, 2e-3, target="<= 5 ms", met=True, repeats=3)
+    >>> row["wall"], row["met"], row["repeats"]
+    (2.0, 'yes', '3')
+    """
+    return {
+        "quantity": quantity, "description": description, "wall": wall * scale, "cpu": cpu * scale,
+        "unit": unit, "seconds_per_pose": seconds_per_pose, "forward_solves": float("nan"),
+        "evaluations": float(evaluations), "target": target,
+        "met": "" if met is None else ("yes" if met else "no"), "repeats": str(repeats),
+    }
+
+
+def with_forward_solves(rows, unit, ratio_targets=None):
+    """Fill in each timed row's ``forward_solves`` (its seconds per pose over ``unit``, one cold forward solve's).
+
+    A row whose quantity has a target in ``ratio_targets`` (forward solves per pose) meets
+    its target only if it meets both that and its time target.
+    """
+    ratio_targets = ratio_targets or {}
+    for row in rows:
+        if isinstance(row["seconds_per_pose"], float):
+            row["forward_solves"] = row["seconds_per_pose"] / unit
+        if row["quantity"] in ratio_targets and row["met"] == "yes":
+            row["met"] = "yes" if row["forward_solves"] <= ratio_targets[row["quantity"]] else "no"
+    return rows
+
+
 def write_results(path, rows, where=None):
-    """Write measured rows (dicts with the first nine :data:`RESULT_COLUMNS`) and ``where`` to a CSV file.
+    """Write measured rows (dicts with the measured :data:`RESULT_COLUMNS`, up to ``repeats``) and ``where`` to a CSV file.
 
     Numbers are written with six significant digits; ``where`` defaults to :func:`machine`.
     """
@@ -92,6 +132,36 @@ def write_results(path, rows, where=None):
         writer = csv.DictWriter(handle, fieldnames=RESULT_COLUMNS, lineterminator="\n")
         writer.writeheader()
         for row in rows:
-            record = {key: (f"{value:.6g}" if isinstance(value, float) else value) for key, value in row.items()}
+            record = {key: ("" if isinstance(value, float) and value != value else f"{value:.6g}")
+                      if isinstance(value, float) else value for key, value in row.items()}
             writer.writerow({**record, **where})
     return path
+
+
+def shooting(L_a, L_b):
+    """Plain shooting, the yardstick of a machine's speed: both panels integrated from the rollers with solve_ivp,
+    least_squares finding the start curvatures, beta and the force that close the loop (one forward pose).
+
+    Every benchmark times it once (``make bench``), so that timings taken on different machines can be
+    compared as ratios to it."""
+
+    def panel(curvature, sign, p_x, p_z, length):
+        def rhs(s, y):
+            return [y[1], sign * (p_x * np.sin(y[0]) - p_z * np.cos(y[0])), np.cos(y[0]), np.sin(y[0])]
+
+        return solve_ivp(rhs, (0.0, length), [0.0, curvature, 0.0, 0.0], rtol=1e-10, atol=1e-12).y[:, -1]
+
+    def residual(u):
+        k_a, k_b, beta, p_x, p_z = u[0] / L_D, u[1] / L_D, u[2], u[3] / L_D**2, u[4] / L_D**2
+        a = panel(k_a, 1.0, p_x, p_z, L_a)
+        b = panel(k_b, -1.0, p_x, p_z, L_b)
+        return [
+            a[0] + beta, b[0] + beta,
+            (a[2] - b[2]) / L_D - np.sin(beta), (a[3] - b[3] + L_D) / L_D - np.cos(beta),
+            (a[1] + b[1]) * L_D + np.sin(beta) * p_z * L_D**2 - np.cos(beta) * p_x * L_D**2,
+        ]
+
+    theta = (L_a - L_b) / L_D
+    guess = [-theta * L_D / L_a, -theta * L_D / L_b, theta, 0.0, 0.0]
+    solution = least_squares(residual, guess, xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    return solution

@@ -11,8 +11,9 @@ from flexpanel.report.recorded import RESULT_COLUMNS, read_recorded
 from flexpanel.studies.realtime import sample_poses
 
 sys.path.insert(0, str(BENCHMARKS_DIR))
+import readme_speed  # noqa: E402
 from bench_ik import measure_timings  # noqa: E402
-from timing import machine, median_time, write_results  # noqa: E402
+from timing import machine, median_time, result_row, with_forward_solves, write_results  # noqa: E402
 
 
 
@@ -26,17 +27,16 @@ def test_median_time_calls_and_divides():
 
 
 def test_results_round_trip(tmp_path):
-    rows = [{"quantity": "q", "description": "d, with a comma", "wall": 1.23456789e-7, "cpu": 2.0, "unit": "s",
-             "seconds_per_pose": 1.23456789e-7, "target": "<= 5 us", "met": "yes", "repeats": "3"},
-            {"quantity": "gap", "description": "mm", "wall": 6.0, "cpu": 6.0, "unit": "mm", "seconds_per_pose": "",
-             "target": "", "met": "", "repeats": ""}]
+    rows = [result_row("q", "d, with a comma", 1.23456789e-7, 2.0, "s", 1.0, 1.23456789e-7, target="<= 5 us",
+                       met=True, repeats=3, evaluations=2.0),
+            result_row("gap", "mm", 6.0, 6.0, "mm", 1.0, float("nan"))]
     where = {"date": "2026-01-01 00:00 UTC", "machine": "m", "cpus": "2", "python": "3.11", "numpy": "2.4"}
-    path = write_results(tmp_path / "r.csv", rows, where)
-    assert path.read_text().splitlines()[1].startswith("q,\"d, with a comma\",1.23457e-07,2,s,1.23457e-07,")
+    path = write_results(tmp_path / "r.csv", with_forward_solves(rows, 1e-7), where)
+    assert path.read_text().splitlines()[1].startswith("q,\"d, with a comma\",1.23457e-07,2,s,1.23457e-07,1.23457,2,")
     table = read_recorded(path)
     assert list(table.columns) == list(RESULT_COLUMNS)
     assert table.wall.tolist() == [1.23457e-07, 6.0] and table.seconds_per_pose.iloc[0] == 1.23457e-07
-    assert np.isnan(table.seconds_per_pose.iloc[1])
+    assert np.isnan(table.seconds_per_pose.iloc[1]) and np.isnan(table.forward_solves.iloc[1])
     assert (table.date == where["date"]).all() and table.met.tolist() == ["yes", ""]
     assert set(machine()) == {"date", "machine", "cpus", "python", "numpy"}
     with pytest.raises(ValueError, match="no such file"):
@@ -61,9 +61,27 @@ def test_sample_poses_are_seeded_and_cover_both_directions():
 def test_measure_timings_rows(tmp_path):
     rows = measure_timings(quick=True)
     assert [row["quantity"] for row in rows] == [
-        "closed_form_batch", "closed_form_single", "numerical_single", "numerical_single_position",
-        "numerical_batch", "numerical_path", "numerical_path_coarse", "forward_single"]
+        "closed_form_batch", "closed_form_single", "numerical_warm", "numerical_warm_position", "numerical_single",
+        "numerical_single_position", "numerical_batch", "numerical_batch_measured", "forward_single",
+        "shooting_reference"]
     for row in rows:
         assert row["wall"] > 0 and row["seconds_per_pose"] > 0 and row["met"] in ("yes", "no", "")
+        assert row["forward_solves"] == pytest.approx(row["seconds_per_pose"] / rows[-2]["seconds_per_pose"])
     assert rows[0]["unit"] == "poses/s" and rows[0]["seconds_per_pose"] == pytest.approx(1 / rows[0]["wall"])
+    by_name = {row["quantity"]: row for row in rows}
+    # Model evaluations per pose do not depend on the machine: a warm pose along 1 mm steps takes two.
+    assert by_name["numerical_warm"]["evaluations"] == pytest.approx(2.0, abs=0.5)
     assert read_recorded(write_results(tmp_path / "t.csv", rows)).shape[0] == len(rows)
+
+
+def test_a_target_in_forward_solves_is_met_only_with_the_time_target():
+    rows = [result_row("fast", "", 1e-4, 1e-4, "ms", 1e3, 1e-4, met=True),
+            result_row("slow", "", 3e-4, 3e-4, "ms", 1e3, 3e-4, met=True),
+            result_row("late", "", 9e-4, 9e-4, "ms", 1e3, 9e-4, met=False)]
+    with_forward_solves(rows, 1e-4, {"fast": 1.5, "slow": 1.5, "late": 100})
+    assert [row["met"] for row in rows] == ["yes", "no", "no"]
+
+
+def test_the_readme_speed_tables_are_the_recorded_files():
+    # The README's block is rendered from benchmarks/results_*.csv (make bench-record): no typed copy of a timing.
+    assert readme_speed.block(readme_speed.README.read_text(encoding="utf-8")) == readme_speed.rendered()

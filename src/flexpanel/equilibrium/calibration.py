@@ -31,7 +31,7 @@ from .forward import GEOMETRY_PARAMETERS, forward_kinematics
 from .numerical_ik import inverse_kinematics_numerical
 
 __all__ = ["calibrate", "identifiability", "CalibrationResult", "DEFAULT_GEOMETRY", "PARAMETER_UNITS", "pose_errors",
-           "ik_length_errors", "OBJECTIVES"]
+           "ik_length_errors", "OBJECTIVES", "pose_error_summary"]
 
 #: What a calibration minimises: the model's pose errors at the commanded lengths ("pose"), or the percent errors
 #: of the lengths the model's numerical IK returns for the measured poses ("ik_lengths", Figure 6's measure).
@@ -113,7 +113,7 @@ def pose_errors(poses, geometry, *, L_d, jacobian=False):
     return errors, forward
 
 
-def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
+def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, initial=None):
     """The model's numerical IK of each measured pose (full pose), minus the commanded lengths, in percent.
 
     Returns
@@ -126,11 +126,14 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
         sensitivities at the IK's solution: the lengths minimise |W (pose(L, g) - target)|^2,
         so dL/dg = -(J_L^T W^2 J_L)^-1 J_L^T W^2 J_g (Gauss-Newton: exact when the model
         reaches the pose, first order in its residual otherwise).
+
+    ``initial`` (the IK's start, as in :func:`flexpanel.inverse_kinematics_numerical`)
+    changes only the iterations, not the lengths found.
     """
     p = pose_arrays(poses)
     weights = _weights(weights, L_d)
     ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
-                                      **geometry)
+                                      initial=initial, **geometry)
     if not np.all(ik.success):
         raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}: {ik.message}")
     commanded = np.stack([p.L_a, p.L_b], axis=-1)
@@ -186,7 +189,24 @@ def _frame(errors, suffix=""):
                          f"position_mm{suffix}": np.hypot(errors[:, 0], errors[:, 1])})
 
 
-def _summary(rows):
+def pose_error_summary(rows):
+    """rms and max of the position error (mm) and of |dbeta| (deg) of each named set of pose errors.
+
+    Parameters
+    ----------
+    rows : dict of str to ndarray, shape (n, 3)
+        Name -> (dx, dz, dbeta) per pose (mm, mm, rad), as :func:`pose_errors`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by the names: ``position_rms_mm``, ``position_max_mm``, ``beta_rms_deg``,
+        ``beta_max_deg``.
+
+    >>> errors = np.array([[3.0, 4.0, 0.0], [0.0, 0.0, np.radians(2.0)]])
+    >>> pose_error_summary({"fit": errors}).round(3).to_dict("records")
+    [{'position_rms_mm': 3.536, 'position_max_mm': 5.0, 'beta_rms_deg': 1.414, 'beta_max_deg': 2.0}]
+    """
     return pd.DataFrame({name: {"position_rms_mm": float(np.sqrt(np.mean(np.hypot(e[:, 0], e[:, 1]) ** 2))),
                                 "position_max_mm": float(np.max(np.hypot(e[:, 0], e[:, 1]))),
                                 "beta_rms_deg": float(np.degrees(np.sqrt(np.mean(e[:, 2] ** 2)))),
@@ -194,7 +214,8 @@ def _summary(rows):
                          for name, e in rows.items()}).T
 
 
-def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, objective="pose", leave_one_out=True):
+def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, objective="pose", leave_one_out=True,
+              start=None):
     """Fit geometry parameters of the equilibrium model to measured poses.
 
     Parameters
@@ -221,6 +242,9 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
         for use as an IK, Figure 6's measure; :func:`ik_length_errors`).
     leave_one_out : bool
         Also predict each pose with the parameters fitted to the other poses.
+    start : dict, optional
+        Starting values of fitted parameters (default: the idealised robot's, a clamp a
+        millimetre inside its bound); a good start saves iterations, not accuracy.
 
     Returns
     -------
@@ -260,8 +284,12 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     weights = _weights(weights, L_d)
     choice("objective", objective, OBJECTIVES)
     start_geometry = _geometry([], (), fixed, L_d)
-    start = np.array([start_geometry[name] for name in fitted], dtype=float)
     before, _ = pose_errors(poses, start_geometry, L_d=L_d)
+    for name in dict(start or {}):
+        if name not in fitted:
+            raise ValueError(f"start names {name!r}, which is not fitted (fit = {fitted})")
+    start_geometry.update(start or {})
+    start = np.array([start_geometry[name] for name in fitted], dtype=float)
 
     solution = _fit(poses, fitted, fixed, start, weights, L_d, objective)
     geometry = _geometry(solution.x, fitted, fixed, L_d)
@@ -289,7 +317,7 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     return CalibrationResult(
         parameters=geometry, fitted=fitted, standard_errors=dict(zip(fitted, errors)),
         correlation=pd.DataFrame(correlation, index=list(fitted), columns=list(fitted)),
-        residuals=residuals, summary=_summary(rows), loo=loo, cost=float(solution.cost),
+        residuals=residuals, summary=pose_error_summary(rows), loo=loo, cost=float(solution.cost),
         success=bool(solution.success), message=str(solution.message),
     )
 

@@ -22,6 +22,7 @@ from ..paper_fk.printed import printed_forms as paper_printed_forms
 from ..prbm.mobility import mobility_table
 from ..studies import noise
 from ..studies.error_sources import ik_error_sources
+from ..studies.model_ik import model_ik_study
 from ..studies.morphing import PATH_END, PATH_POINTS, PATH_START, morphing_table, straight_midpoint_path
 from ..studies.paper_model import paper_model_vs_equilibrium
 from ..studies.validation import fk_vs_table1
@@ -76,4 +77,8 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
     results["realtime"] = read_recorded(BENCHMARKS_DIR / "results_ik.csv")
     path, _, s = straight_midpoint_path(PATH_START, PATH_END, PATH_POINTS, k=k, L_d=L_d, shapes=False)
     results["morphing_path"] = morphing_table(path, s)
+    study = model_ik_study(table1, L_d=L_d)
+    results["ik_model_vs_simplified"] = study.comparison
+    results["calibration"] = study.calibration
+    results["calibration_candidates"] = study.candidate_table
     return {name: frame.reset_index() if frame.index.name is not None else frame for name, frame in results.items()}

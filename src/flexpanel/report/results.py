@@ -40,6 +40,9 @@ RESULTS = {
     "ik_noise_summary": ("06_ik_workspace", "flexpanel.studies.noise.noise_summary"),
     "realtime": ("07_realtime", "flexpanel.report.recorded.read_recorded (benchmarks/results_ik.csv)"),
     "morphing_path": ("08_shape_morphing", "flexpanel.studies.morphing.morphing_table"),
+    "ik_model_vs_simplified": ("09_model_ik", "flexpanel.studies.model_ik.ik_comparison"),
+    "calibration": ("09_model_ik", "flexpanel.studies.model_ik.calibration_table"),
+    "calibration_candidates": ("09_model_ik", "flexpanel.studies.model_ik.candidate_table"),
 }
 
 

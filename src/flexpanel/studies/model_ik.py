@@ -20,18 +20,20 @@ the leave-one-out length error of the model's exact IK.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
 from ..backbone.arc import arc_length
-from ..backbone.ik import ik_percent_errors
-from ..backbone.k import fit_k, leave_one_out_k
+from ..backbone.ik import leave_one_out_errors
 from ..data import pose_arrays
-from ..equilibrium.calibration import calibrate, ik_length_errors
+from ..equilibrium.calibration import calibrate, ik_length_errors, pose_error_summary, pose_errors
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 
 __all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "PARSIMONY", "candidate_fits", "select_fit", "loo_model_ik",
-           "fit_k_beta", "closed_form_k_beta", "ik_comparison", "METHODS"]
+           "fit_k_beta", "closed_form_k_beta", "ik_comparison", "METHODS", "calibration_table", "candidate_table",
+           "OBJECTIVE_LABELS", "STAGES", "loo_refits", "model_ik_study", "ModelIKStudy"]
 
 #: The parameter sets tried: each parameter alone and the pairs a reader might expect.
 CANDIDATES = (("platform_width",), ("base_clamp",), ("platform_clamp",), ("stiffness_ratio",),
@@ -52,7 +54,13 @@ METHODS = {
 }
 
 
-def loo_model_ik(poses, fit, *, L_d, objective):
+#: Row labels of the calibration tables, per objective of :func:`flexpanel.calibrate`.
+OBJECTIVE_LABELS = {"pose": "calibrated on the poses", "ik_lengths": "calibrated for the IK"}
+#: The stages of :func:`calibration_table`: the idealised robot, the fit to all poses, each pose left out.
+STAGES = ("before", "after", "leave-one-out")
+
+
+def loo_model_ik(poses, fit, *, L_d, objective, start=None):
     """Percent length errors of the model's exact IK for each pose, the geometry fitted to the other poses.
 
     Returns
@@ -62,7 +70,7 @@ def loo_model_ik(poses, fit, *, L_d, objective):
     errors, parameters = np.empty((len(poses), 2)), []
     for i in range(len(poses)):
         others = calibrate(poses.drop(index=poses.index[i]), L_d=L_d, fit=fit, objective=objective,
-                           leave_one_out=False)
+                           leave_one_out=False, start=start)
         parameters.append({name: float(others.parameters[name]) for name in fit})
         errors[i] = ik_length_errors(poses.iloc[[i]], others.parameters, L_d=L_d)[0]
     return errors, parameters
@@ -78,21 +86,28 @@ def _pose_score(errors, weight):
     return float(size.max()), float(np.sqrt(np.mean(size**2)))
 
 
-def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES):
+def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES, details=False):
     """Each candidate set of parameters fitted to all poses, its identifiability, and (if identifiable) its LOO error.
+
+    Parameters
+    ----------
+    details : bool
+        Also return, per identifiable candidate, what :func:`loo_refits` gives for it
+        (the leave-one-out refits are the ones its score comes from).
 
     Returns
     -------
-    pandas.DataFrame
+    pandas.DataFrame, or (pandas.DataFrame, dict) with ``details``
         One row per candidate (``parameters``, names joined by "+"): ``values`` and
         ``standard_errors`` (text), ``max_correlation``, ``max_relative_se``,
         ``at_bound`` (a parameter on its bound), ``identifiable`` (this project's
         criterion), and the objective's error: ``fit_max``, ``fit_rms`` (all poses
         fitted) and, for identifiable sets, ``loo_max``, ``loo_rms`` (leave-one-out), in
         mm of weighted pose error (objective "pose") or in percent of length (objective
-        "ik_lengths"), as ``unit`` says.
+        "ik_lengths"), as ``unit`` says. ``details``: "+"-joined names -> (all-pose
+        result, leave-one-out IK errors, refits' parameters).
     """
-    rows = []
+    rows, kept = [], {}
     for fit in candidates:
         result = calibrate(poses, L_d=L_d, fit=fit, objective=objective, leave_one_out=False)
         values = np.array([result.parameters[name] for name in fit], dtype=float)
@@ -115,13 +130,21 @@ def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES)
             row["fit_max"], row["fit_rms"] = _score(ik_length_errors(poses, result.parameters, L_d=L_d))
         row["loo_max"] = row["loo_rms"] = np.nan
         if identifiable:
+            start = {name: result.parameters[name] for name in fit}
             if objective == "pose":
-                loo = calibrate(poses, L_d=L_d, fit=fit, objective="pose").loo
+                loo = calibrate(poses, L_d=L_d, fit=fit, objective="pose", start=start).loo
                 row["loo_max"], row["loo_rms"] = _pose_score(loo, L_d / 2)
+                if details:
+                    refits = [{name: float(loo.loc[i, name]) for name in fit} for i in loo.index]
+                    ik_errors = np.concatenate([ik_length_errors(poses.iloc[[i]], {**result.parameters, **refit},
+                                                                 L_d=L_d) for i, refit in enumerate(refits)])
+                    kept[row["parameters"]] = (result, ik_errors, refits)
             else:
-                row["loo_max"], row["loo_rms"] = _score(loo_model_ik(poses, fit, L_d=L_d, objective=objective)[0])
+                ik_errors, refits = loo_model_ik(poses, fit, L_d=L_d, objective=objective, start=start)
+                row["loo_max"], row["loo_rms"] = _score(ik_errors)
+                kept[row["parameters"]] = (result, ik_errors, refits)
         rows.append(row)
-    return pd.DataFrame(rows)
+    return (pd.DataFrame(rows), kept) if details else pd.DataFrame(rows)
 
 
 def select_fit(candidates):
@@ -165,7 +188,26 @@ def closed_form_k_beta(x_M, z_M, beta, *, k0, k2, L_d):
     return L_m + half_difference, L_m - half_difference  # Eqs 21, 22
 
 
-def ik_comparison(poses, *, L_d, pose_fit, ik_fit):
+def loo_refits(poses, *, L_d, pose_fit, ik_fit):
+    """Both chosen calibrations on all poses and refitted without each pose, with the exact IK's errors.
+
+    Returns
+    -------
+    dict
+        Objective ("pose", "ik_lengths") -> (all-pose :class:`~flexpanel.CalibrationResult`
+        (no leave-one-out inside), errors (n, 2) of the exact IK leave-one-out, list of
+        the refits' parameters), each refit started from the all-pose fit.
+    """
+    refits = {}
+    for objective, fit in (("pose", pose_fit), ("ik_lengths", ik_fit)):
+        result = calibrate(poses, L_d=L_d, fit=fit, objective=objective, leave_one_out=False)
+        errors, parameters = loo_model_ik(poses, fit, L_d=L_d, objective=objective,
+                                          start={name: result.parameters[name] for name in fit})
+        refits[objective] = (result, errors, parameters)
+    return refits
+
+
+def ik_comparison(poses, *, L_d, pose_fit, ik_fit, refits=None):
     """Every method's percent errors of L_a and L_b on the measured poses, each fitted without the predicted pose.
 
     Parameters
@@ -176,6 +218,8 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit):
     pose_fit, ik_fit : tuple of str
         The parameters of the model calibrated on the poses and of the model calibrated
         for the IK (from :func:`select_fit`).
+    refits : dict, optional
+        :func:`loo_refits` for these fits, if already computed.
 
     Returns
     -------
@@ -189,9 +233,8 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit):
     p = pose_arrays(poses)
     delta_L = p.L_a - p.L_b
     errors = {}
-    k_loo = leave_one_out_k(delta_L, p.beta)
-    errors["simplified"] = np.column_stack([np.r_[ik_percent_errors(p.x_M[i], p.z_M[i], p.beta[i], p.L_a[i], p.L_b[i],
-                                                                     k=k_i, L_d=L_d)] for i, k_i in enumerate(k_loo)]).T
+    k_loo, error_a, error_b = leave_one_out_errors(poses, L_d=L_d)
+    errors["simplified"] = np.column_stack([error_a, error_b])
     corrected = np.empty((len(poses), 2))
     for i in range(len(poses)):
         keep = np.arange(len(poses)) != i
@@ -201,8 +244,9 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit):
     errors["corrected"] = corrected
     ideal = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d)
     errors["idealised"] = np.column_stack([100 * (ideal.L_a - p.L_a) / p.L_a, 100 * (ideal.L_b - p.L_b) / p.L_b])
-    errors["pose_fit"], pose_parameters = loo_model_ik(poses, pose_fit, L_d=L_d, objective="pose")
-    errors["ik_fit"], ik_parameters = loo_model_ik(poses, ik_fit, L_d=L_d, objective="ik_lengths")
+    refits = refits or loo_refits(poses, L_d=L_d, pose_fit=pose_fit, ik_fit=ik_fit)
+    _, errors["pose_fit"], pose_parameters = refits["pose"]
+    _, errors["ik_fit"], ik_parameters = refits["ik_lengths"]
     per_pose = pd.DataFrame({"L_a": p.L_a, "L_b": p.L_b})
     for key, values in errors.items():
         per_pose[f"{key}_a_pct"], per_pose[f"{key}_b_pct"] = values[:, 0], values[:, 1]
@@ -223,3 +267,114 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit):
                      "worst": f"{'L_a' if worst[1] == 0 else 'L_b'} at L_a = {p.L_a[worst[0]]:.0f}, "
                               f"L_b = {p.L_b[worst[0]]:.0f} mm"})
     return per_pose, pd.DataFrame(rows)
+
+
+def candidate_table(candidates):
+    """Both objectives' candidate fits in one table (``figures/calibration_candidates.csv``).
+
+    Parameters
+    ----------
+    candidates : dict
+        Objective ("pose", "ik_lengths") -> :func:`candidate_fits` for it.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The candidates' rows with an ``objective`` column (:data:`OBJECTIVE_LABELS`) first
+        and ``chosen`` (the set :func:`select_fit` picks) last.
+    """
+    frames = []
+    for objective, frame in candidates.items():
+        chosen = "+".join(select_fit(frame))
+        frames.append(frame.assign(chosen=frame["parameters"] == chosen)
+                      .pipe(lambda f: f.insert(0, "objective", OBJECTIVE_LABELS[objective]) or f))
+    return pd.concat(frames, ignore_index=True)
+
+
+def calibration_table(poses, *, L_d, pose_fit, ik_fit, refits=None):
+    """The chosen calibrations' parameters and the model's pose errors before, after and leave-one-out.
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        :func:`flexpanel.load_table1`.
+    L_d : float, keyword-only
+    pose_fit, ik_fit : tuple of str
+        The parameter sets chosen for each objective (:func:`select_fit`).
+    refits : dict, optional
+        :func:`loo_refits` for these fits, if already computed.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``figures/calibration.csv``: one row per objective (:data:`OBJECTIVE_LABELS`) and
+        stage (:data:`STAGES`): ``parameters`` (fitted values with their standard errors,
+        text), ``position_rms_mm``, ``position_max_mm``, ``beta_rms_deg``,
+        ``beta_max_deg``: the forward model at the commanded lengths against the measured
+        pose ("before" is the idealised robot, the same for both).
+    """
+    refits = refits or loo_refits(poses, L_d=L_d, pose_fit=pose_fit, ik_fit=ik_fit)
+    rows = []
+    for objective, fit in (("pose", pose_fit), ("ik_lengths", ik_fit)):
+        result, _, parameters = refits[objective]
+        # Leave-one-out: each pose by the forward model with the geometry fitted to the other poses.
+        predicted = np.concatenate([pose_errors(poses.iloc[[i]], {**result.parameters, **refit}, L_d=L_d)[0]
+                                    for i, refit in enumerate(parameters)])
+        summary = pd.concat([result.summary, pose_error_summary({"leave-one-out": predicted})])
+        described = ", ".join(f"{name} {result.parameters[name]:.4g} +- {result.standard_errors[name]:.2g}"
+                              for name in fit)
+        for stage in STAGES:
+            rows.append({"objective": OBJECTIVE_LABELS[objective], "stage": stage,
+                         "parameters": "none (idealised robot)" if stage == "before" else described,
+                         **summary.loc[stage].to_dict()})
+    return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True)
+class ModelIKStudy:
+    """Notebook 09's results (:func:`model_ik_study`).
+
+    Attributes
+    ----------
+    candidates : dict
+        Objective -> :func:`candidate_fits`.
+    fits : dict
+        Objective -> the chosen parameter set (:func:`select_fit`).
+    refits : dict
+        :func:`loo_refits` for the chosen sets.
+    per_pose, comparison : pandas.DataFrame
+        :func:`ik_comparison` (``comparison`` is ``figures/ik_model_vs_simplified.csv``).
+    calibration : pandas.DataFrame
+        :func:`calibration_table` (``figures/calibration.csv``).
+    candidate_table : pandas.DataFrame
+        :func:`candidate_table` (``figures/calibration_candidates.csv``).
+    """
+
+    candidates: dict
+    fits: dict
+    refits: dict
+    per_pose: pd.DataFrame
+    comparison: pd.DataFrame
+    calibration: pd.DataFrame
+    candidate_table: pd.DataFrame
+
+
+def model_ik_study(poses, *, L_d, candidates=CANDIDATES):
+    """Choose, fit and compare: the candidates for both objectives, the chosen fits, their leave-one-out IK.
+
+    >>> from flexpanel import PAPER_L_D, load_table1
+    >>> study = model_ik_study(load_table1(), L_d=PAPER_L_D, candidates=(("platform_width",),))
+    >>> study.fits
+    {'pose': ('platform_width',), 'ik_lengths': ('platform_width',)}
+    """
+    found, fits, refits = {}, {}, {}
+    for objective in OBJECTIVE_LABELS:
+        found[objective], details = candidate_fits(poses, L_d=L_d, objective=objective, candidates=candidates,
+                                                   details=True)
+        fits[objective] = select_fit(found[objective])
+        refits[objective] = details["+".join(fits[objective])]
+    per_pose, comparison = ik_comparison(poses, L_d=L_d, pose_fit=fits["pose"], ik_fit=fits["ik_lengths"],
+                                         refits=refits)
+    calibration = calibration_table(poses, L_d=L_d, pose_fit=fits["pose"], ik_fit=fits["ik_lengths"], refits=refits)
+    return ModelIKStudy(candidates=found, fits=fits, refits=refits, per_pose=per_pose, comparison=comparison,
+                        calibration=calibration, candidate_table=candidate_table(found))

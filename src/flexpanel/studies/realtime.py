@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import positive_scalar, real_array
+from .._checks import count, positive_scalar, real_array
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.ik import ik_error_parts, inverse_kinematics
 from ..equilibrium.forward import forward_kinematics
@@ -21,6 +21,9 @@ from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 __all__ = [
     "REAL_TIME_BUDGETS",
     "BENCHMARK_TARGETS",
+    "FORWARD_SOLVE_TARGETS",
+    "model_trajectory",
+    "midpoint_line",
     "PATH_XTOL",
     "sample_poses",
     "model_grid",
@@ -36,15 +39,26 @@ __all__ = [
 REAL_TIME_BUDGETS = {"1 kHz control loop": 1e-3, "100 Hz control loop": 1e-2}
 
 #: The targets of this project's IK benchmark (``benchmarks/bench_ik.py``), as wall time per pose (s), on the
-#: 2-core development machine: 50 million poses/s for a batch, 5 us per call of the closed form, 10 ms per pose
-#: for the numerical IK.
+#: 2-core development machine: 50 million poses/s for a batch and 5 us per call of the closed form; for the
+#: exact numerical IK, 0.5 ms per pose warm-started along a trajectory in 1 mm steps (a 1 kHz loop with margin),
+#: 2 ms from a cold start (the closed form), and 5,000 poses/s for a batch of 10,000.
 BENCHMARK_TARGETS = {
     "closed_form_batch": 1 / 50e6,
     "closed_form_single": 5e-6,
-    "numerical_single": 10e-3,
-    "numerical_single_position": 10e-3,
-    "numerical_path": 10e-3,
-    "numerical_path_coarse": 10e-3,
+    "numerical_warm": 0.5e-3,
+    "numerical_warm_position": 0.5e-3,
+    "numerical_single": 2e-3,
+    "numerical_single_position": 2e-3,
+    "numerical_batch": 1 / 5000,
+}
+
+#: The same targets as multiples of one cold forward solve timed in the same run (``forward_single``), which
+#: carry over to any machine: at most 1.5 forward solves' time per warm pose and 5 per cold pose.
+FORWARD_SOLVE_TARGETS = {
+    "numerical_warm": 1.5,
+    "numerical_warm_position": 1.5,
+    "numerical_single": 5.0,
+    "numerical_single_position": 5.0,
 }
 
 #: A looser tolerance for trajectories (mm): along a finely sampled path, one
@@ -97,16 +111,57 @@ def model_path(*, L_d, step=0.1):
     return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d)
 
 
+def model_trajectory(*, L_d, step=1.0):
+    """Model poses along a path in lengths, (250, 200) to (350, 233.3) mm, whose midpoint moves ``step`` mm per pose.
+
+    The lengths move along a straight line; the path is resampled so that the target
+    (x_M, z_M) advances by ``step`` from one pose to the next (a controller's target
+    stream at 1 mm per cycle).
+
+    Returns
+    -------
+    L_a, L_b : ndarray
+        The lengths along the path (mm).
+    forward : ForwardResult
+        The model's poses there.
+    """
+    step = positive_scalar("step", step, "mm")
+    L_a = np.linspace(250.0, 350.0, 2001)
+    L_b = 200.0 + (L_a - 250.0) / 3
+    fine = forward_kinematics(L_a, L_b, L_d=L_d)
+    travelled = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fine.x_M), np.diff(fine.z_M)))])
+    at = np.arange(0.0, travelled[-1], step)
+    L_a, L_b = np.interp(at, travelled, L_a), np.interp(at, travelled, L_b)
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d)
+
+
+def midpoint_line(n, *, step=1.0, start=(220.0, -140.0), direction=(0.8, -0.6)):
+    """n targets (x_M, z_M) on a straight line, ``step`` mm apart (for the position-only IK), as lists of floats.
+
+    >>> x, z = midpoint_line(3)
+    >>> [round(v, 6) for v in x], [round(v, 6) for v in z]
+    ([220.0, 220.8, 221.6], [-140.0, -140.6, -141.2])
+    """
+    n = count("n", n)
+    unit = np.asarray(direction, float) / np.hypot(*direction)
+    along = np.arange(n) * positive_scalar("step", step, "mm")
+    return (start[0] + along * unit[0]).tolist(), (start[1] + along * unit[1]).tolist()
+
+
 def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9):
     """The numerical IK pose after pose, each started from the previous solution (as a controller would).
+
+    ``beta`` None fits the position only. Give Python floats (``.tolist()``) for a
+    controller's cost: each pose is then one call of the single-pose path.
 
     Returns
     -------
     list of NumericalIKResult
     """
     results, previous = [], None
-    for target in zip(x_M, z_M, beta):
-        previous = inverse_kinematics_numerical(*target, L_d=L_d, initial=previous, xtol=xtol)
+    for i, target in enumerate(zip(x_M, z_M)):
+        angle = None if beta is None else beta[i]
+        previous = inverse_kinematics_numerical(*target, angle, L_d=L_d, initial=previous, xtol=xtol)
         results.append(previous)
     return results
 

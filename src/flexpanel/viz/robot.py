@@ -7,7 +7,8 @@ import numpy as np
 
 from ..backbone.arc import arc_pose
 
-__all__ = ["draw_pose", "set_pose", "draw_bases", "shapes_by_series", "figure4a", "PANEL_WIDTH", "PLATFORM_WIDTH"]
+__all__ = ["draw_pose", "set_pose", "draw_bases", "shapes_by_series", "figure4a", "geometry_sketch", "PANEL_WIDTH",
+           "PLATFORM_WIDTH"]
 
 #: Line widths of the panels and of the platform.
 PANEL_WIDTH = 1.4
@@ -129,3 +130,37 @@ def figure4a(poses, arc, measured, *, L_d, colors):
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.07, 1.0))  # the free corner between C and the platforms
     fig.tight_layout()
     return fig
+
+
+def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
+    """One pose drawn with its geometry labelled: clamps (thick), platform width |AB|, the rollers C-D.
+
+    Parameters
+    ----------
+    forward : ForwardResult
+        Solved with shapes and the given geometry.
+    geometry : dict
+        ``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``.
+    """
+    draw_pose(ax, forward, i, color)
+    base, tip = geometry["base_clamp"], geometry["platform_clamp"]
+    beta = float(np.ravel(forward.beta)[i])
+    for z0, end, label in ((0.0, forward.A[i], "A"), (-L_d, forward.B[i], "B")):
+        ax.plot([0.0, base], [z0, z0], color="k", lw=5, solid_capstyle="butt")  # the base clamp
+        start = end - tip * np.array([np.cos(beta), -np.sin(beta)])
+        ax.plot([start[0], end[0]], [start[1], end[1]], color="k", lw=5, solid_capstyle="butt")  # the platform clamp
+        ax.annotate(label, end, xytext=(6, 0), textcoords="offset points", fontsize=9)
+    draw_bases(ax, L_d)
+    ax.annotate("C", (0, 0), xytext=(-14, -3), textcoords="offset points", fontsize=9)
+    ax.annotate("D", (0, -L_d), xytext=(-14, -3), textcoords="offset points", fontsize=9)
+    ax.annotate("", xy=(-25, 0), xytext=(-25, -L_d), arrowprops=dict(arrowstyle="<->", lw=0.8))
+    ax.text(-30, -L_d / 2, "$L_d$", ha="right", va="center", fontsize=9)
+    middle = (forward.A[i] + forward.B[i]) / 2
+    ax.annotate(f"$w$ = |AB| = {geometry['platform_width']:.0f} mm", middle, xytext=(12, 0),
+                textcoords="offset points", fontsize=9, va="center")
+    ax.annotate(f"base clamp {base:.0f} mm", (base, 0.0), xytext=(10, 10), textcoords="offset points", fontsize=8)
+    ax.annotate(f"platform clamp {tip:.0f} mm", tuple(forward.A[i]), xytext=(-10, 14), textcoords="offset points",
+                fontsize=8, ha="right")
+    ax.text(0.02, 0.03, f"stiffness ratio $EI_B/EI_A$ = {geometry['stiffness_ratio']:g}", transform=ax.transAxes,
+            fontsize=8)
+    ax.set(aspect="equal", xlabel="x (mm)", ylabel="z (mm)")

@@ -11,14 +11,17 @@ __all__ = ["readable_duration", "timing_chart", "SHORT_NAMES"]
 #: Short labels of the recorded quantities (``benchmarks/results_ik.csv``).
 SHORT_NAMES = {
     "closed_form_batch": "closed form, per pose in a batch of $10^6$", "closed_form_single": "closed form, one call",
-    "numerical_single": "numerical IK, one pose (full pose)",
-    "numerical_single_position": "numerical IK, one pose (position only)",
-    "numerical_batch": "numerical IK, per pose, 15 poses per call", "numerical_path": "numerical IK, along a path, warm",
-    "numerical_path_coarse": "numerical IK, along a path, warm, looser xtol",
-    "forward_single": "forward model, one pose (cold start)",
+    "numerical_warm": "numerical IK, warm, 1 mm steps (full pose)",
+    "numerical_warm_position": "numerical IK, warm, 1 mm steps (position)",
+    "numerical_single": "numerical IK, cold (full pose)",
+    "numerical_single_position": "numerical IK, cold (position only)",
+    "numerical_batch": "numerical IK, per pose in a batch of $10^4$",
+    "numerical_batch_measured": "numerical IK, batch, unreachable poses",
+    "forward_single": "forward model, one cold solve",
+    "shooting_reference": "scipy shooting, one forward pose",
 }
 _FAMILIES = {"closed_form": ("closed form", SERIES_COLORS[0]), "numerical": ("numerical IK", SERIES_COLORS[1]),
-             "forward": ("forward model", SERIES_COLORS[2])}
+             "forward": ("forward model", SERIES_COLORS[2]), "shooting": ("scipy shooting", SERIES_COLORS[3])}
 
 
 def readable_duration(seconds):
