@@ -4,7 +4,12 @@ Table 1's last column is the ratio (L_a - L_b)/beta of each measured pose. Table
 (one per L_b, i.e. one per Table 1 series) print, in metres, the platform midpoint,
 the backbone length L_m of Eqs 13-17, the mean panel length (L_a + L_b)/2 of Eq 19 and
 their difference e_L. This module recomputes every printed cell from Table 1 (the
-only place where millimetres become metres) and sets the two side by side.
+only place where millimetres become metres), sets the two side by side and says where
+each printed cell comes from (:func:`classify_cells`).
+
+The number of printed cells of Tables 2-6 is 90 (15 rows x 6 columns, the column
+Delta L included): this project counts every printed number, and every count of
+differing or misprinted cells is out of these 90.
 """
 
 from __future__ import annotations
@@ -12,16 +17,42 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import positive_scalar
+from scipy.optimize import brentq
+
+from .._checks import choice, positive_scalar, real_scalar
 from ..data import differs_from_printed, half_unit, pose_arrays
 from .arc import backbone_arc
+from .printed import backbone_length_eq18_printed, centre_offset_eq12, centre_offset_eq13, radius_eq14_corrected, \
+    radius_eq14_printed
 
 __all__ = ["table1_ratio_check", "TABLES2_6_VALUES", "recompute_tables2_6", "check_tables2_6", "tables2_6_results",
-           "theta_vs_beta"]
+           "theta_vs_beta", "classify_cells", "SOURCE_TABLE1", "SOURCE_OWN_INPUTS", "SOURCE_FOLLOWS", "SOURCE_MISPRINT",
+           "SOURCES", "CANDIDATE_INPUTS", "L_m_reproducing_interval", "arc_forms_by_pose"]
 
 #: The printed value columns of Tables 2-6 (all in metres).
 TABLES2_6_VALUES = ("delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
 MM_PER_M = 1000.0
+
+#: Where a printed cell of Tables 2-6 comes from (column ``source`` of :func:`classify_cells`): it rounds from
+#: Table 1's millimetres;
+SOURCE_TABLE1 = "Table 1"
+#: it rounds only from the table's own printed, rounded inputs (the arc through the row's printed X_m, Z_m, or the
+#: printed L_m minus the printed mean), and those inputs are not misprints;
+SOURCE_OWN_INPUTS = "own printed inputs"
+#: it is computed from a misprinted cell of its row (or from a cell that is itself such a consequence);
+SOURCE_FOLLOWS = "follows from a misprint"
+#: it is reproducible from neither.
+SOURCE_MISPRINT = "misprint"
+SOURCES = (SOURCE_TABLE1, SOURCE_OWN_INPUTS, SOURCE_FOLLOWS, SOURCE_MISPRINT)
+
+#: (printed column, candidate of :func:`check_tables2_6`) -> the printed cells of the same row that the candidate
+#: is computed from (``mean_length``'s candidate also uses the caption's L_b).
+CANDIDATE_INPUTS = {
+    ("L_m", "from_printed_xz"): ("X_m", "Z_m"),
+    ("mean_length", "from_printed_cells"): ("delta_L",),
+    ("e_L", "from_printed_xz"): ("X_m", "Z_m", "mean_length"),
+    ("e_L", "from_printed_cells"): ("L_m", "mean_length"),
+}
 
 
 def table1_ratio_check(table1):
@@ -49,6 +80,9 @@ def table1_ratio_check(table1):
     >>> check = table1_ratio_check(load_table1())
     >>> check.loc[check.differs, ["L_b", "L_a", "ratio_printed"]].values.tolist()
     [[200.0, 300.0, 3.56], [250.0, 400.0, 3.67]]
+    >>> row = check[check.beyond_beta_rounding].iloc[0]
+    >>> print(f"{row.beta_deg:.2f} {row.beta_from_ratio:.3f} {row.beta_reproducing_ratio:.2f}")
+    28.06 28.090 28.09
     """
     decimals = table1.attrs["decimals"]
     delta_L = table1.L_a - table1.L_b
@@ -66,6 +100,17 @@ def table1_ratio_check(table1):
     })
     out["differs"] = differs_from_printed(printed, ratio, decimals["ratio_mm_per_deg"])
     out["beyond_beta_rounding"] = (printed + ratio_step < low) | (printed - ratio_step > high)
+    out["beta_from_ratio"] = delta_L / printed
+    places = decimals["beta_deg"]
+    candidates = np.round(out["beta_from_ratio"].to_numpy(float), places)
+    step = 10.0 ** -places
+    best = np.full(len(out), np.nan)
+    side = np.where(out["beta_from_ratio"].to_numpy(float) >= candidates, 1.0, -1.0)
+    for offset in (0.0, 1.0, -1.0):  # the rounded beta, then its nearer neighbour, then the farther one
+        beta_try = candidates + offset * side * step
+        ok = ~differs_from_printed(printed, delta_L / beta_try, decimals["ratio_mm_per_deg"]) & np.isnan(best)
+        best[ok] = beta_try[ok]
+    out["beta_reproducing_ratio"] = best
     return out
 
 
@@ -139,7 +184,10 @@ def check_tables2_6(printed, recomputed, *, L_d):
             L_m: the arc through the table's own *printed* (X_m, Z_m), i.e. from
             the rounded metres; e_L: that unrounded L_m minus the printed (L_a + L_b)/2.
         ``from_printed_cells``
-            e_L only: the printed L_m minus the printed (L_a + L_b)/2.
+            e_L: the printed L_m minus the printed (L_a + L_b)/2; (L_a + L_b)/2: the
+            caption's L_b plus half the printed Delta L.
+
+        :func:`classify_cells` turns these into the source of each printed cell.
 
     Examples
     --------
@@ -160,6 +208,7 @@ def check_tables2_6(printed, recomputed, *, L_d):
     L_m_printed_xz = arc_printed.L_m / MM_PER_M
     candidates = {
         "L_m": {"from_printed_xz": L_m_printed_xz},
+        "mean_length": {"from_printed_cells": (printed["L_b"] + printed["delta_L"] / 2).to_numpy()},
         "e_L": {
             "from_printed_xz": L_m_printed_xz - printed["mean_length"].to_numpy(),
             "from_printed_cells": (printed["L_m"] - printed["mean_length"]).to_numpy(),
@@ -184,6 +233,201 @@ def check_tables2_6(printed, recomputed, *, L_d):
             block[f"matches_{name.removeprefix('from_')}"] = ~differs_from_printed(printed[column], values, decimals)
         rows.append(block)
     return pd.concat(rows, ignore_index=True)
+
+
+def classify_cells(check):
+    """Where each printed cell of Tables 2-6 comes from: Table 1, the table's own printed inputs, a misprint, or neither.
+
+    Every printed cell gets one of :data:`SOURCES`:
+
+    :data:`SOURCE_TABLE1`
+        it rounds from Table 1's millimetres (``differs`` is False);
+    :data:`SOURCE_OWN_INPUTS`
+        it does not, but one of its candidates of :func:`check_tables2_6` (the arc
+        through the row's printed X_m, Z_m; the printed L_m minus the printed mean; the
+        caption's L_b plus half the printed Delta L) reproduces it, and the printed
+        cells that candidate is computed from (:data:`CANDIDATE_INPUTS`) are not
+        themselves misprints or their consequences;
+    :data:`SOURCE_FOLLOWS`
+        a candidate reproduces it, but only one computed from a misprinted cell of its
+        row (or from a cell that follows from one);
+    :data:`SOURCE_MISPRINT`
+        nothing reproduces it.
+
+    Parameters
+    ----------
+    check : pandas.DataFrame
+        :func:`check_tables2_6`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``check`` with three more columns: ``source``, ``source_candidate`` (the
+        candidate that reproduces the cell, e.g. ``from_printed_xz``; empty for
+        Table 1 and misprints) and ``follows_from`` (for :data:`SOURCE_FOLLOWS`, the
+        row's printed columns it was computed from that are not sound, comma-separated).
+
+    Examples
+    --------
+    >>> from flexpanel.data import load_table1, load_tables2_6
+    >>> check = check_tables2_6(load_tables2_6(), recompute_tables2_6(load_table1(), L_d=210.0), L_d=210.0)
+    >>> cells = classify_cells(check)
+    >>> cells["source"].value_counts().reindex(SOURCES).tolist()
+    [70, 5, 6, 9]
+    >>> row = cells[(cells.table == 2) & np.isclose(cells.delta_L, 0.20) & (cells.column == "L_m")].iloc[0]
+    >>> print(row.source, "|", row.source_candidate, "|", row.follows_from)
+    follows from a misprint | from_printed_xz | X_m
+    """
+    out = check.copy()
+    out["source"] = ""
+    out["source_candidate"] = ""
+    out["follows_from"] = ""
+    key = list(zip(out["table"].to_numpy(), np.round(out["delta_L"].to_numpy(float), 6)))
+    sources = {}  # (table, delta_L, column) -> source, filled in TABLES2_6_VALUES order (inputs first)
+    columns = list(TABLES2_6_VALUES)
+    for (column, _), inputs in CANDIDATE_INPUTS.items():
+        if any(columns.index(c) >= columns.index(column) for c in inputs):
+            raise AssertionError(f"candidate inputs of {column} must come before it in TABLES2_6_VALUES")
+    sound = (SOURCE_TABLE1, SOURCE_OWN_INPUTS)
+    for column in columns:
+        for i in np.flatnonzero(out["column"].to_numpy() == column):
+            row = out.iloc[i]
+            table, delta_L = key[i]
+            source, candidate, follows = SOURCE_TABLE1, "", ""
+            if bool(row["differs"]):
+                source = SOURCE_MISPRINT
+                matching = [(name, inputs) for (c, name), inputs in CANDIDATE_INPUTS.items()
+                            if c == column and _flag(row.get(f"matches_{name.removeprefix('from_')}"))]
+                for name, inputs in matching:
+                    unsound = [c for c in inputs if sources[(table, delta_L, c)] not in sound]
+                    if not unsound:
+                        source, candidate, follows = SOURCE_OWN_INPUTS, name, ""
+                        break
+                    if source == SOURCE_MISPRINT:
+                        source, candidate, follows = SOURCE_FOLLOWS, name, ", ".join(unsound)
+            sources[(table, delta_L, column)] = source
+            out.iloc[i, out.columns.get_loc("source")] = source
+            out.iloc[i, out.columns.get_loc("source_candidate")] = candidate
+            out.iloc[i, out.columns.get_loc("follows_from")] = follows
+    return out
+
+
+def _flag(value):
+    """True for a true boolean cell (numpy or Python), False for False, NaN or a missing cell."""
+    return isinstance(value, (bool, np.bool_)) and bool(value)
+
+
+def L_m_reproducing_interval(x_M, z_M, L_m_printed, decimals, *, L_d, vary):
+    """The interval of one input (x_M, z_M or L_d, mm) over which the arc's L_m rounds to a printed L_m.
+
+    The other two inputs are held at the values given. Used to ask what a printed L_m
+    was computed from: e.g. Table 2's L_m 0.2513 (Delta L = 0.20) needs x_M in
+    [219.99, 220.10] mm with the printed Z_m, which holds Table 2's X_m 0.2201 and
+    not Table 1's 219.17 mm.
+
+    Parameters
+    ----------
+    x_M, z_M : float
+        Platform midpoint (mm).
+    L_m_printed : float
+        The printed L_m (metres, as Tables 2-6 print it).
+    decimals : int
+        Its printed decimals.
+    L_d : float, keyword-only
+        Panel separation (mm).
+    vary : {"x_M", "z_M", "L_d"}, keyword-only
+        The input to vary.
+
+    Returns
+    -------
+    (low, high) : tuple of float
+        mm; NaN, NaN if no value within 5 % of the given one reproduces the printed L_m.
+
+    Examples
+    --------
+    >>> low, high = L_m_reproducing_interval(220.1, -208.7, 0.2513, 4, L_d=210.0, vary="x_M")
+    >>> print(f"[{low:.2f}, {high:.2f}] mm")
+    [219.99, 220.10] mm
+    """
+    choice("vary", vary, ("x_M", "z_M", "L_d"))
+    inputs = {"x_M": real_scalar("x_M", x_M), "z_M": real_scalar("z_M", z_M), "L_d": positive_scalar("L_d", L_d, "mm")}
+    target = MM_PER_M * real_scalar("L_m_printed", L_m_printed)
+    half = MM_PER_M * half_unit(decimals)
+    start = inputs[vary]
+
+    def length(value):
+        args = dict(inputs, **{vary: value})
+        return float(backbone_arc(args["x_M"], args["z_M"], args["L_d"]).L_m)
+
+    span = 0.05 * abs(start)
+    grid = np.linspace(start - span, start + span, 401)
+    inside = []
+    for value in grid:
+        try:
+            inside.append(abs(length(value) - target) <= half)
+        except ValueError:  # no arc reaches the point
+            inside.append(False)
+    inside = np.array(inside)
+    if not inside.any():
+        return np.nan, np.nan
+    first, last = np.flatnonzero(inside)[[0, -1]]
+
+    def edge(a, b):  # the boundary between a point inside (a) and one outside (b)
+        sign = np.sign(length(a) - target)
+        level = target + sign * half
+        return brentq(lambda v: length(v) - level, a, b, xtol=1e-12)
+
+    low = edge(grid[first], grid[first - 1]) if first > 0 else grid[0]
+    high = edge(grid[last], grid[last + 1]) if last < len(grid) - 1 else grid[-1]
+    return float(min(low, high)), float(max(low, high))
+
+
+def arc_forms_by_pose(table1, *, L_d):
+    """Eqs 12-14 and Eq 18 as printed, pose by pose: the two centre conventions and the unit dependence of Eq 18.
+
+    Parameters
+    ----------
+    table1 : pandas.DataFrame
+        :func:`flexpanel.load_table1` (mm).
+    L_d : float, keyword-only
+        Panel separation (mm).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per pose: ``L_a``, ``L_b``; ``z_o_eq12`` (z_o solved from Eq 12 as printed,
+        mm), ``z_o_eq13`` (Eq 13 as printed), ``eq12_residual_of_eq13`` (Eq 12's two
+        sides, (L_d/2 - z_o)^2 - x_M^2 - (z_M + z_o)^2, at Eq 13's z_o, mm^2: zero
+        only if the two equations agree), ``r_eq14_printed_eq13`` and
+        ``r_eq14_printed_eq12`` (Eq 14 as printed with each z_o, mm),
+        ``r_corrected`` (-(z_o + L_d/2) with Eq 13's z_o, the radius, mm),
+        ``L_m_eq18_printed_mm`` and ``L_m_eq18_printed_m`` (Eq 18 character for
+        character, its arctan numerator "2 x_M z_M + L_d" included, evaluated with x_M,
+        z_M, L_d in mm and in m, both results in m: a dimensionally sound form gives
+        the same length in either unit).
+
+    Examples
+    --------
+    >>> from flexpanel import load_table1
+    >>> first = arc_forms_by_pose(load_table1(), L_d=210.0).iloc[0]
+    >>> print(f"{first.z_o_eq13:.2f} {first.z_o_eq12:.2f} {first.eq12_residual_of_eq13:.1f}")
+    -1072.26 1072.26 -67724.2
+    >>> print(f"{first.L_m_eq18_printed_mm:.4f} {first.L_m_eq18_printed_m:.4f}")
+    1.1160 -1.6408
+    """
+    L_d = positive_scalar("L_d", L_d, "mm")
+    poses = pose_arrays(table1)
+    x, z = poses.x_M, poses.z_M
+    z12, z13 = centre_offset_eq12(x, z, L_d), centre_offset_eq13(x, z, L_d)
+    return pd.DataFrame({
+        "L_a": table1["L_a"].to_numpy(float), "L_b": table1["L_b"].to_numpy(float),
+        "z_o_eq12": z12, "z_o_eq13": z13,
+        "eq12_residual_of_eq13": (L_d / 2 - z13) ** 2 - x**2 - (z + z13) ** 2,
+        "r_eq14_printed_eq13": radius_eq14_printed(z13, L_d), "r_eq14_printed_eq12": radius_eq14_printed(z12, L_d),
+        "r_corrected": radius_eq14_corrected(z13, L_d),
+        "L_m_eq18_printed_mm": backbone_length_eq18_printed(x, z, L_d) / MM_PER_M,
+        "L_m_eq18_printed_m": backbone_length_eq18_printed(x / MM_PER_M, z / MM_PER_M, L_d / MM_PER_M),
+    })
 
 
 def theta_vs_beta(table1, *, L_d):
@@ -213,33 +457,57 @@ def theta_vs_beta(table1, *, L_d):
 
 
 def tables2_6_results(check, angles):
-    """Tables 2-6, each printed cell beside its recomputation, one frame per table (``figures/table2.csv`` ...).
+    """Tables 2-6, each printed cell beside its recomputation and its source, one frame per table (``figures/table2.csv`` ...).
 
     Parameters
     ----------
     check : pandas.DataFrame
-        :func:`check_tables2_6`.
+        :func:`check_tables2_6` (classified here by :func:`classify_cells`).
     angles : pandas.DataFrame
         :func:`theta_vs_beta`, in Table 1's order (that of Tables 2-6).
 
     Returns
     -------
     dict of str to pandas.DataFrame
-        ``"table2"`` ... ``"table6"``: ``delta_L_m`` and, for each printed column c of
-        :data:`TABLES2_6_VALUES` but ΔL, ``c_printed``, ``c_recomputed`` (metres,
-        unrounded) and ``c_differs``; then ``theta_deg`` and ``beta_deg``.
+        ``"table2"`` ... ``"table6"``: ``delta_L_m`` (the printed Delta L) and, for each
+        printed column c of :data:`TABLES2_6_VALUES` but Delta L, ``c_printed``,
+        ``c_recomputed`` (metres, unrounded) and ``c_differs``; for Delta L
+        ``delta_L_recomputed`` and ``delta_L_differs``; for every printed column c
+        (Delta L included, so that the 90 printed cells are all there) ``c_source``
+        (one of :data:`SOURCES`); the candidate sources ``L_m_from_printed_xz``,
+        ``e_L_from_printed_xz``, ``e_L_from_printed_cells`` and
+        ``mean_length_from_printed_cells`` (metres, unrounded; see :func:`check_tables2_6`);
+        then ``theta_deg`` and ``beta_deg``.
+
+    Examples
+    --------
+    >>> from flexpanel.data import load_table1, load_tables2_6
+    >>> table1 = load_table1()
+    >>> check = check_tables2_6(load_tables2_6(), recompute_tables2_6(table1, L_d=210.0), L_d=210.0)
+    >>> frames = tables2_6_results(check, theta_vs_beta(table1, L_d=210.0))
+    >>> frames["table4"].loc[1, ["Z_m_source", "L_m_source", "e_L_source"]].tolist()  # Delta L = 0.10
+    ['misprint', 'Table 1', 'misprint']
     """
-    wide = check.pivot_table(index=["table", "delta_L"], columns="column",
-                             values=["printed", "recomputed", "differs"], aggfunc="first", sort=False)
+    cells = classify_cells(check)
+    by_column = {column: cells[cells["column"] == column].reset_index(drop=True) for column in TABLES2_6_VALUES}
+    candidates = [("L_m", "from_printed_xz"), ("e_L", "from_printed_xz"), ("e_L", "from_printed_cells"),
+                  ("mean_length", "from_printed_cells")]
     table_of_pose = angles["series"].to_numpy() + 1
     results = {}
     for number in range(2, 7):
-        block = wide.loc[float(number)]
-        out = pd.DataFrame({"delta_L_m": block.index.to_numpy()})
+        block = {column: frame[frame["table"] == number] for column, frame in by_column.items()}
+        delta_L = block["delta_L"]
+        out = pd.DataFrame({"delta_L_m": delta_L["printed"].to_numpy(dtype=float)})
+        out["delta_L_recomputed"] = delta_L["recomputed"].to_numpy(dtype=float)
+        out["delta_L_differs"] = delta_L["differs"].to_numpy(dtype=bool)
+        out["delta_L_source"] = delta_L["source"].to_numpy(dtype=object)
         for column in TABLES2_6_VALUES[1:]:
-            out[f"{column}_printed"] = block[("printed", column)].to_numpy(dtype=float)
-            out[f"{column}_recomputed"] = block[("recomputed", column)].to_numpy(dtype=float)
-            out[f"{column}_differs"] = block[("differs", column)].to_numpy(dtype=bool)
+            out[f"{column}_printed"] = block[column]["printed"].to_numpy(dtype=float)
+            out[f"{column}_recomputed"] = block[column]["recomputed"].to_numpy(dtype=float)
+            out[f"{column}_differs"] = block[column]["differs"].to_numpy(dtype=bool)
+            out[f"{column}_source"] = block[column]["source"].to_numpy(dtype=object)
+        for column, candidate in candidates:
+            out[f"{column}_{candidate}"] = block[column][candidate].to_numpy(dtype=float)
         rows = table_of_pose == number
         out["theta_deg"] = angles["theta_deg"].to_numpy()[rows]
         out["beta_deg"] = angles["beta_deg"].to_numpy()[rows]
