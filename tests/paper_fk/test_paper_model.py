@@ -103,7 +103,7 @@ def test_printed_forms_where_they_depart():
     assert abs(paper_printed.eq3_printed_length(F, 1.5, 0.9) - panel2_length(F, 1.5, 0.9)) > 0.01
     # Eq 6's second branch is too large by exactly sqrt(2).
     np.testing.assert_allclose(paper_printed.eq6_printed_x_branch2(F, lam, theta) / panel2_x(F, lam, theta), np.sqrt(2))
-    # Eq 5 read with F is negative on its own domain lambda > 1; the integral is positive.
+    # Eq 5's single printed term (Pi of the third kind) is negative on its own domain lambda > 1; the integral is positive.
     assert paper_printed.eq5_printed_x(F, 1.3, 1.0) < 0 < panel1_x(F, 1.3, 1.0)
     # Eq 2's second form is right (where lambda > 1).
     np.testing.assert_allclose(paper_printed.eq2_printed_length(F, 1.3, 1.0), panel1_length(F, 1.3, 1.0))
@@ -199,3 +199,82 @@ def test_end_points_sides():
     np.testing.assert_allclose([A2[0], A2[1]], [B[0], -210.0 - B[1]])
     with pytest.raises(ValueError, match="side"):
         end_points(1e-5, 0.2, 0.2, 1.08, -0.94, L_d=210.0, side=0)
+
+
+# --- the printed forms, read faithfully, against quadrature ------------------------------------------------------
+
+@pytest.mark.parametrize("n, phi, m", [(0.3, 0.4, 0.2), (0.9, 1.2, 0.9), (-0.5, 1.0, 0.5), (0.8, np.pi / 2, 0.6)])
+def test_ellippi_is_the_third_kind(n, phi, m):
+    direct = quad(lambda t: 1 / ((1 - n * np.sin(t) ** 2) * np.sqrt(1 - m * np.sin(t) ** 2)), 0, phi,
+                  epsabs=1e-14, epsrel=1e-13)[0]
+    np.testing.assert_allclose(paper_printed.ellippi(n, phi, m), direct, rtol=1e-11)
+    assert np.isnan(paper_printed.ellippi(2.0, 1.2, 0.5))  # 1 - n sin^2 phi < 0: outside its domain
+
+
+@pytest.mark.parametrize("lam, printed, integral", [(1.3, -92.4876, 196.8580), (2.0, -151.0576, 117.7040)])
+def test_eq5_printed_term_misses_lambda_F(lam, printed, integral):
+    theta = 0.9
+    x = first_forms(lam, theta, +1)[1]
+    np.testing.assert_allclose(x, integral, atol=5e-5)
+    np.testing.assert_allclose(paper_printed.eq5_printed_x(F, lam, theta), printed, atol=5e-5)
+    np.testing.assert_allclose(paper_printed.eq5_corrected_x(F, lam, theta), x, rtol=1e-10)
+    C = np.sqrt(2 / (F * (lam + 1)))
+    phi = np.arcsin(np.sqrt((lam + 1) * (1 - np.cos(theta)) / (2 * (lam - np.cos(theta)))))
+    missing = C * lam * quad(lambda t: 1 / np.sqrt(1 - 2 / (1 + lam) * np.sin(t) ** 2), 0, phi)[0]
+    np.testing.assert_allclose(paper_printed.eq5_printed_x(F, lam, theta) + missing, x, rtol=1e-9)
+
+
+def test_eq3_second_form_inside_its_printed_domain():
+    lam, theta = 0.5, 0.9
+    np.testing.assert_allclose(paper_printed.eq3_printed_length(F, lam, theta), 119.2134, atol=5e-5)
+    np.testing.assert_allclose(first_forms(lam, theta, -1)[0], 121.8929, atol=5e-5)
+    np.testing.assert_allclose(panel2_length(F, lam, theta), first_forms(lam, theta, -1)[0], rtol=1e-9)
+
+
+@pytest.mark.parametrize("lam, ratio", [(0.5, 1.493570), (-0.5, 1.722566)])
+def test_eq6_second_branch_read_literally(lam, ratio):
+    theta = 0.9
+    x = first_forms(lam, theta, -1)[1]
+    np.testing.assert_allclose(paper_printed.eq6_printed_x_branch2_literal(F, lam, theta) / x, ratio, atol=1e-6)
+    np.testing.assert_allclose(paper_printed.eq6_printed_x_branch2(F, lam, theta) / x, np.sqrt(2), rtol=1e-9)
+
+
+def test_printed_forms_table():
+    forms = paper_printed.printed_forms(L_d=L_D)
+    assert forms["corrected = quadrature"][forms["quadrature (mm)"].notna()].all()
+    eq2 = forms[forms.equation == paper_printed.EQ2_SECOND_FORM].set_index("lambda")
+    assert eq2.loc[0.5, "in printed domain"] and np.isnan(eq2.loc[0.5, "quadrature (mm)"])
+    np.testing.assert_allclose(eq2.loc[0.5, "printed modulus"], np.sqrt(2 / 1.5))
+    assert not eq2.loc[1.3, "in printed domain"] and eq2.loc[1.3, "printed = quadrature"]
+    eq6 = forms[forms.equation == paper_printed.EQ6_SECOND_BRANCH].set_index("lambda")
+    assert not eq6["in printed domain"].any()
+    np.testing.assert_allclose(eq6["printed θ bound (rad)"], np.arcsin(-eq6.index.to_numpy()))
+    np.testing.assert_allclose(eq6["first-form θ bound (rad)"], np.arccos(-eq6.index.to_numpy()))
+    gap = forms[forms.equation == paper_printed.EQ7_EQ8].iloc[0]
+    np.testing.assert_allclose([gap["printed (mm)"], gap["quadrature (mm)"]], [410.584, 183.924], atol=1e-3)
+    assert gap["in printed domain"]
+    eq5 = forms[forms.equation == paper_printed.EQ5].iloc[0]
+    assert eq5["reading"] != paper_printed.LITERAL and eq5["in printed domain"]
+
+
+def test_eq4_as_printed_leaves_a_family():
+    family = paper_printed.eq4_family(300.0, 200.0, L_d=L_D)
+    assert (family.residual < 1e-12).all()
+    np.testing.assert_allclose(family.x_M, [248.98, 247.48, 245.10, 241.88], atol=0.006)
+    np.testing.assert_allclose(family.z_M, [-122.58, -135.30, -147.87, -160.17], atol=0.006)
+    np.testing.assert_allclose((family.theta_A_deg - family.theta_B_deg).abs(), [7.87, 4.25, 0.19, 4.35], atol=0.006)
+    assert (family.lambda_1 > 1).all() and (family.lambda_2 > -1).all()  # inside Eqs 2-8's domains
+    for row in family.itertuples():  # each member meets the lengths, checked by quadrature
+        f = row.F_Ld2_per_EI / L_D**2
+        assert first_forms_f(f, row.lambda_1, np.radians(row.theta_B_deg), +1) == pytest.approx(200.0, abs=1e-6)
+        assert first_forms_f(f, row.lambda_2, np.radians(row.theta_A_deg), -1) == pytest.approx(300.0, abs=1e-6)
+
+
+def test_eq4_printed_sign_is_met_without_a_force():
+    pose = paper_printed.eq4_printed_sign_zero_force(300.0, 200.0, L_d=L_D)
+    np.testing.assert_allclose([pose["x_M"], pose["z_M"], pose["beta_deg"]], [247.31, -136.06, 27.54], atol=0.006)
+    np.testing.assert_allclose(pose["theta_A_deg"] - pose["theta_B_deg"], 5.51, atol=0.006)
+    np.testing.assert_allclose(pose["AB"], L_D, rtol=1e-12)
+    np.testing.assert_allclose(pose["kappa"], 0.000961, atol=5e-7)
+    with pytest.raises(ValueError, match="equal arcs"):
+        paper_printed.eq4_printed_sign_zero_force(200.0, 200.0, L_d=L_D)
