@@ -326,7 +326,7 @@ def printed_forms(*, L_d, f=SAMPLE_F, theta=SAMPLE_THETA, lambda_1=SAMPLE_LAMBDA
         "quadrature": lambda lam: first_form("z", f, lambda_1, theta, 1) - (first_form("z", f, lam, theta, 2) - L_d),
     }
     restored = "F's amplitude re-read as arcsin√((1 − cos θ₂)/(λ₂ + 1)), as in the E term"
-    pi_reading = "Π read as the third kind with characteristic n = k² (printed with two arguments, no n)"
+    pi_reading = "Π read as the elliptic integral of the third kind with characteristic n = k² (no n printed)"
     rows = [
         # label, quantity, lambda, panel, kind, printed, corrected, closed, reading, printed modulus
         (EQ2_SECOND_FORM, "panel 1 length", lambda_1, 1, "L", eq2_printed_length, eq2_printed_length,
