@@ -262,7 +262,7 @@ def test_eq4_as_printed_leaves_a_family():
     assert (family.residual < 1e-12).all()
     np.testing.assert_allclose(family.x_M, [248.98, 247.48, 245.10, 241.88], atol=0.006)
     np.testing.assert_allclose(family.z_M, [-122.58, -135.30, -147.87, -160.17], atol=0.006)
-    np.testing.assert_allclose((family.theta_A_deg - family.theta_B_deg).abs(), [7.87, 4.25, 0.19, 4.35], atol=0.006)
+    np.testing.assert_allclose(family.slope_difference_deg.abs(), [7.87, 4.25, 0.19, 4.35], atol=0.006)
     assert (family.lambda_1 > 1).all() and (family.lambda_2 > -1).all()  # inside Eqs 2-8's domains
     for row in family.itertuples():  # each member meets the lengths, checked by quadrature
         f = row.F_Ld2_per_EI / L_D**2

@@ -412,8 +412,9 @@ def eq4_family(L_a, L_b, forces=EQ4_FAMILY_FORCES, *, L_d):
     -------
     pandas.DataFrame
         One row per force: ``F_Ld2_per_EI``, ``x_M``, ``z_M`` (mm), ``beta_deg``,
-        ``theta_A_deg``, ``theta_B_deg`` (end slopes of panels A and B), ``lambda_1``,
-        ``lambda_2`` and ``residual`` (the largest |equation|, |AB| - L_d relative to L_d
+        ``theta_A_deg``, ``theta_B_deg`` (end slopes of panels A and B) and
+        ``slope_difference_deg`` (theta_A - theta_B: zero on a platform that clamps both
+        ends), ``lambda_1``, ``lambda_2`` and ``residual`` (the largest |equation|, |AB| - L_d relative to L_d
         and L_d times the moment balance per EI).
 
     Examples
@@ -458,7 +459,8 @@ def eq4_family(L_a, L_b, forces=EQ4_FAMILY_FORCES, *, L_d):
         th1, th2 = np.degrees(sol.x)
         theta_A, theta_B = (th2, th1) if side < 0 else (th1, th2)
         rows.append({"F_Ld2_per_EI": float(p), "x_M": float(x_M), "z_M": float(z_M), "beta_deg": float(np.degrees(beta)),
-                     "theta_A_deg": float(theta_A), "theta_B_deg": float(theta_B), "lambda_1": float(lam1),
+                     "theta_A_deg": float(theta_A), "theta_B_deg": float(theta_B),
+                     "slope_difference_deg": float(theta_A - theta_B), "lambda_1": float(lam1),
                      "lambda_2": float(lam2), "residual": float(np.max(np.abs(r)))})
     return pd.DataFrame(rows)
 

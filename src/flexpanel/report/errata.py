@@ -64,8 +64,9 @@ def _require(frame, columns, result):
 
 def _cells(results):
     """Tables 2-6 from the results, one row per printed row, with ``table`` (and each column's ``_source``)."""
-    frame = tables2_6_frame(results)
-    return _require(frame, [f"{c}_source" for c in TABLES2_6_VALUES], "table2")
+    for number in range(2, 7):
+        _require(results[f"table{number}"], [f"{c}_source" for c in TABLES2_6_VALUES], f"table{number}")
+    return tables2_6_frame(results)
 
 
 def _long(results):
@@ -813,7 +814,7 @@ def _end_points_count(results, derived):
 
 def _eq4_count(results, derived):
     family = derived["eq4_family"]
-    slopes = (family.theta_A_deg - family.theta_B_deg).abs()
+    slopes = family.slope_difference_deg.abs()
     return {
         "where": "Eq 4, unknowns and equations",
         "printed": ("min f(F_x, θ_{1,L_1}, θ_{2,L_2}, λ₁, λ₂) subject to the two length integrals and "
