@@ -103,7 +103,7 @@ def test_printed_forms_where_they_depart():
     assert abs(paper_printed.eq3_printed_length(F, 1.5, 0.9) - panel2_length(F, 1.5, 0.9)) > 0.01
     # Eq 6's second branch is too large by exactly sqrt(2).
     np.testing.assert_allclose(paper_printed.eq6_printed_x_branch2(F, lam, theta) / panel2_x(F, lam, theta), np.sqrt(2))
-    # Eq 5's single printed term (Pi of the third kind) is negative on its own domain lambda > 1; the integral is positive.
+    # Eq 5's single printed term (Pi of the third kind) is negative on its domain lambda > 1; the integral is positive.
     assert paper_printed.eq5_printed_x(F, 1.3, 1.0) < 0 < panel1_x(F, 1.3, 1.0)
     # Eq 2's second form is right (where lambda > 1).
     np.testing.assert_allclose(paper_printed.eq2_printed_length(F, 1.3, 1.0), panel1_length(F, 1.3, 1.0))

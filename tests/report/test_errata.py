@@ -1,4 +1,4 @@
-"""The errata, built from fresh results: every number computed, evidence that follows the results, decidability computed."""
+"""The errata from fresh results: every number computed, evidence that follows the results, decidability computed."""
 
 import re
 
@@ -145,7 +145,8 @@ def test_ambiguity_of_table2_X_m_is_computed(fresh):
 
 def test_a_stale_result_names_its_notebook(fresh):
     stale = altered(fresh, "table2", lambda t: t.drop(columns=["X_m_source"]))
-    with pytest.raises(ResultMissing, match=r"table2: no column\(s\) \['X_m_source'\]; rerun notebooks/02_backbone_arc"):
+    message = r"table2: no column\(s\) \['X_m_source'\]; rerun notebooks/02_backbone_arc"
+    with pytest.raises(ResultMissing, match=message):
         errata_table(stale)
 
 

@@ -236,7 +236,7 @@ def check_tables2_6(printed, recomputed, *, L_d):
 
 
 def classify_cells(check):
-    """Where each printed cell of Tables 2-6 comes from: Table 1, the table's own printed inputs, a misprint, or neither.
+    """Where each printed cell of Tables 2-6 comes from: Table 1, its own printed inputs, a misprint, or neither.
 
     Every printed cell gets one of :data:`SOURCES`:
 
@@ -457,7 +457,7 @@ def theta_vs_beta(table1, *, L_d):
 
 
 def tables2_6_results(check, angles):
-    """Tables 2-6, each printed cell beside its recomputation and its source, one frame per table (``figures/table2.csv`` ...).
+    """Tables 2-6, each printed cell beside its recomputation and its source, one frame per table (figures/table*.csv).
 
     Parameters
     ----------

@@ -23,7 +23,7 @@ from scipy.integrate import quad
 from scipy.optimize import brentq, least_squares
 from scipy.special import elliprf, elliprj, ellipeinc, ellipkinc
 
-from .._checks import choice, count, positive_scalar, real_array, real_scalar
+from .._checks import choice, positive_scalar, real_array, real_scalar
 from . import model
 
 __all__ = ["ellippi", "eq2_printed_length", "eq3_printed_length", "eq5_printed_x", "eq5_corrected_x",
@@ -60,7 +60,7 @@ EQ4_FAMILY_FORCES = (0.2, 0.4, 0.6, 0.8)
 
 
 def ellippi(n, phi, m):
-    """Incomplete elliptic integral of the third kind, Pi(n; phi | m) = int_0^phi dt / ((1 - n sin^2 t) sqrt(1 - m sin^2 t)).
+    """Incomplete elliptic integral of the third kind, Pi(n; phi|m) = int_0^phi dt/((1 - n sin^2 t) sqrt(1 - m sin^2 t)).
 
     From Carlson's symmetric integrals (DLMF 19.25.14, with c = csc^2 phi multiplied out):
     ``Pi = s R_F(cos^2 phi, 1 - m s^2, 1) + (n/3) s^3 R_J(cos^2 phi, 1 - m s^2, 1, 1 - n s^2)``,
@@ -458,7 +458,8 @@ def eq4_family(L_a, L_b, forces=EQ4_FAMILY_FORCES, *, L_d):
         x_M, z_M, beta = model.platform_pose(A, B)
         th1, th2 = np.degrees(sol.x)
         theta_A, theta_B = (th2, th1) if side < 0 else (th1, th2)
-        rows.append({"F_Ld2_per_EI": float(p), "x_M": float(x_M), "z_M": float(z_M), "beta_deg": float(np.degrees(beta)),
+        rows.append({"F_Ld2_per_EI": float(p), "x_M": float(x_M), "z_M": float(z_M),
+                     "beta_deg": float(np.degrees(beta)),
                      "theta_A_deg": float(theta_A), "theta_B_deg": float(theta_B),
                      "slope_difference_deg": float(theta_A - theta_B), "lambda_1": float(lam1),
                      "lambda_2": float(lam2), "residual": float(np.max(np.abs(r)))})
@@ -484,8 +485,8 @@ def eq4_printed_sign_zero_force(L_a, L_b, *, L_d):
     Examples
     --------
     >>> pose = eq4_printed_sign_zero_force(300.0, 200.0, L_d=210.0)
-    >>> print(f"{pose['x_M']:.2f} {pose['z_M']:.2f} {pose['beta_deg']:.2f} {pose['theta_A_deg'] - pose['theta_B_deg']:.2f}")
-    247.31 -136.06 27.54 5.51
+    >>> print(" ".join(f"{pose[k]:.2f}" for k in ("x_M", "z_M", "beta_deg", "theta_A_deg", "theta_B_deg")))
+    247.31 -136.06 27.54 16.52 11.01
     """
     L_a, L_b = positive_scalar("L_a", L_a, "mm"), positive_scalar("L_b", L_b, "mm")
     L_d = positive_scalar("L_d", L_d, "mm")

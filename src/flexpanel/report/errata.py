@@ -1,4 +1,4 @@
-"""The errata: each inconsistency of the paper, what is printed, what is consistent, the evidence, and whether it is decidable.
+"""The errata: each inconsistency of the paper, what is printed, what is consistent, the evidence, whether decidable.
 
 Every number of the evidence is computed: from the result tables the notebooks wrote
 (:mod:`flexpanel.report.results`, given as ``results``), and, where a further
@@ -290,7 +290,8 @@ def _eq14(results, derived):
                      f"radius r = {first.r_corrected:.2f} mm; with Eq 12's z_o, {first.r_eq14_printed_eq12:.2f} mm "
                      f"= −r. Eqs 13, 14 as printed, 16, 17 give L_m = {_form_text(results, FORM_EQ13_PRINTED)}; Eq "
                      f"18 with its numerator re-read and its factor as printed gives "
-                     f"{_form_text(results, FORM_EQ18_NUMERATOR)}; corrected, {_form_text(results, FORM_EQ13_CORRECTED)}"),
+                     f"{_form_text(results, FORM_EQ18_NUMERATOR)}; corrected, "
+                     f"{_form_text(results, FORM_EQ13_CORRECTED)}"),
         "decidable": DECIDABLE_YES,
         "notebook": "02",
     }
@@ -301,15 +302,16 @@ def _eq18(results, derived):
     unsound = not np.isclose(first.L_m_eq18_printed_mm, first.L_m_eq18_printed_m, rtol=1e-9)
     return {
         "where": "Eq 18, arctan numerator",
-        "printed": ("'2x_M z_M + L_d' (as the text version prints it: mm² + mm, not dimensionally sound, so it has to be "
-                    "re-read to be evaluated; the factor L_d/2 − z_o is Eq 14's sign, in the erratum of Eq 14)"),
+        "printed": ("'2x_M z_M + L_d' (as the text version prints it: mm² + mm, not dimensionally sound, so it has to "
+                    "be re-read to be evaluated; the factor L_d/2 − z_o is Eq 14's sign, in the erratum of Eq 14)"),
         "consistent": "x_M(2z_M + L_d): the arctan's argument is then Eq 16's x_M/(z_M − z_o)",
         "evidence": (f"as printed, the value depends on the unit: first pose {first.L_m_eq18_printed_mm:.4f} m with "
                      f"x_M, z_M, L_d in mm, {first.L_m_eq18_printed_m:.4f} m with them in m. Re-read, with the "
                      f"factor as printed it gives {_form_text(results, FORM_EQ18_NUMERATOR)}, as Eqs 13, 14, 16, 17 "
                      f"as printed do; with the factor corrected too, {_form_text(results, FORM_EQ18_CORRECTED)}. The "
                      "text version may have garbled the numerator; the paper alone cannot tell"),
-        "decidable": DECIDABLE_YES if unsound else f"{NOT_DECIDABLE}: the printed form gives the same value in mm and m",
+        "decidable": (DECIDABLE_YES if unsound else
+                      f"{NOT_DECIDABLE}: the printed form gives the same value in mm and m"),
         "notebook": "02",
     }
 
@@ -365,8 +367,8 @@ def _tables_sources(results, derived):
     return {
         "where": f"Tables 2–6, all {len(cells)} printed cells",
         "printed": ("'x_M and z_M were calculated … We further determined the center of the middle backbone and the "
-                    "radius by Equations (13) and (14), and angle θ and the middle backbone length L_m by Equations (16) "
-                    "and (17)': every cell from the measured poses"),
+                    "radius by Equations (13) and (14), and angle θ and the middle backbone length L_m by Equations "
+                    "(16) and (17)': every cell from the measured poses"),
         "consistent": "every cell from Table 1's measured millimetres, at its printed precision",
         "evidence": (f"of the {len(cells)} printed cells ({n_rows} rows × {n_columns} columns, ΔL included: this "
                      f"project's criterion counts every printed cell), {counts[SOURCE_TABLE1]} round from Table 1's "
@@ -398,7 +400,8 @@ def _input_misprints(results, derived):
         rounded = f"{row[f'{c.column}_recomputed']:.{places}f}"
         follows = lm_source == SOURCE_FOLLOWS
         scaled = row[f"{c.column}_recomputed"] * 10**places
-        truncated = np.isclose(np.trunc(scaled) / 10**places, float(own)) and not np.isclose(np.round(scaled), np.trunc(scaled))
+        truncated = (np.isclose(np.trunc(scaled) / 10**places, float(own))
+                     and not np.isclose(np.round(scaled), np.trunc(scaled)))
         consequences = [col for col in ("L_m", "e_L") if row[f"{col}_source"] == SOURCE_FOLLOWS]
         pose = f"Table 1, L_a = {load_table1().L_a.iloc[i]:.0f}, L_b = {load_table1().L_b.iloc[i]:.0f}"
         printed = (f"{c.column} = {own} m (Table {c.table}, ΔL = {_dl(c.delta_L)}) against {name} = {table1_value} mm "
@@ -415,9 +418,9 @@ def _input_misprints(results, derived):
                 "consistent": (f"one of the two; with Table 1's value L_m = {row.L_m_recomputed:.4f} m, "
                                f"e_L = {row.e_L_recomputed:+.4f} m"),
                 "evidence": (f"{where_L}: it holds {own} and not Table 1's {table1_value} mm, so {own} went into "
-                             f"the computation of L_m (the arc through the printed point: {row.L_m_from_printed_xz:.5f} "
-                             f"m), and a slip made only in setting the table is excluded. Which measured value is "
-                             f"right, nothing else the paper prints tells"),
+                             f"the computation of L_m (the arc through the printed point: "
+                             f"{row.L_m_from_printed_xz:.5f} m), and a slip made only in setting the table is "
+                             "excluded. Which measured value is right, nothing else the paper prints tells"),
                 "decidable": AMBIGUOUS,
                 "notebook": "02",
             })
@@ -478,6 +481,8 @@ def _e_L_misprints(results, derived):
         own = printed[printed.table == table].reset_index(drop=True)
         positions = [int(np.flatnonzero(np.isclose(own.delta_L, d))[0]) for d in group.delta_L]
         values = [_printed(table, d, "e_L") for d in group.delta_L]
+        theirs_at = lambda other: [_printed(other, printed[printed.table == other].delta_L.iloc[p], "e_L")  # noqa: E731
+                                   for p in positions]
         copied = []  # another table whose e_L at the same positions are the same printed values
         for other, theirs in printed[printed.table != table].groupby("table"):
             theirs = theirs.reset_index(drop=True)
@@ -491,15 +496,15 @@ def _e_L_misprints(results, derived):
         rows.append({
             "where": f"Table {table}, e_L (ΔL = {which})",
             "printed": (f"e_L = {', '.join(values)}"
-                        + (f", identical to Table {copied[0]}'s at the same rows "
-                           f"({', '.join(_printed(copied[0], printed[printed.table == copied[0]].delta_L.iloc[p], 'e_L') for p in positions)})"
+                        + (f", identical to Table {copied[0]}'s at the same rows ({', '.join(theirs_at(copied[0]))})"
                            if copied else "")),
             "consistent": ("L_m − (L_a + L_b)/2 of the table's own rows: "
                            f"{', '.join(f'{r.e_L_from_printed_cells:+.4f}' for r in sources)} (from Table 1: "
                            f"{', '.join(f'{r.e_L_recomputed:+.5f}' for r in sources)})"),
             "evidence": (f"neither Table 1 ({', '.join(f'{1000 * r.e_L_recomputed:+.2f}' for r in sources)} mm), nor "
-                         f"the row's printed L_m − mean ({', '.join(f'{r.e_L_from_printed_cells:+.4f}' for r in sources)}"
-                         f" m), nor the arc through the printed X_m, Z_m "
+                         "the row's printed L_m − mean "
+                         f"({', '.join(f'{r.e_L_from_printed_cells:+.4f}' for r in sources)} m), nor the arc through "
+                         "the printed X_m, Z_m "
                          f"({', '.join(f'{1000 * r.e_L_from_printed_xz:+.2f}' for r in sources)} mm) gives them"
                          + (f"; they repeat Table {copied[0]}'s" if copied else "")
                          + "".join(f"; the row ΔL = {_dl(r.delta_L_m)} ({_printed(table, r.delta_L_m, 'e_L')}) is the "
@@ -837,8 +842,8 @@ def _eq4_sign(results, derived):
     return {
         "where": "Eq 4, objective",
         "printed": ("(√(2F_xEI(λ₂ + cos θ_{2,L_2})) − √(2F_xEI(λ₁ − cos θ_{1,L_1}) − F_xL_d cos β))²: the second root "
-                    "encloses '− F_xL_d cos β', which adds N·m to N²·m², so it is re-read as (M₂ − M₁ − F_xL_d cos β)², "
-                    "the bracket closing before the last term"),
+                    "encloses '− F_xL_d cos β', which adds N·m to N²·m², so it is re-read as "
+                    "(M₂ − M₁ − F_xL_d cos β)², the bracket closing before the last term"),
         "consistent": ("(M₁ + M₂ − F_xL_d cos β)²: both end moments turn the platform the same way (Figure 4b: a push "
                        "at A, a pull at B)"),
         "evidence": ("the printed sign is met without any force: as F_x → 0 the objective vanishes for equal end "
