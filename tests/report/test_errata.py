@@ -210,3 +210,27 @@ def test_misprints_of_the_results_only_are_listed(fresh):
 
     table = errata_table(altered(fresh, "table6", bad_delta))
     assert row(table, "Table 6 ΔL = 0.05 ΔL")["consistent"] == "0.0500 (Table 1)"
+
+
+#: Errata whose evidence quotes data/ or the paper's text only (or package functions evaluated on data/), not the
+#: result tables: all the others must change when the results do.
+FROM_DATA_OR_TEXT = ("Section 4, text above Table 1", "Section 4, text before Eq 18", "Sections 4–5", "Section 5",
+                     "Figure 2", "Section 2.1", "Eqs 2–3", "Eq 3, domain (subscript)", "Eq 4", "Section 2.2")
+
+
+def test_every_evidence_that_quotes_the_results_follows_them(fresh, errata):
+    keys = {"lambda", "delta_L_m", "theta (rad)", "L_a", "L_b", "series"}
+
+    def perturbed(frame):
+        frame = frame.copy()
+        for column in frame.columns:
+            if column not in keys and frame[column].dtype.kind == "f":
+                frame[column] = frame[column] * 1.01
+        return frame
+
+    changed = errata_table(Results(frames={name: perturbed(frame) for name, frame in fresh.items()}))
+    assert changed["where"].tolist() == errata["where"].tolist()
+    same = errata["where"][errata["evidence"] == changed["evidence"]]
+    assert all(where.startswith(FROM_DATA_OR_TEXT) for where in same), same.tolist()
+    moved = errata["where"][errata["evidence"] != changed["evidence"]]
+    assert len(moved) >= 15 and not any(where.startswith(FROM_DATA_OR_TEXT) for where in moved), moved.tolist()

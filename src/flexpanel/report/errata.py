@@ -107,6 +107,12 @@ def _t1_index(L_a, L_b):
     return int(np.flatnonzero(np.isclose(t1.L_a, L_a) & np.isclose(t1.L_b, L_b))[0])
 
 
+def _pose_of(table, delta_L):
+    """The Table 1 row of a printed row of Tables 2-6 (the caption's L_b and L_b + ΔL, data/)."""
+    row = _at(load_tables2_6().reset_index(drop=True), table, delta_L)
+    return _t1_index(1000 * (row.L_b + row.delta_L), 1000 * row.L_b)
+
+
 def _dl(delta_L):
     """ΔL as Tables 2-6 print it (two decimals, metres)."""
     return f"{delta_L:.2f}"
@@ -390,8 +396,7 @@ def _input_misprints(results, derived):
     for c in cells[(cells.source == SOURCE_MISPRINT) & cells.column.isin(list(_TABLE1_OF))].itertuples():
         row = _at(frame, c.table, c.delta_L)
         t1_column, name = _TABLE1_OF[c.column]
-        i = _t1_index(1000 * row.mean_length_recomputed + 500 * row.delta_L_recomputed,
-                      1000 * row.mean_length_recomputed - 500 * row.delta_L_recomputed)
+        i = _pose_of(c.table, c.delta_L)
         lm_source = row["L_m_source"]
         interval = _interval(derived, c.table, c.delta_L, c.column)
         own = _printed(c.table, c.delta_L, c.column)
@@ -449,8 +454,7 @@ def _mean_misprints(results, derived):
         row = _at(frame, c.table, c.delta_L)
         printed = load_tables2_6().reset_index(drop=True)
         caption = _at(printed, c.table, c.delta_L)
-        i = _t1_index(1000 * row.mean_length_recomputed + 500 * row.delta_L_recomputed,
-                      1000 * row.mean_length_recomputed - 500 * row.delta_L_recomputed)
+        i = _pose_of(c.table, c.delta_L)
         agree = not differs_from_printed(row.mean_length_from_printed_cells, row.mean_length_recomputed, 9)
         consequence = row["e_L_source"] == SOURCE_FOLLOWS
         rows.append({
