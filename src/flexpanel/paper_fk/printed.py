@@ -60,9 +60,10 @@ EQ4_FAMILY_FORCES = (0.2, 0.4, 0.6, 0.8)
 
 
 def ellippi(n, phi, m):
-    """Incomplete elliptic integral of the third kind, Pi(n; phi|m) = int_0^phi dt/((1 - n sin^2 t) sqrt(1 - m sin^2 t)).
+    """Incomplete elliptic integral of the third kind, Pi(n; phi | m).
 
-    From Carlson's symmetric integrals (DLMF 19.25.14, with c = csc^2 phi multiplied out):
+    Pi(n; phi | m) = int_0^phi dt / ((1 - n sin^2 t) sqrt(1 - m sin^2 t)), from Carlson's symmetric integrals
+    (DLMF 19.25.14, with c = csc^2 phi multiplied out):
     ``Pi = s R_F(cos^2 phi, 1 - m s^2, 1) + (n/3) s^3 R_J(cos^2 phi, 1 - m s^2, 1, 1 - n s^2)``,
     s = sin phi, for 0 <= phi <= pi/2, m s^2 < 1 and n s^2 < 1 (NaN elsewhere).
 

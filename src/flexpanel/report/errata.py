@@ -268,6 +268,10 @@ def _length_range_text(results, derived):
 
 def _eq12_13(results, derived):
     first = derived["arc_forms_by_pose"].iloc[0]
+    top = load_tables2_6().iloc[0]
+    L_m = _long(results).query("column == 'L_m'")
+    from_table1 = int((L_m.source == SOURCE_TABLE1).sum())
+    from_either = int(L_m.source.isin([SOURCE_TABLE1, SOURCE_OWN_INPUTS, SOURCE_FOLLOWS]).sum())
     return {
         "where": "Eqs 12 and 13",
         "printed": ("Eq 12, (L_d/2 − z_o)² = x_M² + (z_M + z_o)², is the circle with centre (0, −z_o); Eq 13, "
@@ -278,8 +282,10 @@ def _eq12_13(results, derived):
                      f"{first.z_o_eq13:.2f} mm, Eq 12 solved as printed {first.z_o_eq12:.2f} mm, and Eq 13's z_o "
                      f"leaves Eq 12's two sides {first.eq12_residual_of_eq13:.1f} mm² apart. The literal chain "
                      f"Eqs 12, 14, 16, 17 gives L_m = {_form_text(results, FORM_EQ12)}; Eqs 13, 14 (corrected), 16, "
-                     f"17 give {_form_text(results, FORM_EQ13_CORRECTED)}; Table 2 prints "
-                     f"{_printed(2, 0.05, 'L_m')} m"),
+                     f"17 give {_form_text(results, FORM_EQ13_CORRECTED)}; Table {int(top.table)} prints "
+                     f"{_printed(int(top.table), top.delta_L, 'L_m')} m. Of the {len(L_m)} printed L_m, "
+                     f"{from_table1} round from Table 1's mm and {from_either} from Table 1 or from the table's own "
+                     "printed X_m, Z_m"),
         "decidable": DECIDABLE_YES,
         "notebook": "02",
     }
@@ -389,6 +395,18 @@ def _tables_sources(results, derived):
     }
 
 
+def _one_digit_from_row_above(table, delta_L, column):
+    """The printed cell of the row above in the same table, if the two differ in exactly one digit; else None."""
+    printed = load_tables2_6().reset_index(drop=True)
+    index = _at(printed, table, delta_L).name
+    if index == 0 or printed.table.iloc[index - 1] != table:
+        return None
+    here, above = _printed(table, delta_L, column), _printed(table, printed.delta_L.iloc[index - 1], column)
+    if len(here) != len(above) or sum(a != b for a, b in zip(here, above)) != 1:
+        return None
+    return above
+
+
 def _input_misprints(results, derived):
     """A misprinted X_m or Z_m: which of the two printed values (Tables 2-6, Table 1) the row's L_m follows."""
     cells, frame = _long(results), _cells(results)
@@ -404,6 +422,7 @@ def _input_misprints(results, derived):
         places = len(own.split(".")[1])
         rounded = f"{row[f'{c.column}_recomputed']:.{places}f}"
         follows = lm_source == SOURCE_FOLLOWS
+        above = _one_digit_from_row_above(c.table, c.delta_L, c.column)
         scaled = row[f"{c.column}_recomputed"] * 10**places
         truncated = (np.isclose(np.trunc(scaled) / 10**places, float(own))
                      and not np.isclose(np.round(scaled), np.trunc(scaled)))
@@ -425,7 +444,9 @@ def _input_misprints(results, derived):
                 "evidence": (f"{where_L}: it holds {own} and not Table 1's {table1_value} mm, so {own} went into "
                              f"the computation of L_m (the arc through the printed point: "
                              f"{row.L_m_from_printed_xz:.5f} m), and a slip made only in setting the table is "
-                             "excluded. Which measured value is right, nothing else the paper prints tells"),
+                             "excluded. Which measured value is right, nothing else the paper prints tells"
+                             + (f" ({own} differs from the row above, {above}, in one digit: a plausible slip, not a "
+                                "proof)" if above else "")),
                 "decidable": AMBIGUOUS,
                 "notebook": "02",
             })
@@ -621,6 +642,7 @@ def _figure6_count(results, derived):
 def _eq2_domain(results, derived):
     inside = _paper_form(results, EQ2_SECOND_FORM, SAMPLE_LAMBDA_PRINTED_DOMAIN)
     right = _paper_form(results, EQ2_SECOND_FORM, SAMPLE_LAMBDA_1)
+    family = derived["eq4_family"]
     return {
         "where": "Eq 2, domain",
         "printed": f"[{inside['printed domain']}]",
@@ -629,7 +651,9 @@ def _eq2_domain(results, derived):
                      f"θ = 0 ({'no quadrature' if np.isnan(inside['quadrature (mm)']) else 'quadrature exists'}), "
                      f"and the printed modulus √(2/(1+λ₁)) is {inside['printed modulus']:.4f} > 1; at "
                      f"λ₁ = {right['lambda']:g}, outside it, the second form gives {right['printed (mm)']:.4f} mm, "
-                     f"the quadrature {right['quadrature (mm)']:.4f} mm"),
+                     f"the quadrature {right['quadrature (mm)']:.4f} mm; the poses that Eq 4's own equations give "
+                     f"for L_a = {family.L_a.iloc[0]:.0f}, L_b = {family.L_b.iloc[0]:.0f} have "
+                     f"λ₁ = {family.lambda_1.min():.3f} to {family.lambda_1.max():.3f}"),
         "decidable": DECIDABLE_YES,
         "notebook": "05b",
     }
