@@ -28,7 +28,7 @@ import pandas as pd
 from ..backbone.arc import platform_points
 from ..backbone.printed import FORM_CHORD, FORM_EQ12, FORM_EQ13_CORRECTED, FORM_EQ13_PRINTED, FORM_EQ18_CORRECTED, \
     FORM_EQ18_NUMERATOR
-from ..backbone.tables import SOURCE_FOLLOWS, SOURCE_MISPRINT, SOURCE_OWN_INPUTS, SOURCE_TABLE1, SOURCES, \
+from ..backbone.tables import MM_PER_M, SOURCE_FOLLOWS, SOURCE_MISPRINT, SOURCE_OWN_INPUTS, SOURCE_TABLE1, SOURCES, \
     TABLES2_6_VALUES, L_m_reproducing_interval, arc_forms_by_pose
 from ..data import differs_from_printed, half_unit, load_table1, load_tables2_6, paper_parameter
 from ..paper_fk.printed import EQ2_SECOND_FORM, EQ3_SECOND_FORM, EQ5, EQ6_SECOND_BRANCH, EQ6_SECOND_BRANCH_LITERAL, \
@@ -110,7 +110,7 @@ def _t1_index(L_a, L_b):
 def _pose_of(table, delta_L):
     """The Table 1 row of a printed row of Tables 2-6 (the caption's L_b and L_b + ΔL, data/)."""
     row = _at(load_tables2_6().reset_index(drop=True), table, delta_L)
-    return _t1_index(1000 * (row.L_b + row.delta_L), 1000 * row.L_b)
+    return _t1_index(MM_PER_M * (row.L_b + row.delta_L), MM_PER_M * row.L_b)
 
 
 def _dl(delta_L):
@@ -177,15 +177,15 @@ def derived_evidence(results):
         index = _at(printed.reset_index(drop=True), cell.table, cell.delta_L).name
         places = printed.attrs["cell_decimals"]["L_m"][index]
         if cell.column == "L_m":  # which L_d would give the printed L_m from Table 1's point
-            x, z, vary = 1000 * row.X_m_recomputed, 1000 * row.Z_m_recomputed, "L_d"
+            x, z, vary = MM_PER_M * row.X_m_recomputed, MM_PER_M * row.Z_m_recomputed, "L_d"
             centre, cell_places = L_d, 0
         else:  # which value of this coordinate would give the printed L_m, the other one as printed
-            x, z = 1000 * row.X_m_printed, 1000 * row.Z_m_printed
+            x, z = MM_PER_M * row.X_m_printed, MM_PER_M * row.Z_m_printed
             vary = _TABLE1_OF[cell.column][0]
-            centre = 1000 * row[f"{cell.column}_printed"]
+            centre = MM_PER_M * row[f"{cell.column}_printed"]
             cell_places = printed.attrs["cell_decimals"][cell.column][index]
         low, high = L_m_reproducing_interval(x, z, row.L_m_printed, places, L_d=L_d, vary=vary)
-        half = 1000 * half_unit(cell_places) if cell.column != "L_m" else np.nan
+        half = MM_PER_M * half_unit(cell_places) if cell.column != "L_m" else np.nan
         intervals.append({"table": cell.table, "delta_L": cell.delta_L, "column": cell.column, "vary": vary,
                           "low": low, "high": high, "cell_low": centre - half, "cell_high": centre + half})
     derived["intervals"] = pd.DataFrame(intervals, columns=["table", "delta_L", "column", "vary", "low", "high",
@@ -469,7 +469,7 @@ def _input_misprints(results, derived):
 
 def _mean_misprints(results, derived):
     cells, frame = _long(results), _cells(results)
-    largest = 1000 * frame["e_L_recomputed"].abs().max()
+    largest = MM_PER_M * frame["e_L_recomputed"].abs().max()
     rows = []
     for c in cells[(cells.source == SOURCE_MISPRINT) & (cells.column == "mean_length")].itertuples():
         row = _at(frame, c.table, c.delta_L)
@@ -488,9 +488,9 @@ def _mean_misprints(results, derived):
             "evidence": (f"the caption's L_b and the printed ΔL give {row.mean_length_from_printed_cells:.4f} m, "
                          + ("as " if agree else "and ") +
                          f"Table 1's L_a = {load_table1().L_a.iloc[i]:.0f}, L_b = {load_table1().L_b.iloc[i]:.0f} mm "
-                         f"give {row.mean_length_recomputed:.4f} m; e_L is then {1000 * row.e_L_recomputed:+.2f} mm, "
-                         f"not the printed {1000 * row.e_L_printed:+.1f} mm (the largest recomputed |e_L| of Tables "
-                         f"2–6 is {largest:.2f} mm)"),
+                         f"give {row.mean_length_recomputed:.4f} m; e_L is then "
+                         f"{MM_PER_M * row.e_L_recomputed:+.2f} mm, not the printed {MM_PER_M * row.e_L_printed:+.1f} "
+                         f"mm (the largest recomputed |e_L| of Tables 2–6 is {largest:.2f} mm)"),
             "decidable": DECIDABLE_YES if agree else AMBIGUOUS,
             "notebook": "02, 04",
         })
@@ -526,15 +526,16 @@ def _e_L_misprints(results, derived):
             "consistent": ("L_m − (L_a + L_b)/2 of the table's own rows: "
                            f"{', '.join(f'{r.e_L_from_printed_cells:+.4f}' for r in sources)} (from Table 1: "
                            f"{', '.join(f'{r.e_L_recomputed:+.5f}' for r in sources)})"),
-            "evidence": (f"neither Table 1 ({', '.join(f'{1000 * r.e_L_recomputed:+.2f}' for r in sources)} mm), nor "
+            "evidence": (f"neither Table 1 ({', '.join(f'{MM_PER_M * r.e_L_recomputed:+.2f}' for r in sources)} mm), "
+                         "nor "
                          "the row's printed L_m − mean "
                          f"({', '.join(f'{r.e_L_from_printed_cells:+.4f}' for r in sources)} m), nor the arc through "
                          "the printed X_m, Z_m "
-                         f"({', '.join(f'{1000 * r.e_L_from_printed_xz:+.2f}' for r in sources)} mm) gives them"
+                         f"({', '.join(f'{MM_PER_M * r.e_L_from_printed_xz:+.2f}' for r in sources)} mm) gives them"
                          + (f"; they repeat Table {copied[0]}'s" if copied else "")
                          + "".join(f"; the row ΔL = {_dl(r.delta_L_m)} ({_printed(table, r.delta_L_m, 'e_L')}) is the "
                                    f"arc through its printed X_m, Z_m minus the printed mean "
-                                   f"({1000 * r.e_L_from_printed_xz:+.2f} mm): not an erratum" for r in fine_rows)),
+                                   f"({MM_PER_M * r.e_L_from_printed_xz:+.2f} mm): not an erratum" for r in fine_rows)),
             "decidable": DECIDABLE_YES,
             "notebook": "02",
         })
@@ -548,7 +549,7 @@ def _L_m_misprints(results, derived):
         return []
     rows = [_at(frame, c.table, c.delta_L) for c in bad.itertuples()]
     intervals = [_interval(derived, c.table, c.delta_L, "L_m") for c in bad.itertuples()]
-    offsets = [1000 * abs(r.L_m_printed - r.L_m_recomputed) for r in rows]
+    offsets = [MM_PER_M * abs(r.L_m_printed - r.L_m_recomputed) for r in rows]
     common = max(i.low for i in intervals) <= min(i.high for i in intervals)
     L_d = paper_parameter("L_d")
     tables = sorted(set(bad.table))
