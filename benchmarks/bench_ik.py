@@ -7,7 +7,7 @@ took: both carry over to other machines, where the times in milliseconds do not.
 
 - the closed form (flexpanel.inverse_kinematics, Eqs 18-22): throughput on a batch of
   10^6 poses (this benchmark's target: >= 50 million poses/s) and the latency of one call
-  (target: <= 5 us);
+  (target: <= 5 us), and of the closed form with k(beta) = k0 + k2 beta^2 (notebook 09);
 - the exact numerical IK (flexpanel.inverse_kinematics_numerical: the forward model
   inverted with its exact Jacobian), one pose per call as a controller calls it:
   warm-started along a trajectory whose target moves 1 mm per pose (target: <= 0.5 ms and
@@ -38,6 +38,7 @@ from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinema
 from flexpanel import inverse_kinematics_numerical, load_table1
 from flexpanel.data import pose_arrays
 from flexpanel.report.recorded import read_recorded
+from flexpanel.studies.model_ik import closed_form_k_beta, fit_k_beta
 from flexpanel.studies.realtime import BENCHMARK_TARGETS as TARGETS
 from flexpanel.studies.realtime import FORWARD_SOLVE_TARGETS, closed_form_vs_numerical, midpoint_line, model_grid
 from flexpanel.studies.realtime import model_trajectory, sample_poses, solve_path
@@ -93,6 +94,13 @@ def measure_timings(quick=False, L_d=PAPER_L_D):
     rows.append(result_row("closed_form_single", "closed form, one pose per call (Python floats)", wall, cpu, "us", 1e6,
                      wall, target=f"<= {TARGETS['closed_form_single'] * 1e6:g} us",
                      met=wall <= TARGETS["closed_form_single"], repeats=f"{5 if quick else 21} x {number}"))
+
+    k0, k2 = fit_k_beta(p.L_a - p.L_b, p.beta)
+    wall, cpu = median_time(lambda: closed_form_k_beta(x, z, b, k0=k0, k2=k2, L_d=L_d), 5 if quick else 21, number)
+    rows.append(result_row("closed_form_k_beta_single", "closed form with k(beta) = k0 + k2 beta^2, one pose per call "
+                           "(Python floats)", wall, cpu, "us", 1e6, wall,
+                           target=f"<= {TARGETS['closed_form_single'] * 1e6:g} us",
+                           met=wall <= TARGETS["closed_form_single"], repeats=f"{5 if quick else 21} x {number}"))
 
     # Warm starts along a trajectory, 1 mm per pose, one pose per call (the first, cold, pose included).
     L_a, L_b, path = model_trajectory(L_d=L_d, step=1.0)

@@ -61,7 +61,7 @@ def test_sample_poses_are_seeded_and_cover_both_directions():
 def test_measure_timings_rows(tmp_path):
     rows = measure_timings(quick=True)
     assert [row["quantity"] for row in rows] == [
-        "closed_form_batch", "closed_form_single", "numerical_warm", "numerical_warm_position", "numerical_single",
+        "closed_form_batch", "closed_form_single", "closed_form_k_beta_single", "numerical_warm", "numerical_warm_position", "numerical_single",
         "numerical_single_position", "numerical_batch", "numerical_batch_measured", "forward_single",
         "shooting_reference"]
     for row in rows:

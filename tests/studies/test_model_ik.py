@@ -1,5 +1,7 @@
 """studies.model_ik: the choice of parameters to fit, the corrected closed form, and the leave-one-out comparison."""
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -81,3 +83,15 @@ def test_tables_have_their_rows(study):
     assert list(study.comparison["method"]) == list(model_ik.METHODS.values())
     assert len(study.calibration) == 2 * len(model_ik.STAGES)
     assert study.candidate_table.groupby("objective")["chosen"].sum().eq(1).all()
+
+
+def test_the_reading_follows_the_numbers(study):
+    lines = model_ik.reading(study)
+    assert any("Calibrated for the IK" in line and "below the simplified IK's" in line for line in lines)
+    # Move the IK calibration's maximum above the simplified IK's: the sentence says so.
+    comparison = study.comparison.copy()
+    simplified = comparison.loc[comparison["method"] == model_ik.METHODS["simplified"], "max_abs_error_pct"].item()
+    comparison.loc[comparison["method"] == model_ik.METHODS["ik_fit"], "max_abs_error_pct"] = simplified + 0.5
+    flipped = model_ik.reading(dataclasses.replace(study, comparison=comparison))
+    line = next(line for line in flipped if line.startswith("Calibrated for the IK"))
+    assert f"max {simplified + 0.5:.2f} %, not below" in line and "not under 1 %" in line

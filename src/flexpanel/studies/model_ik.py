@@ -25,15 +25,14 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..backbone.arc import arc_length
-from ..backbone.ik import leave_one_out_errors
+from ..backbone.ik import inverse_kinematics, leave_one_out_errors
 from ..data import pose_arrays
 from ..equilibrium.calibration import calibrate, ik_length_errors, pose_error_summary, pose_errors
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 
 __all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "PARSIMONY", "candidate_fits", "select_fit", "loo_model_ik",
            "fit_k_beta", "closed_form_k_beta", "ik_comparison", "METHODS", "calibration_table", "candidate_table",
-           "OBJECTIVE_LABELS", "STAGES", "loo_refits", "model_ik_study", "ModelIKStudy"]
+           "OBJECTIVE_LABELS", "STAGES", "loo_refits", "model_ik_study", "ModelIKStudy", "reading"]
 
 #: The parameter sets tried: each parameter alone and the pairs a reader might expect.
 CANDIDATES = (("platform_width",), ("base_clamp",), ("platform_clamp",), ("stiffness_ratio",),
@@ -182,10 +181,19 @@ def fit_k_beta(delta_L, beta):
 
 
 def closed_form_k_beta(x_M, z_M, beta, *, k0, k2, L_d):
-    """Eqs 18-22 with k(beta) = k0 + k2 beta^2 in Eq 20 (one multiplication more than the simplified IK)."""
-    L_m = arc_length(x_M, z_M, L_d)  # Eqs 13-18; Eq 19: (L_a + L_b)/2
-    half_difference = (k0 + k2 * beta**2) * beta / 2  # Eq 20 with k(beta), halved
-    return L_m + half_difference, L_m - half_difference  # Eqs 21, 22
+    """Eqs 18-22 with k(beta) = k0 + k2 beta^2 in Eq 20: the simplified IK plus one cubic term.
+
+    L_a - L_b = (k0 + k2 beta^2) beta, so the lengths are those of
+    :func:`flexpanel.inverse_kinematics` with k = k0, moved apart by k2 beta^3 / 2 each
+    (its fast path for Python floats is kept: a few float operations more).
+
+    >>> a, b = closed_form_k_beta(174.06, -120.79, 0.2335, k0=209.7, k2=2.8, L_d=210.0)
+    >>> print(f"{a:.2f} {b:.2f}")
+    199.51 150.51
+    """
+    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k0, L_d=L_d)  # Eqs 18-22 with k0; raises on bad input
+    cubic = k2 * beta**3 / 2  # the rest of Eq 20 with k(beta), halved
+    return L_a + cubic, L_b - cubic
 
 
 def loo_refits(poses, *, L_d, pose_fit, ik_fit):
@@ -378,3 +386,53 @@ def model_ik_study(poses, *, L_d, candidates=CANDIDATES):
     calibration = calibration_table(poses, L_d=L_d, pose_fit=fits["pose"], ik_fit=fits["ik_lengths"], refits=refits)
     return ModelIKStudy(candidates=found, fits=fits, refits=refits, per_pose=per_pose, comparison=comparison,
                         calibration=calibration, candidate_table=candidate_table(found))
+
+
+def reading(study):
+    """The comparison's conclusions as sentences, each formatted from the numbers that decide it.
+
+    Parameters
+    ----------
+    study : ModelIKStudy
+
+    Returns
+    -------
+    list of str
+        The idealised exact IK against the others; the pose calibration's position gain and
+        its IK; the IK calibration against the simplified IK (and 1 %); the corrected closed
+        form against the simplified IK; how many identifiable candidates come close to the
+        chosen one (what fifteen poses cannot decide).
+    """
+    summary = study.comparison.set_index("method")
+    worst = {key: float(summary.loc[label, "max_abs_error_pct"]) for key, label in METHODS.items()}
+    simplified = worst["simplified"]
+    calibration = study.calibration.set_index(["objective", "stage"])
+
+    def versus(key):
+        relation = "below" if worst[key] < simplified else "not below"
+        return f"max {worst[key]:.2f} %, {relation} the simplified IK's {simplified:.2f} %"
+
+    ranked = sorted(worst, key=worst.get)
+    place = {0: "the smallest", len(ranked) - 1: "the largest"}.get(ranked.index("idealised"),
+                                                                   f"number {ranked.index('idealised') + 1}")
+    before = calibration.loc[(OBJECTIVE_LABELS["pose"], "before")]
+    pose_loo = calibration.loc[(OBJECTIVE_LABELS["pose"], "leave-one-out")]
+    lines = [
+        f"Exact IK on the idealised robot: {versus('idealised')}, {place} of the {len(ranked)} methods; the "
+        f"idealised model misses the measured positions by {before['position_rms_mm']:.2f} mm rms.",
+        f"Calibrated on the poses ({' + '.join(study.fits['pose'])}): the model's position rms goes from "
+        f"{before['position_rms_mm']:.2f} to {pose_loo['position_rms_mm']:.2f} mm (leave-one-out), and its exact IK "
+        f"has {versus('pose_fit')}.",
+        f"Calibrated for the IK ({' + '.join(study.fits['ik_lengths'])}): {versus('ik_fit')}; "
+        f"{'under' if worst['ik_fit'] < 1 else 'not under'} 1 %.",
+        f"Closed form with k(beta): {versus('corrected')} (a change of {worst['corrected'] - simplified:+.2f} "
+        f"percentage points).",
+    ]
+    for objective, frame in study.candidates.items():
+        good = frame[frame["identifiable"]]
+        close = good[good["loo_rms"] <= 1.2 * good["loo_rms"].min()]
+        label = OBJECTIVE_LABELS[objective]
+        lines.append(f"{label[0].upper() + label[1:]}: {len(good)} of {len(frame)} candidate sets are "
+                     f"identifiable, {len(close)} within 20 % of the best leave-one-out rms "
+                     f"({', '.join(close['parameters'])}).")
+    return lines

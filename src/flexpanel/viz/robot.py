@@ -133,34 +133,53 @@ def figure4a(poses, arc, measured, *, L_d, colors):
 
 
 def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
-    """One pose drawn with its geometry labelled: clamps (thick), platform width |AB|, the rollers C-D.
+    """One pose drawn as a definition: the frame, the pose (x_M, z_M, beta) and the model's geometry parameters.
+
+    The frame has its origin at the roller point C of panel A, x along the panels as
+    they leave the rollers, z up (D, panel B's roller point, is at z = -L_d); the pose is
+    the platform midpoint M = (x_M, z_M) and its tilt beta, the angle from the z axis to
+    B->A. Clamps are drawn thick.
 
     Parameters
     ----------
     forward : ForwardResult
-        Solved with shapes and the given geometry.
+        Solved with shapes and the given geometry (arrays of poses; ``i`` picks one).
     geometry : dict
         ``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``.
     """
     draw_pose(ax, forward, i, color)
     base, tip = geometry["base_clamp"], geometry["platform_clamp"]
     beta = float(np.ravel(forward.beta)[i])
-    for z0, end, label in ((0.0, forward.A[i], "A"), (-L_d, forward.B[i], "B")):
-        ax.plot([0.0, base], [z0, z0], color="k", lw=5, solid_capstyle="butt")  # the base clamp
+    A, B = forward.A[i], forward.B[i]
+    M = (A + B) / 2
+    thick = dict(color="k", lw=5, solid_capstyle="butt")
+    for z0, end in ((0.0, A), (-L_d, B)):
+        ax.plot([0.0, base], [z0, z0], **thick)  # the clamp at the rollers
         start = end - tip * np.array([np.cos(beta), -np.sin(beta)])
-        ax.plot([start[0], end[0]], [start[1], end[1]], color="k", lw=5, solid_capstyle="butt")  # the platform clamp
-        ax.annotate(label, end, xytext=(6, 0), textcoords="offset points", fontsize=9)
+        ax.plot([start[0], end[0]], [start[1], end[1]], **thick)  # the clamp at the platform
     draw_bases(ax, L_d)
-    ax.annotate("C", (0, 0), xytext=(-14, -3), textcoords="offset points", fontsize=9)
-    ax.annotate("D", (0, -L_d), xytext=(-14, -3), textcoords="offset points", fontsize=9)
-    ax.annotate("", xy=(-25, 0), xytext=(-25, -L_d), arrowprops=dict(arrowstyle="<->", lw=0.8))
-    ax.text(-30, -L_d / 2, "$L_d$", ha="right", va="center", fontsize=9)
-    middle = (forward.A[i] + forward.B[i]) / 2
-    ax.annotate(f"$w$ = |AB| = {geometry['platform_width']:.0f} mm", middle, xytext=(12, 0),
-                textcoords="offset points", fontsize=9, va="center")
-    ax.annotate(f"base clamp {base:.0f} mm", (base, 0.0), xytext=(10, 10), textcoords="offset points", fontsize=8)
-    ax.annotate(f"platform clamp {tip:.0f} mm", tuple(forward.A[i]), xytext=(-10, 14), textcoords="offset points",
-                fontsize=8, ha="right")
-    ax.text(0.02, 0.03, f"stiffness ratio $EI_B/EI_A$ = {geometry['stiffness_ratio']:g}", transform=ax.transAxes,
-            fontsize=8)
-    ax.set(aspect="equal", xlabel="x (mm)", ylabel="z (mm)")
+    small = dict(textcoords="offset points", fontsize=8)
+    ax.annotate("C", (0, 0), xytext=(-12, -3), **small)
+    ax.annotate("D", (0, -L_d), xytext=(-12, -3), **small)
+    ax.annotate("A", A, xytext=(6, 2), **small)
+    ax.annotate("B", B, xytext=(6, -8), **small)
+    arrow = dict(arrowstyle="-|>", lw=0.8, color="0.35")
+    ax.annotate("", xy=(0, 55), xytext=(0, 0), arrowprops=arrow, zorder=5)  # the frame at C
+    ax.annotate("", xy=(base + 45, 0), xytext=(0, 0), arrowprops=arrow, zorder=5)
+    ax.annotate("$z$", (0, 55), xytext=(4, -4), **small)
+    ax.annotate("$x$", (base + 45, 0), xytext=(-2, -11), **small)
+    ax.annotate("", xy=(-40, 0), xytext=(-40, -L_d), arrowprops=dict(arrowstyle="<->", lw=0.8))
+    ax.text(-46, -L_d / 2, "$L_d$", ha="right", va="center", fontsize=9)
+    ax.plot(*M, "o", color="k", ms=4)
+    ax.annotate("$M = (x_M, z_M)$", M, xytext=(-8, -4), ha="right", **small)
+    ax.plot([M[0], M[0]], [M[1], M[1] + 70], ":", color="0.35", lw=0.8)  # the z direction through M
+    ax.annotate(r"$\beta$", M + 55 * np.array([np.sin(beta / 2), np.cos(beta / 2)]), xytext=(3, 0), **small)
+    ax.annotate(f"platform width $|AB|$ = {geometry['platform_width']:.0f} mm", (M + A) / 2, xytext=(10, 0),
+                va="center", **small)
+    ax.annotate(f"clamp at the rollers, {base:.0f} mm", (base / 2, 0.0), xytext=(2, 10), **small)
+    ax.annotate(f"clamp at the platform, {tip:.0f} mm", tuple(A), xytext=(-20, 16), ha="right", **small)
+    ax.text(0.0, 0.0, f"stiffness ratio $EI_B/EI_A$ = {geometry['stiffness_ratio']:g}\n"
+            "panel A solid, panel B dashed", transform=ax.transAxes, fontsize=8, va="bottom")
+    ends = np.array([A, B])
+    ax.set(xlim=(-75, ends[:, 0].max() + 150), ylim=(min(ends[:, 1].min(), -L_d) - 35, 75), aspect="equal")
+    ax.axis("off")

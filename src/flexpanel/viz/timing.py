@@ -11,6 +11,7 @@ __all__ = ["readable_duration", "timing_chart", "SHORT_NAMES"]
 #: Short labels of the recorded quantities (``benchmarks/results_ik.csv``).
 SHORT_NAMES = {
     "closed_form_batch": "closed form, per pose in a batch of $10^6$", "closed_form_single": "closed form, one call",
+    "closed_form_k_beta_single": "closed form with $k(\\beta)$, one call",
     "numerical_warm": "numerical IK, warm, 1 mm steps (full pose)",
     "numerical_warm_position": "numerical IK, warm, 1 mm steps (position)",
     "numerical_single": "numerical IK, cold (full pose)",
