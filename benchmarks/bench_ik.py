@@ -99,8 +99,8 @@ def measure_timings(quick=False, L_d=PAPER_L_D):
     wall, cpu = median_time(lambda: closed_form_k_beta(x, z, b, k0=k0, k2=k2, L_d=L_d), 5 if quick else 21, number)
     rows.append(result_row("closed_form_k_beta_single", "closed form with k(beta) = k0 + k2 beta^2, one pose per call "
                            "(Python floats)", wall, cpu, "us", 1e6, wall,
-                           target=f"<= {TARGETS['closed_form_single'] * 1e6:g} us",
-                           met=wall <= TARGETS["closed_form_single"], repeats=f"{5 if quick else 21} x {number}"))
+                           target=f"<= {TARGETS['closed_form_k_beta_single'] * 1e6:g} us",
+                           met=wall <= TARGETS["closed_form_k_beta_single"], repeats=f"{5 if quick else 21} x {number}"))
 
     # Warm starts along a trajectory, 1 mm per pose, one pose per call (the first, cold, pose included).
     L_a, L_b, path = model_trajectory(L_d=L_d, step=1.0)

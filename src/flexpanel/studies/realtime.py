@@ -24,6 +24,7 @@ __all__ = [
     "FORWARD_SOLVE_TARGETS",
     "model_trajectory",
     "midpoint_line",
+    "timing_reading",
     "PATH_XTOL",
     "sample_poses",
     "model_grid",
@@ -45,6 +46,7 @@ REAL_TIME_BUDGETS = {"1 kHz control loop": 1e-3, "100 Hz control loop": 1e-2}
 BENCHMARK_TARGETS = {
     "closed_form_batch": 1 / 50e6,
     "closed_form_single": 5e-6,
+    "closed_form_k_beta_single": 5e-6,
     "numerical_warm": 0.5e-3,
     "numerical_warm_position": 0.5e-3,
     "numerical_single": 2e-3,
@@ -265,7 +267,7 @@ def path_accuracy(L_a, L_b, forward, *, L_d, tolerances=(1e-9, PATH_XTOL)):
     -------
     pandas.DataFrame
         Indexed by ``xtol mm``: ``poses``, ``all converged``, ``max |numerical - true| mm``
-        (the largest length error, as text) and ``forward calls per pose (after the first)``.
+        (the largest length error, as text) and ``model evaluations per pose (after the first)``.
     """
     rows = []
     for xtol in tolerances:
@@ -274,5 +276,49 @@ def path_accuracy(L_a, L_b, forward, *, L_d, tolerances=(1e-9, PATH_XTOL)):
         calls = pd.Series([r.nfev for r in solved[1:]]).value_counts().sort_index()
         rows.append({"xtol mm": f"{xtol:.0e}", "poses": len(solved), "all converged": all(r.success for r in solved),
                      "max |numerical - true| mm": f"{error:.1e}",
-                     "forward calls per pose (after the first)": ", ".join(f"{n}: {c}" for n, c in calls.items())})
+                     "model evaluations per pose (after the first)": ", ".join(f"{n}: {c}" for n, c in calls.items())})
     return pd.DataFrame(rows).set_index("xtol mm")
+
+
+def timing_reading(recorded, *, budgets=REAL_TIME_BUDGETS):
+    """What the recorded timings say against the real-time budgets, as sentences formatted from the numbers.
+
+    Parameters
+    ----------
+    recorded : pandas.DataFrame
+        :func:`flexpanel.report.recorded.read_recorded` of ``benchmarks/results_ik.csv``.
+    budgets : dict of str to float
+        Label -> one cycle of a control loop (s); the first is the fastest loop.
+
+    Returns
+    -------
+    list of str
+        The closed form's share of the fastest cycle; the exact IK's cold and warm costs
+        per pose, in forward solves, model evaluations and shares of each budget; how
+        much slower another machine would have to be for the cold exact IK to miss each
+        budget (the margin, which is what carries over); the recording machine.
+    """
+    rows = recorded.set_index("quantity")
+    per_pose = rows["seconds_per_pose"]
+    (fast_label, fast), *others = budgets.items()
+
+    def shares(seconds):
+        return ", ".join(f"{seconds / budget:.2g} of a {label} cycle" for label, budget in budgets.items())
+
+    lines = [f"closed form, one call: {per_pose['closed_form_single'] * 1e6:.2g} µs per pose, "
+             f"{per_pose['closed_form_single'] / fast:.1e} of a {fast_label} cycle; in a batch "
+             f"{1 / per_pose['closed_form_batch']:,.0f} poses/s"]
+    for key, label in (("numerical_single", "exact numerical IK, cold from the closed form (Table 1 poses)"),
+                       ("numerical_warm", "exact numerical IK, warm along a trajectory in 1 mm steps")):
+        row = rows.loc[key]
+        lines.append(f"{label}: {row['seconds_per_pose'] * 1e3:.2g} ms per pose = {row['forward_solves']:.2g} times one cold forward "
+                     f"solve ({row['evaluations']:.2g} model evaluations); {shares(row['seconds_per_pose'])}")
+    cold = per_pose["numerical_single"]
+    lines.append("margin of the cold exact IK: a machine " + " and ".join(
+        f"{budget / cold:.0f} times slower than the recording one to miss the {label} budget"
+        for label, budget in budgets.items()))
+    lines.append(f"closed form vs cold exact IK, one pose each: {cold / per_pose['closed_form_single']:,.0f}x")
+    where = rows.iloc[0]
+    lines.append(f"recorded {where['date']} on {where['machine']} ({where['cpus']} CPUs); the scipy-shooting "
+                 f"yardstick took {per_pose['shooting_reference']:.3g} s there")
+    return lines
