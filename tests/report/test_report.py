@@ -60,28 +60,6 @@ def test_a_renamed_label_fails_loudly(fresh):
             claims_table(renamed)
 
 
-def test_claims_follow_the_results(fresh):
-    before = claims_table(Results(frames=fresh)).loc["ik_under_2pct"]
-
-    def exceed(errors):
-        errors.loc[0, "error_L_a_pct"] = 2.5
-
-    after = claims_table(altered(fresh, "ik_errors", exceed)).loc["ik_under_2pct"]
-    assert before["status"] == "reproduced" and after["status"] == "differs"
-    assert "2.50 %" in after["reproduced"] and after["reason"] != before["reason"]
-
-
-def test_real_time_statuses_follow_the_recorded_timings(fresh):
-    assert claims_table(Results(frames=fresh)).loc["numerical_not_real_time", "status"] == "differs"
-
-    def slow(timings):
-        timings.loc[timings["quantity"].isin(["numerical_single", "closed_form_single"]), "seconds_per_pose"] = 0.05
-
-    table = claims_table(altered(fresh, "realtime", slow))
-    assert table.loc["numerical_not_real_time", "status"] == "reproduced"
-    assert table.loc["real_time", "status"] == "differs"
-
-
 def test_results_round_trip_and_a_missing_one_names_its_notebook(tmp_path, fresh):
     path = save_result(fresh["k_estimates"], "k_estimates", tmp_path)
     pd.testing.assert_frame_equal(read_result("k_estimates", tmp_path), fresh["k_estimates"], check_exact=False,

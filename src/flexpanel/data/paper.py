@@ -12,7 +12,7 @@ import pandas as pd
 
 from .paths import DATA_DIR
 
-__all__ = ["paper_parameter", "paper_value", "claims"]
+__all__ = ["paper_parameter", "paper_count", "paper_value", "claims", "claim_criteria"]
 
 _TO_MM = {"m": 1000.0, "mm": 1.0}
 
@@ -37,6 +37,49 @@ def paper_parameter(name):
     if unit not in _TO_MM:
         raise ValueError(f"{path}: parameter {name!r} has unit {unit!r}, not one of {list(_TO_MM)}")
     return float(table.loc[name, "value"]) * _TO_MM[unit]
+
+
+def paper_count(name):
+    """A count stated in the paper, from ``data/parameters.csv`` (unit ``count``), as an int.
+
+    >>> paper_count("panel_materials")  # both panels carbon fibre (Section 2)
+    1
+
+    Raises
+    ------
+    ValueError
+        If the parameter is not in the file or is not a count.
+    """
+    path = DATA_DIR / "parameters.csv"
+    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("name")
+    if name not in table.index:
+        raise ValueError(f"{path}: no parameter {name!r}; known: {list(table.index)}")
+    if table.loc[name, "unit"] != "count":
+        raise ValueError(f"{path}: parameter {name!r} has unit {table.loc[name, 'unit']!r}, not 'count'")
+    return int(table.loc[name, "value"])
+
+
+def claim_criteria():
+    """This project's criterion for each claim (``data/claim_criteria.csv``), indexed by ``id``.
+
+    Columns ``short`` (a label), ``criterion`` (the rule, in words), ``threshold`` (float,
+    nan where the row is an extension without a bound of its own) and ``unit``.
+
+    Raises
+    ------
+    ValueError
+        Naming the file, the row and the value, for a threshold that is not a number.
+    """
+    path = DATA_DIR / "claim_criteria.csv"
+    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("id")
+    values = []
+    for claim_id, text in table["threshold"].items():
+        try:
+            values.append(float(text) if text else float("nan"))
+        except ValueError:
+            raise ValueError(f"{path}: claim {claim_id!r}, column threshold: {text!r} is not a number") from None
+    table["threshold"] = values
+    return table
 
 
 def claims():

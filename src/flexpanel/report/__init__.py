@@ -9,8 +9,8 @@
 May import: every other subpackage (it reads the labels their result tables use).
 """
 
-from .claims import STATUSES, claims_table
+from .claims import STATUSES, claims_table, reading
 from .errata import errata_table
 from .results import Results, read_result, save_result
 
-__all__ = ["claims_table", "errata_table", "STATUSES", "Results", "read_result", "save_result"]
+__all__ = ["claims_table", "reading", "errata_table", "STATUSES", "Results", "read_result", "save_result"]

@@ -2,249 +2,334 @@
 
 The overview notebook (``notebooks/00_overview.ipynb``) builds its claims table from
 the result tables that the other notebooks write into ``figures/``
-(:mod:`flexpanel.report.results`), and from the paper's claims transcribed in
-``data/claims.csv``: no reproduced number here is typed in. Each ``_claim_*`` function
-reads the results of one notebook and returns the reproduced value, a status and the
-reason for it.
+(:mod:`flexpanel.report.results`), from the paper's claims transcribed in
+``data/claims.csv`` and from this project's criterion for each claim,
+``data/claim_criteria.csv`` (the rule in words and its threshold, as data). No
+reproduced number here is typed in: each ``_claim_*`` function reads the results, applies
+the criterion and returns a :class:`Verdict` whose reason is formatted from the numbers
+that decided it, so that a result crossing its criterion changes both the status and the
+reason (``tests/report/test_claims.py``).
 
-Statuses: ``reproduced`` (the claim holds on the recomputation), ``differs`` (the
-recomputation contradicts the claim or the printed value), ``not checkable`` (the
-paper gives nothing that could be recomputed).
+Statuses (:data:`STATUSES`):
+
+- ``reproduced``: the claim holds on the recomputation, by its criterion;
+- ``contradicted``: the recomputation contradicts it, by its criterion;
+- ``not checkable``: the paper's data cannot decide it (the reason says why);
+- ``beyond the paper``: an extension this project adds, with its own result; it is not
+  counted for or against the paper.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
+from ..backbone.tables import SOURCE_MISPRINT
+from ..data import claim_criteria, load_tables2_6, paper_count, paper_value
 from ..data import claims as paper_claims
-from ..data import load_tables2_6, paper_value
 from ..prbm.mobility import FIGURE3_LABEL, FIGURE3_PRBM
+from ..studies.model_ik import METHODS
 from ..studies.noise import RUN_K_REFITTED
 from ..studies.realtime import REAL_TIME_BUDGETS  # one cycle of a control loop, s
 from ..studies.workspace import REGION_WHOLE
 from .results import Results, figure3_mobility, k_fit_rows, labelled_row, tables2_6_frame
 
-__all__ = ["claims_table", "STATUSES"]
+__all__ = ["claims_table", "reading", "STATUSES", "Verdict", "EXTENSIONS"]
 
-STATUSES = ("reproduced", "differs", "not checkable")
+STATUSES = ("reproduced", "contradicted", "not checkable", "beyond the paper")
 
-# The criteria this report applies where the paper gives none (each is stated in the reason it produces):
-LINEAR_R2 = 0.99              # "linearly proportional": the line through the origin explains >= 99 % of var(ΔL)
-K_AGREEMENT_SE = 2.0          # k "is" L_d when it lies within 2 standard errors of it
-
-# Which notebook writes which result file (for the error message of a missing one).
-_WRITERS = {
-    "table1": "01_table1",
-    "table2": "02_backbone_arc", "table3": "02_backbone_arc", "table4": "02_backbone_arc",
-    "table5": "02_backbone_arc", "table6": "02_backbone_arc", "arc_printed_forms": "02_backbone_arc",
-    "k_estimates": "03_figure5_k",
-    "ik_errors": "04_figure6_ik_error",
-    "fk_vs_table1": "05_forward_kinematics",
-    "paper_model_vs_equilibrium": "05b_paper_model_and_mobility",
-    "paper_printed_forms": "05b_paper_model_and_mobility",
-    "mobility": "05b_paper_model_and_mobility",
-    "ik_workspace_summary": "06_ik_workspace",
-    "ik_error_sources": "06_ik_workspace",
-    "ik_noise_montecarlo": "06_ik_workspace",
-    "ik_noise_summary": "06_ik_workspace",
-    "realtime": "07_realtime",
+#: Rows that extend a paper claim (their id -> the claim they extend, and the words added to its text).
+EXTENSIONS = {
+    "ik_under_2pct_workspace": ("ik_under_2pct", " (over the whole workspace)"),
+    "ik_under_2pct_noise": ("ik_under_2pct", " (under tracker noise)"),
+    "model_ik": ("numerical_not_real_time", " (and the accuracy that an exact IK buys on the paper's data)"),
 }
 
 
-def _claim_ratio_column(results):
+@dataclass(frozen=True)
+class Verdict:
+    """What the results say about one claim.
+
+    Attributes
+    ----------
+    reproduced : str
+        The recomputed values, in words and numbers.
+    status : str
+        One of :data:`STATUSES`.
+    reason : str
+        Why, formatted from the numbers that decided the status and the criterion.
+    headline : str
+        The deciding number in a few words, for the reading.
+    notebook : str
+        The notebooks that show it.
+    """
+
+    reproduced: str
+    status: str
+    reason: str
+    headline: str
+    notebook: str
+
+
+def _ratio_column(results, criterion):
     t1 = results["table1"]
     wrong = t1[t1["beyond_beta_rounding"]]
     rounding = t1[t1["differs"] & ~t1["beyond_beta_rounding"]]
     listed = "; ".join(
-        f"L_a = {r.L_a:.0f}, L_b = {r.L_b:.0f}: printed {r.ratio_printed:.3f}, recomputed {r.ratio_recomputed:.4f}"
-        for r in wrong.itertuples()
-    )
-    return (
+        f"L_a = {r.L_a:.0f}, L_b = {r.L_b:.0f}: printed {r.ratio_printed:.3f}, recomputed {r.ratio_recomputed:.4f} "
+        f"(β = {r.beta_reproducing_ratio:.2f}° would give the printed ratio, the printed β is {r.beta_deg:.2f}°)"
+        for r in wrong.itertuples())
+    bad = len(wrong) > criterion.threshold
+    return Verdict(
         f"{len(t1) - len(wrong)} of {len(t1)} printed ratios consistent with the printed β and its rounding "
         f"({len(t1) - len(wrong) - len(rounding)} equal to the rounded recomputation, {len(rounding)} only within "
-        f"β's rounding); {len(wrong)} not: {listed}",
-        "differs" if len(wrong) else "reproduced",
-        f"{len(wrong)} of the printed ratios cannot come from the printed β, even allowing for its rounding",
-        "01",
-    )
+        f"β's rounding)" + (f"; {len(wrong)} not: {listed}" if len(wrong) else ""),
+        "contradicted" if bad else "reproduced",
+        f"{len(wrong)} row(s) whose printed ratio is not ΔL/β of the printed row even within β's rounding "
+        f"(criterion: at most {criterion.threshold:.0f})" + ("; either that ratio or that β is misprinted, and the "
+                                                            "paper's numbers cannot tell which" if bad else ""),
+        f"{len(wrong)} of {len(t1)} rows inconsistent",
+        "01")
 
 
-def _claimtables2_6_frame(results):
+def _tables2_6(results, criterion):
     tables = tables2_6_frame(results)
+    sources = tables[[c for c in tables.columns if c.endswith("_source")]]
+    counts = pd.Series(sources.to_numpy().ravel()).value_counts()
+    misprints = int(counts.get(SOURCE_MISPRINT, 0))
     flags = tables[[c for c in tables.columns if c.endswith("_differs")]]
     n_cells, n_bad = flags.size, int(flags.to_numpy().sum())
-    per_column = ", ".join(f"{c.removesuffix('_differs')} {int(flags[c].sum())}" for c in flags.columns)
-    return (
-        f"{n_cells - n_bad} of {n_cells} printed cells reproduced at their printed precision "
-        f"(differing: {per_column})",
-        "differs" if n_bad else "reproduced",
-        "misprints (Table 2 X_m and (L_a + L_b)/2), rounding slips, values computed from rounded inputs, "
-        "Table 4's e_L copied from Table 3: see the errata",
-        "02",
-    )
+    by_source = ", ".join(f"{n} {source}" for source, n in counts.items())
+    bad = misprints > criterion.threshold
+    return Verdict(
+        f"{n_cells - n_bad} of {n_cells} printed cells reproduced from Table 1 at their printed precision; every "
+        f"cell's source: {by_source}",
+        "contradicted" if bad else "reproduced",
+        f"{misprints} cell(s) are misprints, neither Table 1's values nor their own printed inputs nor a consequence "
+        f"of another misprint (criterion: at most {criterion.threshold:.0f}); the errata list them",
+        f"{misprints} of {n_cells} cells misprinted",
+        "02")
 
 
-def _claim_backbone_length(results, bound):
+def _backbone_length(results, criterion, bound):
     tables = tables2_6_frame(results)
     recomputed = 1000 * tables["e_L_recomputed"].abs()
     relative = 100 * recomputed / (1000 * tables["mean_length_recomputed"])
     printed = load_tables2_6()["e_L"].abs()
-    return (
-        f"max |e_L| = {recomputed.max():.2f} mm ({relative.max():.2f} % of (L_a + L_b)/2); "
-        f"the printed tables give at most {1000 * printed.max():.1f} mm",
-        "reproduced" if relative.max() < bound else "differs",
-        f"'very close' judged against the paper's own {bound:g} % accuracy: L_m differs from the mean panel length "
-        f"by at most {relative.max():.2f} %; the printed tables understate the largest e_L because of Table 2's "
-        "misprinted (L_a + L_b)/2",
-        "02",
-    )
+    holds = relative.max() < bound
+    return Verdict(
+        f"max |e_L| = {recomputed.max():.2f} mm ({relative.max():.2f} % of (L_a + L_b)/2); the printed tables give at "
+        f"most {1000 * printed.max():.1f} mm",
+        "reproduced" if holds else "contradicted",
+        f"L_m differs from the mean panel length by at most {relative.max():.2f} %, "
+        f"{'below' if holds else 'not below'} the paper's own {bound:g} % accuracy bound (this project's reading of "
+        "'very close')",
+        f"|e_L| at most {relative.max():.2f} %",
+        "02")
 
 
-def _claim_k_linear(results):
+def _k_linear(results, criterion):
     t1 = results["table1"]
     _, fit, _ = k_fit_rows(results)
     delta_L, beta = t1["delta_L"], np.radians(t1["beta_deg"])
     residual = delta_L - fit.k_mm_per_rad * beta
     r2 = 1 - float((residual**2).sum() / ((delta_L - delta_L.mean()) ** 2).sum())
-    return (
+    holds = r2 >= criterion.threshold
+    return Verdict(
         f"ΔL = kβ through the origin: k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad "
         f"({fit.k_mm_per_deg:.4f} mm/deg), R² = {r2:.4f}, residuals {residual.min():+.2f} to {residual.max():+.2f} mm",
-        "reproduced" if r2 >= LINEAR_R2 else "differs",
-        f"the line through the origin explains {100 * r2:.2f} % of the variance of ΔL (criterion: "
-        f"{100 * LINEAR_R2:.0f} %); the paper prints no value of k to compare with",
-        "03",
-    )
+        "reproduced" if holds else "contradicted",
+        f"the line through the origin explains {100 * r2:.2f} % of the variance of ΔL (criterion: at least "
+        f"{100 * criterion.threshold:.4g} %); the paper prints no value of k to compare with",
+        f"R² = {r2:.4f}",
+        "03")
 
 
-def _claim_k_material(results):
+def _k_material(results, criterion):
     k, fit, geometric = k_fit_rows(results)
     z = (fit.k_mm_per_rad - geometric.k_mm_per_rad) / fit.std_error_mm_per_rad
-    spread = k.drop(index="geometry: k = L_d")["k_mm_per_rad"]
-    return (
-        f"fitted k = {fit.k_mm_per_rad:.2f} mm/rad, {z:+.2f} standard errors from L_d = "
-        f"{geometric.k_mm_per_rad:.0f} mm; other estimators {spread.min():.2f} to {spread.max():.2f} mm/rad",
-        "differs" if abs(z) <= K_AGREEMENT_SE else "reproduced",
-        f"two panels kept L_d apart give k = L_d whatever their material; the data agree with that within "
-        f"{K_AGREEMENT_SE:g} standard errors, so they show no material dependence (only one material was tested)",
-        "03",
-    )
+    fk = results["fk_vs_table1"]
+    model_k = (fk["L_a"] - fk["L_b"]) / np.radians(fk["fk_beta_deg"])
+    bent = model_k[fk["L_a"] != fk["L_b"]]
+    materials = paper_count("panel_materials")
+    checkable = materials >= criterion.threshold
+    return Verdict(
+        f"data: k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad, {z:+.2f} standard errors from "
+        f"L_d = {geometric.k_mm_per_rad:.0f} mm (the constant-curvature value); the exact equilibrium model at "
+        f"Table 1's inputs: ΔL/β from {bent.min():.2f} to {bent.max():.2f} mm/rad",
+        "not checkable" if not checkable else "reproduced",
+        f"{materials} panel material tested (criterion: at least {criterion.threshold:.0f} to show a dependence on "
+        f"it); what the data show is k within {abs(z):.1f} standard errors of L_d, and what the exact model shows "
+        f"is a k that is not constant (it grows with the bend by {100 * (bent.max() / bent.min() - 1):.1f} % over "
+        "Table 1's inputs) and that depends on the panels' stiffness ratio, not on EI itself, which cancels",
+        f"{materials} material tested",
+        "03, 05")
 
 
-def _claim_ik_under_2pct(results, bound):
+def _ik_under_2pct(results, criterion, bound):
     ik = results["ik_errors"]
     errors = np.abs(ik[["error_L_a_pct", "error_L_b_pct"]].to_numpy())
     loo = np.abs(ik[["error_L_a_loo_pct", "error_L_b_loo_pct"]].to_numpy())
-    text = (
-        f"max |error| {errors.max():.2f} % with k fitted to all 15 poses (as the paper does), "
-        f"{loo.max():.2f} % with k fitted without the predicted pose (leave-one-out)"
-    )
-    holds = max(errors.max(), loo.max()) < bound
-    return (
-        text,
-        "reproduced" if holds else "differs",
-        f"margin {bound - errors.max():+.2f} points (leave-one-out {bound - loo.max():+.2f}) to the {bound:g} % bound",
-        "04",
-    )
+    worst = max(errors.max(), loo.max())
+    holds = worst < bound
+    return Verdict(
+        f"max |error| {errors.max():.2f} % with k fitted to all 15 poses (as the paper does), {loo.max():.2f} % with k "
+        "fitted without the predicted pose (leave-one-out)",
+        "reproduced" if holds else "contradicted",
+        f"both {'below' if holds else 'not both below'} the paper's {bound:g} % (margins {bound - errors.max():+.2f} "
+        f"and {bound - loo.max():+.2f} points)",
+        f"max {errors.max():.2f} %, leave-one-out {loo.max():.2f} %",
+        "04")
 
 
-def _claim_ik_workspace(results, bound):
+def _ik_workspace(results, criterion, bound):
     whole = labelled_row(results["ik_workspace_summary"], "region", REGION_WHOLE, result="ik_workspace_summary")
-    return (
-        f"against the forward model on notebook 06's grid of lengths ({whole.points:.0f} poses): max |error| "
-        f"{whole.max_abs_error_pct:.2f} %, both panels under {bound:g} % on {100 * whole.fraction_both_under:.2f} % "
-        "of the grid",
-        "reproduced" if whole.max_abs_error_pct < bound else "differs",
-        "beyond the 15 poses the bound holds almost everywhere but not everywhere: the method's own error "
-        "(against an exact model) reaches the bound at the largest bends (notebook 06)",
-        "06",
-    )
+    outside = round(whole.points * (1 - whole.fraction_both_under))
+    return Verdict(
+        f"against the exact forward model on notebook 06's grid of lengths ({whole.points:.0f} poses): max |error| "
+        f"{whole.max_abs_error_pct:.2f} %, both panels under {bound:g} % on {100 * whole.fraction_both_under:.2f} % of "
+        "the grid",
+        "beyond the paper",
+        f"the paper claims the bound for its measured poses only; over the whole workspace {outside} of "
+        f"{whole.points:.0f} grid poses reach or exceed it (largest {whole.max_abs_error_pct:.2f} %), at the largest "
+        "bends, where the method's own error against an exact model is largest",
+        f"max {whole.max_abs_error_pct:.2f} % over {whole.points:.0f} poses",
+        "06")
 
 
-def _claim_ik_noise(results, bound):
+def _ik_noise(results, criterion, bound):
     refit = labelled_row(results["ik_noise_summary"], "run", RUN_K_REFITTED, result="ik_noise_summary")
     noise = results["ik_noise_montecarlo"]
-    return (
+    robust = refit.p_max_under_limit >= criterion.threshold
+    return Verdict(
         f"tracker noise {refit.sigma_mm:.2f} mm RMS per coordinate (assumed), k refitted per sample, "
         f"{refit.n_samples:.0f} samples: P(max |error| < {bound:g} %) = {refit.p_max_under_limit:.4f}, max |error| "
         f"95 % band {refit['max_error_p2.5_pct']:.2f} to {refit['max_error_p97.5_pct']:.2f} %",
-        "reproduced" if refit.p_max_under_limit > 0.95 else "differs",
-        f"the noise moves each Figure 6 error by at most {noise[['sd_a_pct', 'sd_b_pct']].to_numpy().max():.2f} "
-        "points (one standard deviation): small against the margin",
-        "06",
-    )
+        "beyond the paper",
+        f"an extension: the probability is {'at least' if robust else 'below'} {criterion.threshold:g}; the noise "
+        f"moves each Figure 6 error by at most {noise[['sd_a_pct', 'sd_b_pct']].to_numpy().max():.2f} points "
+        "(one standard deviation)",
+        f"P(under {bound:g} %) = {refit.p_max_under_limit:.3f}",
+        "06")
 
 
-def _claim_mobility(results, paper_value):
+def _mobility(results, criterion, printed):
     mob, row = figure3_mobility(results)
-    return (
-        f"D_f = {row.D_f} from the Figure 3 model as data (n = {row.n_links}, P_L = {row.n_lower_pairs}); "
-        f"textbook checks: " + ", ".join(f"{m} {d}" for m, d in mob["D_f"].items() if m != FIGURE3_LABEL),
-        "reproduced" if row.D_f == paper_value else "differs",
-        "the Grübler–Kutzbach count of Eq 11 is right for the pseudo-rigid-body model",
-        "05b",
-    )
+    holds = abs(row.D_f - printed) <= criterion.threshold
+    return Verdict(
+        f"D_f = {row.D_f} from the Figure 3 model as data (n = {row.n_links}, P_L = {row.n_lower_pairs}); textbook "
+        "checks: " + ", ".join(f"{m} {d}" for m, d in mob["D_f"].items() if m != FIGURE3_LABEL),
+        "reproduced" if holds else "contradicted",
+        f"the Grübler–Kutzbach count of Eq 11 gives {row.D_f} for the pseudo-rigid-body model, "
+        f"{'as' if holds else 'not as'} printed ({printed})",
+        f"D_f = {row.D_f}",
+        "05b")
 
 
-def _claim_full_pose_control(results):
+def _full_pose_control(results, criterion):
     d_f = int(figure3_mobility(results)[1].D_f)
     actuated = [pair.name for pair in FIGURE3_PRBM if pair.kind == "P"]
-    return (
-        f"D_f = {d_f}, with {len(actuated)} actuated pairs ({', '.join(actuated)}): the other "
-        f"{d_f - len(actuated)} DOF is set by elastic equilibrium, so the reachable poses form a "
-        f"{len(actuated)}-D surface in (x_M, z_M, beta)",
-        "differs" if d_f > len(actuated) else "reproduced",
-        "the actuators cannot command all the pose parameters independently; the IK is handed three numbers and "
-        "uses position for L_m and beta for ΔL without checking that they agree",
-        "05b",
-    )
+    holds = len(actuated) >= criterion.threshold
+    return Verdict(
+        f"D_f = {d_f}, with {len(actuated)} actuated pairs ({', '.join(actuated)}): the other {d_f - len(actuated)} "
+        f"DOF is set by elastic equilibrium, so the reachable poses form a {len(actuated)}-D surface in (x_M, z_M, β)",
+        "reproduced" if holds else "contradicted",
+        f"{len(actuated)} pose parameters can be commanded independently (criterion: at least "
+        f"{criterion.threshold:.0f}); the IK is handed three numbers and uses position for L_m and β for ΔL without "
+        "checking that they agree",
+        f"{len(actuated)} of 3 pose parameters commanded",
+        "05b, 07")
 
 
-def _claim_real_time(results):
-    rt = results["realtime"]
-    single = labelled_row(rt, "quantity", "closed_form_single", result="realtime")
-    batch = labelled_row(rt, "quantity", "closed_form_batch", result="realtime")
-    budget_name = "1 kHz control loop"
-    budget = REAL_TIME_BUDGETS[budget_name]
-    return (
-        f"closed form {single.wall:.2f} {single.unit} per call, {batch.wall / 1e6:.0f} million poses/s in batch "
-        f"(medians recorded by make bench-record, {single.date})",
-        "reproduced" if single.seconds_per_pose < budget else "differs",
-        f"one call takes {single.seconds_per_pose / budget:.1e} of one cycle of a {budget_name}",
-        "07",
-    )
+def _timing(results, quantity):
+    return labelled_row(results["realtime"], "quantity", quantity, result="realtime")
 
 
-def _claim_numerical_not_real_time(results):
-    numerical = labelled_row(results["realtime"], "quantity", "numerical_single", result="realtime")
-    budget_name = "100 Hz control loop"
-    budget = REAL_TIME_BUDGETS[budget_name]
-    fits = numerical.seconds_per_pose < budget
-    return (
-        f"a numerical IK (least squares on the exact forward model): {numerical.wall:.2f} {numerical.unit} per pose, "
-        f"cold start (recorded by make bench-record, {numerical.date})",
-        "differs" if fits else "reproduced",
-        f"{'within' if fits else 'beyond'} one cycle of a {budget_name} on a 2-core machine: numerical IK is "
-        f"{'applicable' if fits else 'not applicable'} at that rate",
-        "07",
-    )
+def _machine(row):
+    return f"recorded by make bench-record on {row.machine}, {row.cpus} CPUs, {row.date}"
 
 
-def _claim_forward_model(results):
-    fk = results["fk_vs_table1"]
+def _real_time(results, criterion):
+    single, batch = _timing(results, "closed_form_single"), _timing(results, "closed_form_batch")
+    label = "1 kHz control loop"
+    margin = REAL_TIME_BUDGETS[label] / single.seconds_per_pose
+    holds, fails = margin >= criterion.threshold, margin < 1
+    status = "reproduced" if holds else ("contradicted" if fails else "not checkable")
+    return Verdict(
+        f"closed form {single.seconds_per_pose * 1e6:.2g} µs per call, {1 / batch.seconds_per_pose / 1e6:.0f} million "
+        f"poses/s in batch ({_machine(single)})",
+        status,
+        f"one call fits a cycle of a {label} {margin:,.0f} times over (criterion: at least "
+        f"{criterion.threshold:.0f} times, so that a machine that much slower still keeps it)"
+        + ("" if holds or fails else "; below the criterion, the verdict depends on the machine"),
+        f"{margin:,.0f}x within a 1 kHz cycle",
+        "07")
+
+
+def _numerical_not_real_time(results, criterion):
+    cold, warm = _timing(results, "numerical_single"), _timing(results, "numerical_warm")
+    label = "100 Hz control loop"
+    margin = REAL_TIME_BUDGETS[label] / cold.seconds_per_pose
+    if margin >= criterion.threshold:
+        status, verdict = "contradicted", "so a machine that much slower would still run it at that rate"
+    elif margin < 1:
+        status, verdict = "reproduced", "it exceeds the budget"
+    else:
+        status, verdict = "not checkable", "below the criterion, the verdict depends on the machine"
+    return Verdict(
+        f"the exact numerical IK (least squares on the equilibrium model, its exact Jacobian): "
+        f"{cold.seconds_per_pose * 1e3:.2g} ms per pose from a cold start (the time of {cold.forward_solves:.2g} cold "
+        f"forward solve(s), {cold.evaluations:.2g} model evaluations), {warm.seconds_per_pose * 1e3:.2g} ms warm along a "
+        f"trajectory ({warm.evaluations:.2g} evaluations) ({_machine(cold)})",
+        status,
+        f"a cold solve fits one cycle of a {label} {margin:.0f} times over (criterion: at least "
+        f"{criterion.threshold:.0f} times): {verdict}; its cost, the time of {cold.forward_solves:.2g} forward "
+        "solve(s), does not depend on the machine",
+        f"{margin:.0f}x within a 100 Hz cycle",
+        "07, 09")
+
+
+def _forward_model(results, criterion):
+    forms = results["paper_printed_forms"]
+    inside = forms[forms["in printed domain"].astype(bool)] if "in printed domain" in forms else forms
+    wrong = inside[~inside["printed = quadrature"].astype(bool)]
     paper = results["paper_model_vs_equilibrium"]
     solved = paper["dpos_paper_meas_mm"].notna()
+    fk = results["fk_vs_table1"]
     rms = float(np.sqrt(np.mean(fk["fk_position_error"] ** 2)))
-    return (
-        f"equilibrium model vs Table 1: position rms {rms:.2f} mm, max {fk.fk_position_error.max():.2f} mm, "
-        f"tip angle max |error| {fk.fk_beta_error_deg.abs().max():.2f} deg; the paper's x-force model (Eq 4 "
-        f"completed) solves {int(solved.sum())} of {len(paper)} inputs, median position error against Table 1 "
-        f"{paper.loc[solved, 'dpos_paper_meas_mm'].median():.2f} mm",
-        "not checkable",
-        "the paper reports no accuracy of its forward model; the printed Eqs 2–8 and 4 need corrections to be "
-        "solved at all (errata)",
-        "05, 05b",
-    )
+    failures = len(wrong) + int((~solved).sum())
+    holds = failures <= criterion.threshold
+    return Verdict(
+        f"printed forms: {len(inside) - len(wrong)} of {len(inside)} evaluated inside their printed domain equal "
+        f"their quadrature; the completed x-force model (Eq 4) solves {int(solved.sum())} of {len(paper)} inputs, "
+        f"median position error against Table 1 {paper.loc[solved, 'dpos_paper_meas_mm'].median():.2f} mm; the exact "
+        f"equilibrium model solves all {len(fk)}, position rms {rms:.2f} mm",
+        "reproduced" if holds else "contradicted",
+        f"as printed the equations do not give the pose: {len(wrong)} printed form(s) differ from their quadrature "
+        f"and the completed model fails on {int((~solved).sum())} input(s) (criterion: at most "
+        f"{criterion.threshold:.0f}); corrected forms and the equilibrium model do (errata; notebooks 05, 05b)",
+        f"{len(wrong)} printed forms wrong, {int((~solved).sum())} inputs unsolved",
+        "05, 05b")
+
+
+def _model_ik(results, criterion):
+    summary = results["ik_model_vs_simplified"].set_index("method")
+    simplified = float(summary.loc[METHODS["simplified"], "max_abs_error_pct"])
+    calibrated = summary.loc[METHODS["ik_fit"]]
+    idealised = float(summary.loc[METHODS["idealised"], "max_abs_error_pct"])
+    below = calibrated.max_abs_error_pct < simplified
+    return Verdict(
+        f"Table 1, leave-one-out: exact IK on the model calibrated for the IK ({calibrated.parameters}) max "
+        f"{calibrated.max_abs_error_pct:.2f} %, rms {calibrated.rms_error_pct:.2f} %; simplified IK max "
+        f"{simplified:.2f} %; exact IK on the idealised model max {idealised:.2f} %",
+        "beyond the paper",
+        f"an extension: the calibrated exact IK's maximum is {'below' if below else 'not below'} the simplified IK's "
+        f"({calibrated.max_abs_error_pct - simplified:+.2f} points), with one fitted parameter against the closed "
+        "form's one (k); uncalibrated, the exact IK is worse than both",
+        f"{calibrated.max_abs_error_pct:.2f} % vs {simplified:.2f} %",
+        "09")
 
 
 def _paper_value(value, unit):
@@ -258,8 +343,30 @@ def _paper_value(value, unit):
     return f"{value} {unit}".strip()
 
 
+def _verdicts(results):
+    criteria = claim_criteria()
+    bound = paper_value("ik_under_2pct")
+    checks = {
+        "ratio_column": lambda c: _ratio_column(results, c),
+        "tables2_6": lambda c: _tables2_6(results, c),
+        "backbone_length": lambda c: _backbone_length(results, c, bound),
+        "k_linear": lambda c: _k_linear(results, c),
+        "k_material": lambda c: _k_material(results, c),
+        "ik_under_2pct": lambda c: _ik_under_2pct(results, c, bound),
+        "ik_under_2pct_workspace": lambda c: _ik_workspace(results, c, bound),
+        "ik_under_2pct_noise": lambda c: _ik_noise(results, c, bound),
+        "mobility": lambda c: _mobility(results, c, int(paper_value("mobility"))),
+        "full_pose_control": lambda c: _full_pose_control(results, c),
+        "real_time": lambda c: _real_time(results, c),
+        "numerical_not_real_time": lambda c: _numerical_not_real_time(results, c),
+        "model_ik": lambda c: _model_ik(results, c),
+        "forward_model": lambda c: _forward_model(results, c),
+    }
+    return {claim_id: (criteria.loc[claim_id], check(criteria.loc[claim_id])) for claim_id, check in checks.items()}
+
+
 def claims_table(results=None):
-    """One row per claim of ``data/claims.csv``: paper value, reproduced value, status, reason.
+    """One row per claim of ``data/claims.csv`` (and per extension): paper value, reproduced, status, reason.
 
     Parameters
     ----------
@@ -270,40 +377,59 @@ def claims_table(results=None):
     Returns
     -------
     pandas.DataFrame
-        Columns ``claim``, ``section``, ``paper value``, ``reproduced``, ``status``,
-        ``reason`` and ``notebook``, indexed by the claim id.
+        Columns ``claim``, ``section``, ``paper value``, ``criterion`` (this project's, from
+        ``data/claim_criteria.csv``), ``reproduced``, ``status``, ``reason``, ``headline``,
+        ``short`` and ``notebook``, indexed by the claim id.
     """
     results = Results() if results is None else results
     claims = paper_claims()
-    bound = paper_value("ik_under_2pct")
-    checks = {
-        "ratio_column": lambda: _claim_ratio_column(results),
-        "tables2_6": lambda: _claimtables2_6_frame(results),
-        "backbone_length": lambda: _claim_backbone_length(results, bound),
-        "k_linear": lambda: _claim_k_linear(results),
-        "k_material": lambda: _claim_k_material(results),
-        "ik_under_2pct": lambda: _claim_ik_under_2pct(results, bound),
-        "ik_under_2pct_workspace": lambda: _claim_ik_workspace(results, bound),
-        "ik_under_2pct_noise": lambda: _claim_ik_noise(results, bound),
-        "mobility": lambda: _claim_mobility(results, int(paper_value("mobility"))),
-        "full_pose_control": lambda: _claim_full_pose_control(results),
-        "real_time": lambda: _claim_real_time(results),
-        "numerical_not_real_time": lambda: _claim_numerical_not_real_time(results),
-        "forward_model": lambda: _claim_forward_model(results),
-    }
     rows = []
-    for claim_id, check in checks.items():
-        variant = claim_id.partition("_2pct_")[2]  # the 2 % claim is checked three ways
-        source = claims.loc["ik_under_2pct" if variant else claim_id]
-        reproduced, status, reason, notebook = check()
-        assert status in STATUSES, status
-        printed = _paper_value(source.paper_value, source.unit)
-        label = source.claim + {"": "", "workspace": " (over the whole workspace)",
-                                "noise": " (under tracker noise)"}[variant]
-        rows.append(
-            {"id": claim_id, "claim": label, "section": source.section, "paper value": printed,
-             "reproduced": reproduced, "status": status, "reason": reason, "notebook": notebook}
-        )
+    for claim_id, (criterion, verdict) in _verdicts(results).items():
+        if verdict.status not in STATUSES:
+            raise ValueError(f"claim {claim_id}: status {verdict.status!r} is not one of {STATUSES}")
+        source_id, added = EXTENSIONS.get(claim_id, (claim_id, ""))
+        source = claims.loc[source_id]
+        threshold = "" if np.isnan(criterion.threshold) else f" {criterion.threshold:g} {criterion.unit}".rstrip()
+        rows.append({"id": claim_id, "claim": source.claim + added, "section": source.section,
+                     "paper value": _paper_value(source.paper_value, source.unit),
+                     "criterion": criterion.criterion + threshold, "reproduced": verdict.reproduced,
+                     "status": verdict.status, "reason": verdict.reason, "headline": verdict.headline,
+                     "short": criterion.short, "notebook": verdict.notebook})
     return pd.DataFrame(rows).set_index("id")
 
 
+def reading(table):
+    """The claims table in a few sentences: each status with its claims and their deciding numbers.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`claims_table`.
+
+    Returns
+    -------
+    list of str
+        One sentence per status that occurs, in the order of :data:`STATUSES`.
+
+    Examples
+    --------
+    >>> table = pd.DataFrame({"status": ["reproduced", "contradicted", "reproduced"],
+    ...                       "short": ["one", "two", "three"], "headline": ["1 %", "2 cells", "3 x"]})
+    >>> for line in reading(table):
+    ...     print(line)
+    Reproduced (2 of the paper's 3 claims): one (1 %); three (3 x).
+    Contradicted (1 of the paper's 3 claims): two (2 cells).
+    """
+    paper = table[table["status"] != "beyond the paper"]
+    lines = []
+    for status in STATUSES:
+        rows = table[table["status"] == status]
+        if rows.empty:
+            continue
+        listed = "; ".join(f"{row.short} ({row.headline})" for row in rows.itertuples())
+        if status == "beyond the paper":
+            lines.append(f"Beyond the paper ({len(rows)} extensions of this project, not counted for or against "
+                         f"it): {listed}.")
+        else:
+            lines.append(f"{status[0].upper() + status[1:]} ({len(rows)} of the paper's {len(paper)} claims): {listed}.")
+    return lines
