@@ -4,8 +4,16 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 # Numbered notebooks in order; the overview (00_) reads the others' results, so it runs last.
-NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipynb))) \
-             $(wildcard notebooks/00_*.ipynb)
+OVERVIEW  := $(wildcard notebooks/00_*.ipynb)
+NOTEBOOKS := $(filter-out $(OVERVIEW),$(sort $(wildcard notebooks/[0-9]*.ipynb))) $(OVERVIEW)
+# Notebooks run JOBS at a time (make reproduce, and strict nbval in make test). Besides the
+# overview, one notebook reads others' result files: 06 reads figures/ik_errors.csv (04) and
+# figures/fk_vs_table1.csv (05), so it starts after them (pairs NB=DEP, of the notebooks that
+# exist). The longest notebook starts first, so that the workers finish together.
+JOBS    ?= 2
+AFTER   := $(foreach dep,$(wildcard notebooks/04_*.ipynb notebooks/05_*.ipynb),\
+             $(addsuffix =$(dep),$(wildcard notebooks/06_*.ipynb)))
+LONGEST := $(wildcard notebooks/05b_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
 .PHONY: reproduce test lab html bench bench-record venv
@@ -23,7 +31,8 @@ $(STAMP): environment.txt pyproject.toml
 	touch $(STAMP)
 
 reproduce: $(STAMP)
-	$(BIN)/python tools/run_notebooks.py $(NOTEBOOKS)
+	$(BIN)/python tools/run_notebooks.py --jobs $(JOBS) $(addprefix --first ,$(LONGEST)) \
+	    $(addprefix --after ,$(AFTER)) $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest tests

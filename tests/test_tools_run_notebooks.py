@@ -1,0 +1,81 @@
+"""tools/run_notebooks.py (make reproduce): parallel, ordered, in place, and a failure keeps the stored outputs."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+RUNNER = ROOT / "tools" / "run_notebooks.py"
+
+
+def notebook(path, *sources):
+    nb = nbformat.v4.new_notebook()
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nb.cells = [nbformat.v4.new_code_cell(source) for source in sources]
+    nbformat.write(nb, path)
+    return path
+
+
+def run(folder, *args):
+    return subprocess.run([sys.executable, str(RUNNER), *map(str, args)], cwd=folder,
+                          capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture
+def books(tmp_path):
+    # a and b write result files into figures/ (their folder's parent, as the notebooks do); c reads a's;
+    # the summary reads all three. Each records the order it ran in.
+    (tmp_path / "figures").mkdir()
+    folder = tmp_path / "nb"
+    folder.mkdir()
+    log = "open('../order.txt', 'a').write(NAME + '\\n')"
+    return {
+        "a": notebook(folder / "a.ipynb", "import time; time.sleep(0.5)",
+                      "open('../figures/a.csv', 'w').write('x\\n1\\n')", log.replace("NAME", "'a'")),
+        "b": notebook(folder / "b.ipynb", "open('../figures/b.csv', 'w').write('x\\n2\\n')", log.replace("NAME", "'b'"),
+                      "print('b', flush=True); print('done')"),
+        "c": notebook(folder / "c.ipynb", "print(open('../figures/a.csv').read().split()[-1])", log.replace("NAME", "'c'")),
+        "summary": notebook(folder / "summary.ipynb", "import os; print(sorted(os.listdir('../figures')))",
+                            log.replace("NAME", "'summary'")),
+    }
+
+
+def test_order_outputs_and_summary(books, tmp_path):
+    done = run(tmp_path, "--jobs", "2", "--first", books["b"], "--after", f"{books['c']}={books['a']}",
+               "--last", books["summary"], books["a"], books["b"], books["c"], books["summary"])
+    assert done.returncode == 0, done.stdout + done.stderr
+    order = (tmp_path / "order.txt").read_text().split()
+    assert order.index("c") > order.index("a") and order[-1] == "summary"
+    assert "without encryption" not in done.stderr  # the kernels talk over CurveZMQ-encrypted sockets
+    assert "WARNING" not in done.stderr  # nor any other notice (a kernel left running would say so)
+    lines = done.stdout.splitlines()
+    assert sum(str(books[n]) in line and " s " in line for n in books for line in lines) == 4
+    assert "4 of 4 notebooks run" in done.stdout
+    assert "a.csv" in done.stdout and "b.csv" in done.stdout  # new files in figures/: content changed
+    nb = nbformat.read(books["c"], as_version=4)
+    assert nb.cells[0].outputs[0]["text"] == "1\n"
+    assert all("execution" not in cell.metadata for cell in nb.cells)  # record_timing=False
+    b = nbformat.read(books["b"], as_version=4)
+    assert [o["text"] for o in b.cells[2].outputs] == ["b\ndone\n"]  # coalesced streams
+
+
+def test_a_failing_notebook_keeps_its_outputs_and_fails_the_command(books, tmp_path):
+    # c, stored with an output, now raises: its file must stay as it was.
+    nb = nbformat.read(books["c"], as_version=4)
+    nb.cells[0].source = "raise RuntimeError('stale result')"
+    nb.cells[0].outputs = [nbformat.v4.new_output("stream", name="stdout", text="1\n")]
+    nb.cells[0].execution_count = 1
+    nbformat.write(nb, books["c"])
+    stored = books["c"].read_text()
+    broken = notebook(tmp_path / "nb" / "broken.ipynb", "1 / 0")
+    done = run(tmp_path, "--last", books["summary"], books["a"], broken, books["c"], books["summary"])
+    assert done.returncode != 0
+    assert books["c"].read_text() == stored
+    assert "2 notebook(s) failed" in done.stderr and "not run: " in done.stderr
+    assert "broken.ipynb" in done.stderr and "ZeroDivisionError" in done.stderr
+    assert "c.ipynb" in done.stderr and "RuntimeError: stale result" in done.stderr
+    assert "not run" in done.stdout  # the summary reads every result: not run after a failure
+    assert "WARNING" not in done.stderr  # no notice from the kernels (encryption, orphaned kernels)
