@@ -44,8 +44,12 @@ test: $(STAMP)
 	    $(addprefix --nbval-after ,$(AFTER)) $(NBVAL) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
 	$(if $(OVERVIEW),$(BIN)/python -m pytest $(NBVAL) $(OVERVIEW))
 
+# JupyterLab on notebooks/; as root it needs --allow-root. Options pass through LAB_ARGS, e.g.
+#   make lab LAB_ARGS="--no-browser --ip=0.0.0.0 --port=8890"
+# (tools/check_lab.py starts it this way on a free port and checks that /lab answers).
+LAB_ARGS ?=
 lab: $(STAMP)
-	$(BIN)/jupyter lab notebooks
+	$(BIN)/jupyter lab $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS) notebooks
 
 # Every benchmarks/bench_*.py in order (timings, not tests: medians on this machine).
 BENCHMARKS := $(sort $(wildcard benchmarks/bench_*.py))
