@@ -6,6 +6,8 @@ STAMP  := $(VENV)/.installed
 # Numbered notebooks in order; the overview (00_) reads the others' results, so it runs last.
 OVERVIEW  := $(wildcard notebooks/00_*.ipynb)
 NOTEBOOKS := $(filter-out $(OVERVIEW),$(sort $(wildcard notebooks/[0-9]*.ipynb))) $(OVERVIEW)
+# Reading order (make html): the overview first.
+READING   := $(OVERVIEW) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
 # Notebooks run JOBS at a time (make reproduce, and strict nbval in make test). Besides the
 # overview, one notebook reads others' result files: 06 reads figures/ik_errors.csv (04) and
 # figures/fk_vs_table1.csv (05), so it starts after them (pairs NB=DEP, of the notebooks that
@@ -62,8 +64,8 @@ bench-record: $(STAMP)
 	$(BIN)/python benchmarks/bench_ik.py --record
 	$(MAKE) reproduce
 
-# Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).
+# Static pages of the executed notebooks in reading order (stored outputs, figures embedded; no
+# kernel runs): navigation, html/index.html, alt text, links to figures/ (copied), the animation.
+HTML_DIR ?= html
 html: $(STAMP)
-	$(BIN)/jupyter nbconvert --to html --output-dir html $(NOTEBOOKS)
-	@# Links between notebooks point at the .ipynb files; in the static pages, point them at the pages.
-	sed -i -E 's/(href="[^"#]*)\.ipynb(#[^"]*)?"/\1.html\2"/g' html/*.html
+	$(BIN)/python tools/build_html.py --output-dir $(HTML_DIR) $(READING)

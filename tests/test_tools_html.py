@@ -1,0 +1,122 @@
+"""make html (tools/build_html.py): every link and image of the static pages resolves, every image has alt
+text, every page links the overview and its neighbours in reading order, and the index lists every page."""
+
+import functools
+import importlib.util
+import re
+import subprocess
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+
+import nbformat
+import pytest
+from bs4 import BeautifulSoup
+
+ROOT = Path(__file__).resolve().parents[1]
+# Reading order: the overview (00_) first, then the notebooks in the Makefile's (sorted) order.
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("[0-9]*.ipynb"))
+
+spec = importlib.util.spec_from_file_location("build_html", ROOT / "tools" / "build_html.py")
+build_html = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(build_html)
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    out = tmp_path_factory.mktemp("html")
+    done = subprocess.run(["make", "--no-print-directory", "-C", str(ROOT), "html", f"HTML_DIR={out}"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "Alternative text is missing" not in done.stdout + done.stderr
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def soup(path):
+    return BeautifulSoup(path.read_text(encoding="utf-8"), "html.parser")
+
+
+def test_one_page_per_notebook_and_an_index(site):
+    pages = sorted(p.name for p in site.glob("*.html"))
+    assert pages == sorted([f"{nb.stem}.html" for nb in NOTEBOOKS] + ["index.html"])
+    index = soup(site / "index.html")
+    listed = [(a["href"], a.get_text(" ", strip=True)) for a in index.select("main li a")]
+    titles = [build_html.first_heading(nbformat.read(nb, as_version=4)) for nb in NOTEBOOKS]
+    assert listed == [(f"{nb.stem}.html", title) for nb, title in zip(NOTEBOOKS, titles)]
+    assert all(titles)
+
+
+def test_every_page_links_the_overview_and_its_neighbours(site):
+    order = [f"{nb.stem}.html" for nb in NOTEBOOKS]
+    assert order[0].startswith("00_")
+    for i, name in enumerate(order):
+        page = soup(site / name)
+        navs = page.select("nav.fp-nav")
+        assert len(navs) == 2, name  # top and bottom
+        for nav in navs:
+            hrefs = [a["href"] for a in nav.find_all("a")]
+            assert order[0] in hrefs and "index.html" in hrefs
+            prev = nav.find("a", rel="prev")
+            nxt = nav.find("a", rel="next")
+            assert (prev["href"] if prev else None) == (order[i - 1] if i > 0 else None), name
+            assert (nxt["href"] if nxt else None) == (order[i + 1] if i + 1 < len(order) else None), name
+
+
+def test_every_link_and_image_resolves(site):
+    checked = 0
+    for page in sorted(site.glob("*.html")):
+        for element in soup(page).find_all(href=True) + soup(page).find_all(src=True):
+            url = element.get("href") if element.has_attr("href") else element.get("src")
+            parts = urlsplit(url)
+            if parts.scheme in ("http", "https", "data", "mailto"):
+                continue
+            assert not parts.scheme, f"{page.name}: {url}"
+            target = (page.parent / unquote(parts.path)).resolve() if parts.path else page
+            assert target.is_file(), f"{page.name}: {url} -> {target} does not exist"
+            assert site.resolve() in target.parents, f"{page.name}: {url} leaves the site's folder"
+            if parts.fragment:
+                assert target.suffix == ".html", f"{page.name}: {url}"
+                ids = {e["id"] for e in soup(target).find_all(id=True)}
+                assert parts.fragment in ids or unquote(parts.fragment) in ids, f"{page.name}: {url}: no such anchor"
+            checked += 1
+    assert checked > 100
+
+
+def test_every_image_has_alt_text(site):
+    for page in sorted(site.glob("*.html")):
+        for img in soup(page).find_all("img"):
+            alt = (img.get("alt") or "").strip()
+            assert alt and alt != build_html.PLACEHOLDER_ALT, f"{page.name}: an image without alt text"
+
+
+def test_figure_paths_in_markdown_are_links_and_the_animation_is_shown(site):
+    figures = {p.name for p in (ROOT / "figures").iterdir()}
+    gifs_named = {}
+    for nb in NOTEBOOKS:
+        page = soup(site / f"{nb.stem}.html")
+        for markdown in page.select(".jp-MarkdownOutput"):
+            for code in markdown.find_all("code"):
+                match = re.fullmatch(r"figures/([\w.-]+\.\w+)(/\.\w+)*", code.get_text())
+                if match and match.group(1) in figures:
+                    assert code.find_parent("a") is not None, f"{nb.name}: {code.get_text()} is not a link"
+        text = "".join(c.source for c in nbformat.read(nb, as_version=4).cells if c.cell_type == "markdown")
+        for name in set(re.findall(r"figures/([\w.-]+\.gif)", text)) & figures:
+            gifs_named.setdefault(name, nb)
+    assert "morphing.gif" in gifs_named
+    for name, nb in gifs_named.items():
+        shown = [img for img in soup(site / f"{nb.stem}.html").find_all("img") if img["src"] == f"figures/{name}"]
+        assert shown, f"{nb.name} names figures/{name} but its page does not show it"
+
+
+@pytest.mark.parametrize("source, title", [
+    ('ax.set(xlabel="x", title="Figure 5: tip angle")', "Figure 5: tip angle"),
+    ('a.set_title("left panel")\nfig.suptitle(f"the whole figure, k = {k:.1f} mm/rad")\nb.set_title("right")',
+     "the whole figure, k = … mm/rad"),
+    ('fig.suptitle(f"first part {x} " + "and the second part")', "first part … and the second part"),
+    ('a.set_title("the tip angle")\nb.set(title="its error")', "the tip angle; its error"),
+    ('for ax in axes:\n    ax.set_title(f"L_b = {L_b:.0f} mm")', None),
+    ("%matplotlib inline\nplt.title('a title from pyplot')", "a title from pyplot"),
+    ("plt.plot(x, y)", None),
+])
+def test_figure_title_from_the_cell_source(source, title):
+    assert build_html.figure_title(source) == title

@@ -1,0 +1,372 @@
+"""Static HTML pages of the executed notebooks, read without running anything (``make html``).
+
+    python tools/build_html.py [--output-dir html] OVERVIEW.ipynb NB.ipynb [...]
+
+The notebooks are given in reading order (the overview first). Nothing is executed: the
+pages show the stored outputs, PNG figures embedded. What the pages add to nbconvert's
+``lab`` template (the template ``tools/html_template/flexpanel``):
+
+- a navigation bar at the top and the bottom of every page: the page index, the overview,
+  and the previous and next page in reading order;
+- ``html/index.html``, every page with its title (the notebook's first markdown heading);
+- alt text on every figure: :class:`FigureAltText` takes it from the code cell that drew the
+  figure (the figure's title, else the nearest preceding markdown heading) and stores it
+  where nbconvert's templates look for it, the output's ``metadata["image/png"]["alt"]``;
+- links: ``.ipynb`` links between the notebooks point at their pages, and plain-text paths
+  to files of ``figures/`` in markdown (``figures/xyz.png``, ``figures/xyz.png/.pdf``)
+  become links; ``figures/`` is copied into the output folder, so the pages work from
+  there and the folder can be moved as a whole;
+- animations: after the first markdown cell that names a GIF of ``figures/`` (the notebook
+  saves it but does not display it), the page shows it.
+
+The build fails if nbconvert warns that alternative text is missing, or if a page has an
+image without alt text.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import copy
+import html
+import logging
+import re
+import shutil
+import sys
+from pathlib import Path
+
+import nbformat
+from nbconvert import HTMLExporter
+from nbconvert.preprocessors import Preprocessor
+
+TEMPLATE_DIR = Path(__file__).resolve().parent / "html_template"
+TEMPLATE_NAME = "flexpanel"
+FIGURES = "figures"
+IMAGE_TYPES = ("image/png", "image/jpeg")
+# What HTMLExporter writes into an <img> without alt text (and then warns).
+PLACEHOLDER_ALT = "No description has been provided for this image"
+
+_HEADING = re.compile(r"^\s{0,3}(#{1,6})\s+(.*?)\s*#*\s*$")
+
+
+def plain(markdown: str) -> str:
+    """Markdown inline text as plain text (emphasis, code spans and links unwrapped)."""
+    text = re.sub(r"!?\[([^\]]*)\]\([^)]*\)", r"\1", markdown)
+    text = re.sub(r"(\*\*|__|\*|_|`)", "", text)
+    return " ".join(text.split())
+
+
+def headings(source: str):
+    """The markdown headings of a cell's source, in order, as plain text (fenced code skipped)."""
+    fenced = False
+    for line in source.splitlines():
+        if line.lstrip().startswith(("```", "~~~")):
+            fenced = not fenced
+            continue
+        match = None if fenced else _HEADING.match(line)
+        if match:
+            yield plain(match.group(2))
+
+
+def first_heading(nb) -> str | None:
+    """The notebook's first markdown heading, the page's title."""
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            for heading in headings(cell.source):
+                return heading
+    return None
+
+
+# -- alt text -------------------------------------------------------------------------------
+
+def _literal_text(node) -> str | None:
+    """The text of a string expression: literals, f-strings and ``+`` of them; whatever is
+    computed (an f-string's replacement field, a call, a name) reads "…"."""
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+        return node.value
+    if isinstance(node, ast.JoinedStr):
+        return "".join(str(v.value) if isinstance(v, ast.Constant) else "…" for v in node.values)
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add):
+        left, right = _literal_text(node.left), _literal_text(node.right)
+        if left is None and right is None:
+            return None
+        return (left if left is not None else "…") + (right if right is not None else "…")
+    return None
+
+
+def _informative(text: str) -> bool:
+    """At least three words of literal text: not a title made mostly of computed values."""
+    return len(re.findall(r"[^\W\d_]{2,}", text)) >= 3
+
+
+def figure_title(source: str) -> str | None:
+    """The title that a code cell gives its figure, read from its source without running it.
+
+    The string argument of ``suptitle(...)`` (the figure's title; the last one), else the
+    distinct string arguments of ``set_title(...)``, ``title(...)`` and ``title=...`` (the
+    panels' titles) in source order, joined by "; ". Arguments that are not string
+    expressions are passed over; computed parts read "…", and a title with computed parts
+    counts only with at least three words of literal text. None when no title counts.
+
+    >>> figure_title('ax.set(xlabel="x", title="Figure 5: tip angle vs. length")')
+    'Figure 5: tip angle vs. length'
+    >>> figure_title('a.set_title("left panel title")\\nfig.suptitle(f"Whole figure, k = {k:.1f} mm/rad")')
+    'Whole figure, k = … mm/rad'
+    >>> figure_title('a.set(title="angles of the tip")\\nb.set_title("their difference, in degrees")')
+    'angles of the tip; their difference, in degrees'
+    >>> print(figure_title("plt.plot(x, y)"), figure_title('ax.set_title(f"L_b = {L_b} mm")'))
+    None None
+    """
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:  # IPython magics or shell escapes: read the Python lines only
+        lines = [line for line in source.splitlines() if not line.lstrip().startswith(("%", "!"))]
+        try:
+            tree = ast.parse("\n".join(lines))
+        except SyntaxError:
+            return None
+    figure, panels = [], []  # (position, text)
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        name = getattr(node.func, "attr", getattr(node.func, "id", None))
+        candidates = []
+        if name in ("suptitle", "set_title", "title") and node.args:
+            candidates.append((figure if name == "suptitle" else panels, node.args[0]))
+        candidates += [(panels, k.value) for k in node.keywords if k.arg == "title"]
+        for found, argument in candidates:
+            text = _literal_text(argument)
+            if text is not None and text.strip() and ("…" not in text or _informative(text)):
+                found.append(((argument.lineno, argument.col_offset), " ".join(text.split())))
+    if figure:
+        return max(figure)[1]
+    titles = list(dict.fromkeys(text for _, text in sorted(panels)))
+    return "; ".join(titles) if titles else None
+
+
+class FigureAltText(Preprocessor):
+    """Give every image output without alt text one: the figure's title, else the nearest
+    preceding markdown heading, else the notebook's title.
+
+    The alt text goes into ``output.metadata[mimetype]["alt"]``, which nbconvert's
+    ``classic`` template reads (then ``output.metadata["alt"]``, then ``cell.metadata["alt"]``);
+    its ``lab`` template, the default of ``--to html``, reads none of them, and
+    HTMLExporter then fills in "No description has been provided for this image" and warns
+    "Alternative text is missing": the template ``flexpanel`` adds the attribute from there.
+    """
+
+    def preprocess(self, nb, resources):
+        heading = first_heading(nb) or resources.get("metadata", {}).get("name", "figure")
+        for cell in nb.cells:
+            if cell.cell_type == "markdown":
+                heading = next(reversed(list(headings(cell.source))), heading)
+                continue
+            if cell.cell_type != "code":
+                continue
+            title = None
+            for output in cell.get("outputs", []):
+                for mimetype in IMAGE_TYPES:
+                    if mimetype not in output.get("data", {}):
+                        continue
+                    metadata = output.setdefault("metadata", {})
+                    if metadata.get(mimetype, {}).get("alt") or metadata.get("alt") or cell.metadata.get("alt"):
+                        continue
+                    if title is None:
+                        title = figure_title(cell.source) or heading
+                    metadata.setdefault(mimetype, {})["alt"] = title
+        return nb, resources
+
+
+# -- links ----------------------------------------------------------------------------------
+
+class PageLinks(Preprocessor):
+    """Rewrite markdown links for the static pages (see the module's docstring).
+
+    ``pages``: the notebook file names that have a page; ``figures``: the names of the files
+    in ``figures/``. Records in ``resources["animations"]`` the GIFs it shows.
+    """
+
+    def __init__(self, pages, figures, **kw):
+        super().__init__(**kw)
+        self.pages = set(pages)
+        self.figures = set(figures)
+
+    # `figures/name.ext` or figures/name.ext, optionally followed by /.ext2 (the same figure in another format)
+    _FIGURE_PATH = re.compile(
+        r"(?<![\w/(\[\"'=.-])(`?)" + FIGURES + r"/([\w.-]+\.\w+)((?:/\.\w+)*)\1(?![\w/])"
+    )
+    _NOTEBOOK_LINK = re.compile(r"(\]\()([^)#\s]+)\.ipynb(#[^)\s]*)?(\))")
+
+    def _figure_link(self, match):
+        tick, name, others = match.group(1), match.group(2), match.group(3)
+        if name not in self.figures:
+            return match.group(0)
+        stem = name.rsplit(".", 1)[0]
+        links = [f"[{tick}{FIGURES}/{name}{tick}]({FIGURES}/{name})"]
+        for extension in filter(None, others.split("/")):
+            if f"{stem}{extension}" in self.figures:
+                links.append(f"[{tick}{extension}{tick}]({FIGURES}/{stem}{extension})")
+            else:
+                links.append(f"{tick}{extension}{tick}")
+        return "/".join(links)
+
+    def _notebook_link(self, match):
+        if f"{match.group(2)}.ipynb".rsplit("/", 1)[-1] not in self.pages or "/" in match.group(2):
+            return match.group(0)
+        return f"{match.group(1)}{match.group(2)}.html{match.group(3) or ''}{match.group(4)}"
+
+    def rewrite(self, source: str) -> str:
+        out, fenced = [], False
+        for line in source.splitlines(keepends=True):
+            if line.lstrip().startswith(("```", "~~~")):
+                fenced = not fenced
+            elif not fenced:
+                line = self._NOTEBOOK_LINK.sub(self._notebook_link, line)
+                line = self._FIGURE_PATH.sub(self._figure_link, line)
+            out.append(line)
+        return "".join(out)
+
+    def preprocess(self, nb, resources):
+        shown = resources.setdefault("animations", [])
+        cells = []
+        for cell in nb.cells:
+            cells.append(cell)
+            if cell.cell_type != "markdown":
+                continue
+            original = cell.source
+            cell.source = self.rewrite(original)
+            for name in re.findall(FIGURES + r"/([\w.-]+\.gif)", original):
+                if name in self.figures and name not in shown:
+                    shown.append(name)
+                    alt = animation_alt(original, name).replace("[", "(").replace("]", ")")
+                    cells.append(nbformat.v4.new_markdown_cell(
+                        f"![{alt}]({FIGURES}/{name})\n\n*The animation [`{FIGURES}/{name}`]({FIGURES}/{name}), "
+                        "shown here in the static page (the notebook saves it without displaying it).*"
+                    ))
+        nb.cells = cells
+        return nb, resources
+
+
+def animation_alt(source: str, name: str) -> str:
+    """Alt text for a GIF named in a markdown cell: the opening clause of the paragraph naming it."""
+    for paragraph in re.split(r"\n\s*\n", source):
+        if f"{FIGURES}/{name}" in paragraph and not _HEADING.match(paragraph.strip()):
+            clause = re.split(r"[;:.](?:\s|$)", plain(paragraph), maxsplit=1)[0].strip()
+            if FIGURES + "/" not in clause and len(clause) > 10:
+                return f"Animation: {clause}"
+    return f"Animation {FIGURES}/{name}"
+
+
+# -- pages ----------------------------------------------------------------------------------
+
+class _Warnings(logging.Handler):
+    def __init__(self):
+        super().__init__(logging.WARNING)
+        self.messages = []
+
+    def emit(self, record):
+        self.messages.append(record.getMessage())
+
+
+def navigation(order, titles, index):
+    """The links of page ``index`` in ``order`` (the overview first)."""
+    def link(i):
+        return {"href": f"{order[i].stem}.html", "title": titles[i]}
+    return {
+        "overview": link(0),
+        "previous": link(index - 1) if index > 0 else None,
+        "next": link(index + 1) if index + 1 < len(order) else None,
+        "index": {"href": "index.html", "title": "All pages"},
+    }
+
+
+def index_page(order, titles) -> str:
+    items = "\n".join(
+        f'  <li><a href="{p.stem}.html">{html.escape(t)}</a> <span class="file">{html.escape(p.name)}</span></li>'
+        for p, t in zip(order, titles)
+    )
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1.0">
+<title>flexpanel-repro: the notebooks</title>
+<style>
+body {{ font-family: system-ui, sans-serif; max-width: 52rem; margin: 2rem auto; padding: 0 1rem; line-height: 1.5; }}
+li {{ margin: 0.4rem 0; }}
+.file {{ color: #666; font-family: monospace; font-size: 0.85em; margin-left: 0.5em; }}
+</style>
+</head>
+<body>
+<main>
+<h1>flexpanel-repro: the notebooks</h1>
+<p>Static pages of the executed notebooks of this reproduction (their stored outputs; nothing is run).
+Start with the overview. The pages link the regenerated tables and figures, copied into <code>{FIGURES}/</code>
+beside them.</p>
+<ol>
+{items}
+</ol>
+</main>
+</body>
+</html>
+"""
+
+
+def build(notebooks, output_dir: Path, figures_dir: Path) -> list[Path]:
+    """Write one page per notebook, the index and a copy of figures/; return the pages."""
+    notebooks = [Path(n) for n in notebooks]
+    output_dir.mkdir(parents=True, exist_ok=True)
+    for old in output_dir.glob("*.html"):
+        old.unlink()
+    target_figures = output_dir / FIGURES
+    if target_figures.exists():
+        shutil.rmtree(target_figures)
+    figures = sorted(p.name for p in figures_dir.iterdir() if p.is_file()) if figures_dir.is_dir() else []
+    if figures:
+        shutil.copytree(figures_dir, target_figures)
+
+    books = [nbformat.read(p, as_version=4) for p in notebooks]
+    titles = [first_heading(nb) or p.stem for nb, p in zip(books, notebooks)]
+
+    exporter = HTMLExporter(template_name=TEMPLATE_NAME, extra_template_basedirs=[str(TEMPLATE_DIR)])
+    exporter.register_preprocessor(FigureAltText(), enabled=True)
+    exporter.register_preprocessor(PageLinks(pages=[p.name for p in notebooks], figures=figures), enabled=True)
+    warnings = _Warnings()
+    exporter.log.addHandler(warnings)
+
+    pages, problems = [], []
+    for i, (path, nb) in enumerate(zip(notebooks, books)):
+        nb = copy.deepcopy(nb)
+        nb.metadata["title"] = titles[i]
+        resources = {
+            "metadata": {"name": path.stem, "path": str(path.parent)},
+            "flexpanel_nav": navigation(notebooks, titles, i),
+        }
+        warnings.messages.clear()
+        body, _ = exporter.from_notebook_node(nb, resources=resources)
+        problems += [f"{path}: nbconvert: {m}" for m in warnings.messages]
+        missing = len(re.findall(r"<img(?![^>]*\balt=\"[^\"]+\")[^>]*>", body)) + body.count(PLACEHOLDER_ALT)
+        if missing:
+            problems.append(f"{path}: {missing} image(s) without alt text")
+        page = output_dir / f"{path.stem}.html"
+        page.write_text(body, encoding="utf-8")
+        pages.append(page)
+    (output_dir / "index.html").write_text(index_page(notebooks, titles), encoding="utf-8")
+    if problems:
+        raise SystemExit("build_html.py:\n  " + "\n  ".join(problems))
+    return pages
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("notebooks", nargs="+", help="the notebooks in reading order, the overview first")
+    parser.add_argument("--output-dir", type=Path, default=Path("html"))
+    parser.add_argument("--figures", type=Path, default=Path(FIGURES), help="folder to copy (default figures/)")
+    args = parser.parse_args(argv)
+    pages = build(args.notebooks, args.output_dir, args.figures)
+    print(f"wrote {len(pages)} pages, {args.output_dir}/index.html and {args.output_dir}/{FIGURES}/ "
+          f"(start with {pages[0]})")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
