@@ -18,7 +18,7 @@ AFTER   := $(foreach dep,$(wildcard notebooks/04_*.ipynb notebooks/05_*.ipynb),\
 LONGEST := $(wildcard notebooks/05b_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
-.PHONY: reproduce test lab html bench bench-record venv
+.PHONY: reproduce test lab html bench bench-record venv times
 
 venv: $(STAMP)
 
@@ -69,3 +69,9 @@ bench-record: $(STAMP)
 HTML_DIR ?= html
 html: $(STAMP)
 	$(BIN)/python tools/build_html.py --output-dir $(HTML_DIR) $(READING)
+
+# The README's command times, measured on a fresh clone of HEAD (about 10 min: the first make test
+# with the .venv build, then make test, make reproduce and make html three times each), recorded in
+# benchmarks/results_commands.csv, and written into README.md between <!-- times:start/end -->.
+times:
+	$(PYTHON) tools/measure_times.py --readme README.md
