@@ -113,14 +113,17 @@ def git_status() -> str | None:
 
 
 def plan(paths, first, after, last):
-    """Check the options against the notebooks; return (ordered independent ones, deps, last)."""
+    """Order the notebooks: return (the others, --first ones first; the dependencies among them; the last).
+
+    The options are scheduling hints: those naming notebooks that are not run are left out
+    (``make reproduce NOTEBOOKS=...`` runs a few notebooks with the Makefile's options).
+    """
     known = {str(p) for p in paths}
-    for name in [*first, *last, *after, *(d for deps in after.values() for d in deps)]:
-        if name not in known:
-            raise SystemExit(f"run_notebooks.py: {name} is named in an option but not among the notebooks to run")
     rest = [p for p in paths if str(p) not in last]
     rest.sort(key=lambda p: str(p) not in first)  # stable: --first ones first, the rest in order
-    return rest, [p for p in paths if str(p) in last]
+    runs = {str(p) for p in rest}
+    after = {n: [d for d in deps if d in runs] for n, deps in after.items() if n in runs}
+    return rest, after, [p for p in paths if str(p) in last and str(p) in known]
 
 
 async def run_all(rest, after, last, jobs, report) -> list[Result]:
@@ -184,7 +187,7 @@ def main(argv=None):
     for item in args.after:
         name, _, deps = item.partition("=")
         after.setdefault(name, []).extend(d for d in deps.split(",") if d)
-    rest, last = plan(args.notebooks, args.first, after, args.last)
+    rest, after, last = plan(args.notebooks, args.first, after, args.last)
 
     figures_before = hashes(args.figures)
     width = max(len(str(p)) for p in args.notebooks)
