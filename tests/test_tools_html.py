@@ -33,7 +33,9 @@ def site(tmp_path_factory):
 
 @functools.lru_cache(maxsize=None)
 def soup(path):
-    return BeautifulSoup(path.read_text(encoding="utf-8"), "html.parser")
+    # The embedded figures' base64 data make up most of a page: parse without it (a src stays "data:...").
+    text = re.sub(r'(src="data:[^;,"]*[;,])[^"]*"', r'\1"', path.read_text(encoding="utf-8"))
+    return BeautifulSoup(text, "html.parser")
 
 
 def test_one_page_per_notebook_and_an_index(site):

@@ -26,29 +26,43 @@ def run(folder, *args):
 
 @pytest.fixture
 def books(tmp_path):
-    # a and b write result files into figures/ (their folder's parent, as the notebooks do); c reads a's;
-    # the summary reads all three. Each records the order it ran in.
+    # a and b write result files into figures/ (their folder's parent, as the notebooks do) and record when
+    # they ran; c reads a's result; the summary reads all of them.
     (tmp_path / "figures").mkdir()
     folder = tmp_path / "nb"
     folder.mkdir()
-    log = "open('../order.txt', 'a').write(NAME + '\\n')"
+
+    def log(name):
+        return f"import time; open('../order.txt', 'a').write('{name} %.3f\\n' % time.time())"
+
     return {
-        "a": notebook(folder / "a.ipynb", "import time; time.sleep(0.5)",
-                      "open('../figures/a.csv', 'w').write('x\\n1\\n')", log.replace("NAME", "'a'")),
-        "b": notebook(folder / "b.ipynb", "open('../figures/b.csv', 'w').write('x\\n2\\n')", log.replace("NAME", "'b'"),
-                      "print('b', flush=True); print('done')"),
-        "c": notebook(folder / "c.ipynb", "print(open('../figures/a.csv').read().split()[-1])", log.replace("NAME", "'c'")),
+        "a": notebook(folder / "a.ipynb", log("a"), "time.sleep(1.0)",
+                      "open('../figures/a.csv', 'w').write('x\\n1\\n')", log("a")),
+        "b": notebook(folder / "b.ipynb", log("b"), "open('../figures/b.csv', 'w').write('x\\n2\\n')",
+                      "print('b', flush=True); print('done')", "time.sleep(0.5)", log("b")),
+        "c": notebook(folder / "c.ipynb", "print(open('../figures/a.csv').read().split()[-1])", log("c")),
         "summary": notebook(folder / "summary.ipynb", "import os; print(sorted(os.listdir('../figures')))",
-                            log.replace("NAME", "'summary'")),
+                            log("summary")),
     }
 
 
-def test_order_outputs_and_summary(books, tmp_path):
+def spans(tmp_path):
+    times = {}
+    for line in (tmp_path / "order.txt").read_text().split("\n"):
+        if line:
+            name, stamp = line.split()
+            times.setdefault(name, []).append(float(stamp))
+    return {name: (min(t), max(t)) for name, t in times.items()}
+
+
+def test_two_at_a_time_in_order_with_outputs_and_summary(books, tmp_path):
     done = run(tmp_path, "--jobs", "2", "--first", books["b"], "--after", f"{books['c']}={books['a']}",
                "--last", books["summary"], books["a"], books["b"], books["c"], books["summary"])
     assert done.returncode == 0, done.stdout + done.stderr
-    order = (tmp_path / "order.txt").read_text().split()
-    assert order.index("c") > order.index("a") and order[-1] == "summary"
+    ran = spans(tmp_path)
+    assert ran["a"][0] < ran["b"][1] and ran["b"][0] < ran["a"][1]  # a and b ran at the same time
+    assert ran["c"][0] > ran["a"][1]  # c after a, whose result it reads
+    assert ran["summary"][0] > max(end for name, (_, end) in ran.items() if name != "summary")
     assert "without encryption" not in done.stderr  # the kernels talk over CurveZMQ-encrypted sockets
     assert "WARNING" not in done.stderr  # nor any other notice (a kernel left running would say so)
     lines = done.stdout.splitlines()
@@ -71,7 +85,7 @@ def test_a_failing_notebook_keeps_its_outputs_and_fails_the_command(books, tmp_p
     nbformat.write(nb, books["c"])
     stored = books["c"].read_text()
     broken = notebook(tmp_path / "nb" / "broken.ipynb", "1 / 0")
-    done = run(tmp_path, "--last", books["summary"], books["a"], broken, books["c"], books["summary"])
+    done = run(tmp_path, "--last", books["summary"], broken, books["c"], books["summary"])
     assert done.returncode != 0
     assert books["c"].read_text() == stored
     assert "2 notebook(s) failed" in done.stderr and "not run: " in done.stderr
