@@ -36,12 +36,12 @@ reproduce: $(STAMP)
 	$(BIN)/python tools/run_notebooks.py --jobs $(JOBS) $(addprefix --first ,$(LONGEST)) \
 	    $(addprefix --after ,$(AFTER)) $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS)
 
-# Unit tests on JOBS workers (a test file per worker); then strict nbval, each notebook on one
-# worker and those that read others' results after them on the same worker (tools/nbval_xdist.py);
-# the overview, which reads every notebook's results, alone at the end.
+# Unit tests and doctests (src/ and this README) on JOBS workers, a file per worker; then strict
+# nbval, each notebook on one worker and those that read others' results after them on the same
+# worker (tools/nbval_xdist.py); the overview, which reads every notebook's results, alone at the end.
 test: $(STAMP)
-	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile tests
-	$(BIN)/python -m pytest --doctest-modules src/flexpanel --doctest-glob=README.md README.md
+	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile tests \
+	    --doctest-modules src/flexpanel --doctest-glob=README.md README.md
 	$(BIN)/python -m pytest -p tools.nbval_xdist -n $(JOBS) --dist loadgroup \
 	    $(addprefix --nbval-after ,$(AFTER)) $(NBVAL) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
 	$(if $(OVERVIEW),$(BIN)/python -m pytest $(NBVAL) $(OVERVIEW))
