@@ -24,7 +24,7 @@ venv: $(STAMP)
 
 # (Re)create the environment when it is missing or older than its pins.
 $(STAMP): environment.txt pyproject.toml
-	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "Python 3.11 or newer is needed")'
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11, 5) else f"Python 3.11.5 or newer is needed (the pins of environment.txt: soupsieve 4.1.4), not {sys.version.split()[0]}")'
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -r environment.txt
