@@ -10,7 +10,7 @@ spec = importlib.util.spec_from_file_location("measure_times", ROOT / "tools" / 
 measure_times = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(measure_times)
 
-COMMON = {"date": "2026-12-15 09:00 UTC", "machine": "Some CPU @ 2.0GHz", "cpus": "2", "load": "1.00 / 1.00",
+COMMON = {"date": "2026-12-15 09:00 UTC", "machine": "Some CPU @ 2.0GHz", "cpus": "2", "load": "1.00 0.90 0.80 / 1.20 1.00 0.90",
           "python": "3.11.2", "commit": "abc1234"}
 ROWS = [
     ("first_make_test", "first make test", "125.4", "125.4"),
@@ -40,7 +40,8 @@ def test_block_is_made_from_the_csv(csv_file):
     assert "`make test` takes about 1 min 1 s and `make reproduce` about 50 s" in text
     assert "`05b_paper_model_and_mobility.ipynb`, the longest, about 30 s" in text
     assert "Some CPU @ 2.0GHz, 2 cores" in text and "commit abc1234" in text and "medians of 3 runs" in text
-    assert "took 0.074 s" in text
+    assert "took 0.074 s (wall; 0.073 s CPU; before and after the commands 0.073, 0.075 s)" in text
+    assert "load average 1.00 at the start, 1.20 at the end" in text
     assert max(len(line) for line in block.splitlines()) <= 115
 
 

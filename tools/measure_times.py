@@ -100,11 +100,10 @@ def measure(repeats: int, source: Path, keep: bool) -> list[dict]:
     make = os.environ.get("MAKE", "make")
     rows = []
 
-    def row(quantity, description, runs):
-        rows.append({"quantity": quantity, "description": description,
-                     "seconds": f"{statistics.median(runs):.1f}", "runs": ";".join(f"{r:.1f}" for r in runs)})
-        print(f"{description}: {statistics.median(runs):.1f} s (runs: {', '.join(f'{r:.1f}' for r in runs)})",
-              flush=True)
+    def row(quantity, description, runs, digits=1):
+        median, each = f"{statistics.median(runs):.{digits}f}", [f"{r:.{digits}f}" for r in runs]
+        rows.append({"quantity": quantity, "description": description, "seconds": median, "runs": ";".join(each)})
+        print(f"{description}: {median} s (runs: {', '.join(each)})", flush=True)
 
     def shooting():
         done = subprocess.run([str(clone / ".venv" / "bin" / "python"), "-c", SHOOTING], cwd=clone,
@@ -135,8 +134,8 @@ def measure(repeats: int, source: Path, keep: bool) -> list[dict]:
     row("make_html", "make html", [timed([make, "html"], clone, log) for _ in range(repeats)])
     reference.append(shooting())
     row("shooting_wall", "machine-speed reference: scipy shooting of benchmarks/bench_forward.py, one pose, "
-        "median of 5 calls, wall (before and after the commands)", [r[0] for r in reference])
-    row("shooting_cpu", "the same, CPU time", [r[1] for r in reference])
+        "median of 5 calls, wall (before and after the commands)", [r[0] for r in reference], digits=4)
+    row("shooting_cpu", "the same, CPU time", [r[1] for r in reference], digits=4)
 
     common = {
         "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
@@ -187,7 +186,8 @@ def render(rows: dict[str, dict]) -> str:
     reference = rows["shooting_wall"]
     text = (
         f"Measured by `tools/measure_times.py` on a fresh clone (wall time, {some['date'][:10]}, commit "
-        f"{some['commit']}; {some['machine']}, {some['cpus']} cores, shared with other work; medians of {runs} runs): "
+        f"{some['commit']}; {some['machine']}, {some['cpus']} cores, shared with other work: load average "
+        f"{load_span(some['load'])}; medians of {runs} runs): "
         f"the first `make test` takes about {duration(s['first_make_test'])}, of which about "
         f"{duration(s['venv_build'])} build `.venv` (pip downloads the pinned packages from PyPI, so the first run "
         f"needs the network); after that `make test` takes about {duration(s['make_test'])} and `make reproduce` "
@@ -199,10 +199,23 @@ def render(rows: dict[str, dict]) -> str:
     text += (
         f". `make html` takes about {duration(s['make_html'])}. For the machine's speed: on the same run the plain "
         f"scipy shooting solve of `benchmarks/bench_forward.py` (line (d) of `make bench`) took "
-        f"{float(reference['seconds']):.3f} s (runs {reference['runs'].replace(';', ', ')} s). The figures are in "
+        f"{float(reference['seconds']):.3f} s (wall; {float(rows['shooting_cpu']['seconds']):.3f} s CPU; before and "
+        f"after the commands {', '.join(f'{float(r):.3f}' for r in reference['runs'].split(';'))} s). The figures are in "
         f"`benchmarks/results_commands.csv`."
     )
     return "\n".join(wrap(text, 115))
+
+
+def load_span(load: str) -> str:
+    """The 1-minute load averages at the start and the end, from the CSV's "start / end" field.
+
+    >>> load_span("2.61 2.70 2.50 / 3.10 2.90 2.70")
+    '2.61 at the start, 3.10 at the end'
+    """
+    parts = [p.split() for p in load.split("/")]
+    if len(parts) != 2 or not all(parts):
+        return "not recorded"
+    return f"{parts[0][0]} at the start, {parts[1][0]} at the end"
 
 
 def wrap(text: str, width: int) -> list[str]:
