@@ -4,17 +4,27 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 # Numbered notebooks in order; the overview (00_) reads the others' results, so it runs last.
-NOTEBOOKS := $(filter-out notebooks/00_%,$(sort $(wildcard notebooks/[0-9]*.ipynb))) \
-             $(wildcard notebooks/00_*.ipynb)
+OVERVIEW  := $(wildcard notebooks/00_*.ipynb)
+NOTEBOOKS := $(filter-out $(OVERVIEW),$(sort $(wildcard notebooks/[0-9]*.ipynb))) $(OVERVIEW)
+# Reading order (make html): the overview first.
+READING   := $(OVERVIEW) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
+# Notebooks run JOBS at a time (make reproduce, and strict nbval in make test). Besides the
+# overview, one notebook reads others' result files: 06 reads figures/ik_errors.csv (04) and
+# figures/fk_vs_table1.csv (05), so it starts after them (pairs NB=DEP, of the notebooks that
+# exist). The longest notebook starts first, so that the workers finish together.
+JOBS    ?= 2
+AFTER   := $(foreach dep,$(wildcard notebooks/04_*.ipynb notebooks/05_*.ipynb),\
+             $(addsuffix =$(dep),$(wildcard notebooks/06_*.ipynb)))
+LONGEST := $(wildcard notebooks/05b_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
-.PHONY: reproduce test lab html bench bench-record venv
+.PHONY: reproduce test lab html bench bench-record venv times
 
 venv: $(STAMP)
 
 # (Re)create the environment when it is missing or older than its pins.
 $(STAMP): environment.txt pyproject.toml
-	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "Python 3.11 or newer is needed")'
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11, 5) else f"Python 3.11.5 or newer is needed (the pins of environment.txt: soupsieve 4.1.4), not {sys.version.split()[0]}")'
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -r environment.txt
@@ -23,15 +33,25 @@ $(STAMP): environment.txt pyproject.toml
 	touch $(STAMP)
 
 reproduce: $(STAMP)
-	$(BIN)/python tools/run_notebooks.py $(NOTEBOOKS)
+	$(BIN)/python tools/run_notebooks.py --jobs $(JOBS) $(addprefix --first ,$(LONGEST)) \
+	    $(addprefix --after ,$(AFTER)) $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS)
 
+# Unit tests and doctests (src/ and this README) on JOBS workers, a file per worker; then strict
+# nbval, each notebook on one worker and those that read others' results after them on the same
+# worker (tools/nbval_xdist.py); the overview, which reads every notebook's results, alone at the end.
 test: $(STAMP)
-	$(BIN)/python -m pytest tests
-	$(BIN)/python -m pytest --doctest-modules src/flexpanel --doctest-glob=README.md README.md
-	$(BIN)/python -m pytest $(NBVAL) $(NOTEBOOKS)
+	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile tests \
+	    --doctest-modules src/flexpanel --doctest-glob=README.md README.md
+	$(BIN)/python -m pytest -p tools.nbval_xdist -n $(JOBS) --dist loadgroup \
+	    $(addprefix --nbval-after ,$(AFTER)) $(NBVAL) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
+	$(if $(OVERVIEW),$(BIN)/python -m pytest $(NBVAL) $(OVERVIEW))
 
+# JupyterLab on notebooks/; as root it needs --allow-root. Options pass through LAB_ARGS, e.g.
+#   make lab LAB_ARGS="--no-browser --ip=0.0.0.0 --port=8890"
+# (tools/check_lab.py starts it this way on a free port and checks that /lab answers).
+LAB_ARGS ?=
 lab: $(STAMP)
-	$(BIN)/jupyter lab notebooks
+	$(BIN)/jupyter lab $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS) notebooks
 
 # Every benchmarks/bench_*.py in order (timings, not tests: medians on this machine).
 BENCHMARKS := $(sort $(wildcard benchmarks/bench_*.py))
@@ -47,8 +67,14 @@ bench-record: $(STAMP)
 	$(BIN)/python benchmarks/readme_speed.py
 	$(MAKE) reproduce
 
-# Static HTML of the executed notebooks (stored outputs, figures embedded; no kernel runs).
+# Static pages of the executed notebooks in reading order (stored outputs, figures embedded; no
+# kernel runs): navigation, html/index.html, alt text, links to figures/ (copied), the animation.
+HTML_DIR ?= html
 html: $(STAMP)
-	$(BIN)/jupyter nbconvert --to html --output-dir html $(NOTEBOOKS)
-	@# Links between notebooks point at the .ipynb files; in the static pages, point them at the pages.
-	sed -i -E 's/(href="[^"#]*)\.ipynb(#[^"]*)?"/\1.html\2"/g' html/*.html
+	$(BIN)/python tools/build_html.py --output-dir $(HTML_DIR) $(READING)
+
+# The README's command times, measured on a fresh clone of HEAD (about 10 min: the first make test
+# with the .venv build, then make test, make reproduce and make html three times each), recorded in
+# benchmarks/results_commands.csv, and written into README.md between <!-- times:start/end -->.
+times:
+	$(PYTHON) tools/measure_times.py --readme README.md
