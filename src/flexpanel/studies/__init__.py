@@ -1,5 +1,6 @@
 """Analyses beyond the paper, built on its models (each module one study, one notebook or more).
 
+- :mod:`.k_model`: the k of Eq 20 in the equilibrium model, against the bend and the stiffness ratio (notebook 03);
 - :mod:`.validation`: the equilibrium model against exact solutions and Table 1 (notebook 05);
 - :mod:`.paper_model`: the paper's x-force model against the equilibrium (notebook 05b);
 - :mod:`.reachable`: the reachable poses as a surface; how far the measurements lie off it (05b);
