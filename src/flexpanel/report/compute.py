@@ -22,6 +22,7 @@ from ..paper_fk.printed import printed_forms as paper_printed_forms
 from ..prbm.mobility import mobility_table
 from ..studies import noise
 from ..studies.error_sources import ik_error_sources
+from ..studies.k_model import k_model_table
 from ..studies.model_ik import model_ik_study
 from ..studies.morphing import PATH_END, PATH_POINTS, PATH_START, morphing_table, straight_midpoint_path
 from ..studies.paper_model import paper_model_vs_equilibrium
@@ -57,6 +58,7 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
     results.update(tables2_6_results(check, theta_vs_beta(table1, L_d=L_d)))
     results["arc_printed_forms"] = arc_printed_forms(table1, load_tables2_6(), L_d=L_d)
     results["k_estimates"] = k_estimates(table1, L_d=L_d)
+    results["k_model"] = k_model_table(table1, L_d=L_d)
     results["ik_errors"] = ik_errors(table1, k=k, L_d=L_d)
     results["fk_vs_table1"] = fk_vs_table1(table1, L_d=L_d)
     results["paper_printed_forms"] = paper_printed_forms(L_d=L_d)

@@ -28,6 +28,7 @@ RESULTS = {
     **{f"table{n}": ("02_backbone_arc", "flexpanel.backbone.tables.tables2_6_results") for n in range(2, 7)},
     "arc_printed_forms": ("02_backbone_arc", "flexpanel.backbone.printed.printed_forms"),
     "k_estimates": ("03_figure5_k", "flexpanel.backbone.k.k_estimates"),
+    "k_model": ("03_figure5_k", "flexpanel.studies.k_model.k_model_table"),
     "ik_errors": ("04_figure6_ik_error", "flexpanel.backbone.ik.ik_errors"),
     "fk_vs_table1": ("05_forward_kinematics", "flexpanel.studies.validation.fk_vs_table1"),
     "paper_printed_forms": ("05b_paper_model_and_mobility", "flexpanel.paper_fk.printed.printed_forms"),
