@@ -2,6 +2,7 @@
 
 - :mod:`.style`: :func:`use_style`, :func:`savefig` (byte-identical files), :func:`html_table`;
 - :mod:`.robot`: the panels and the platform of a forward-model pose;
+- :mod:`.kplot`: Eq 20's k against the bend (model, constant curvature, data) and the stiffness ratio;
 - :mod:`.prbm`: the pseudo-rigid-body model of Figure 3, drawn from its data;
 - :mod:`.animation`: GIF files that are byte-identical from run to run.
 

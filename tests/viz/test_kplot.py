@@ -1,0 +1,33 @@
+"""viz.kplot: the figure of Eq 20's k draws every curve it is given and names each in a legend."""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from flexpanel import PAPER_L_D, calibrate_k, load_table1  # noqa: E402
+from flexpanel.backbone.k import k_standard_error  # noqa: E402
+from flexpanel.studies import k_model  # noqa: E402
+from flexpanel.viz.kplot import k_model_figure  # noqa: E402
+
+TABLE1 = load_table1()
+
+
+def test_every_curve_is_drawn_and_named():
+    curves = k_model.k_over_workspace(np.sort(TABLE1.L_b.unique()), L_max=400.0, L_d=PAPER_L_D, n_points=6)
+    stiffness = k_model.k_vs_stiffness_ratio((0.5, 1.0, 2.0), 150.0, L_max=400.0, L_d=PAPER_L_D, n_points=6)
+    data_fit = (calibrate_k(TABLE1), k_standard_error(TABLE1.L_a - TABLE1.L_b, np.radians(TABLE1.beta_deg)))
+    fig = k_model_figure(curves, k_model.model_k_at_poses(TABLE1, L_d=PAPER_L_D),
+                         k_model.model_k_by_series(TABLE1, L_d=PAPER_L_D), stiffness, L_d=PAPER_L_D, data_fit=data_fit)
+    left, right = fig.axes
+    labels = [[text.get_text() for text in ax.get_legend().get_texts()] for ax in (left, right)]
+    assert labels[0][:5] == [f"$L_b$ = {L:.0f} mm" for L in (150, 200, 250, 300, 350)] and len(labels[0]) == 10
+    assert labels[1] == ["model, $EI_B/EI_A$ = 0.5", "model, $EI_B/EI_A$ = 1", "model, $EI_B/EI_A$ = 2",
+                         "constant curvature: $k = L_d$"]
+    # five model curves, five series of points and the L_d line on the left; three curves and L_d on the right
+    assert len([line for line in left.get_lines() if len(line.get_xdata()) == 6]) == 5
+    assert len(right.get_lines()) == 4
+    low, high = left.get_ylim()
+    assert low <= stiffness.k_mm_per_rad.min() and high >= stiffness.k_mm_per_rad.max()
+    plt.close(fig)
