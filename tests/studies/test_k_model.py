@@ -8,7 +8,7 @@ from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, load_table1
 from flexpanel.backbone.k import fit_k
 from flexpanel.report.results import labelled_row
 from flexpanel.studies import k_model
-from flexpanel.studies.k_model import k_over_workspace, k_vs_stiffness_ratio, model_k, small_bend_k
+from flexpanel.studies.k_model import fit_k_growth, k_over_workspace, k_vs_stiffness_ratio, model_k, small_bend_k
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
@@ -97,6 +97,25 @@ def test_by_series_is_k_by_series_with_the_model_beside_it():
     assert np.all(rows.std_error_mm_per_rad > 0) and np.all(np.diff(rows.std_error_mm_per_rad) > 0)  # smaller bends
 
 
+def test_the_growth_fit_recovers_k0_and_k2_and_their_errors():
+    beta = np.linspace(0.2, 1.2, 9)
+    exact = fit_k_growth((205.0 + 7.0 * beta**2) * beta, beta)
+    assert (exact.k0, exact.k2) == pytest.approx((205.0, 7.0), rel=1e-12)
+    assert exact.k0_std_error < 1e-9 and exact.residual_sd < 1e-9
+    rng = np.random.default_rng(3)
+    fits = [fit_k_growth((205.0 + 7.0 * beta**2) * beta + rng.normal(0.0, 1.0, beta.size), beta) for _ in range(400)]
+    k2 = np.array([fit.k2 for fit in fits])
+    # the stated standard error is the scatter of the estimate over repeated noise
+    assert np.std(k2) == pytest.approx(np.mean([fit.k2_std_error for fit in fits]), rel=0.15)
+    assert abs(np.mean(k2) - 7.0) < 3 * np.std(k2) / np.sqrt(k2.size)
+
+
+def test_the_growth_fit_of_a_constant_k_has_no_growth():
+    beta = np.linspace(0.2, 1.2, 9)
+    fit = fit_k_growth(L_D * beta, beta)
+    assert fit.k0 == pytest.approx(L_D, rel=1e-12) and abs(fit.k2) < 1e-9
+
+
 @pytest.fixture(scope="module")
 def table():
     return k_model.k_model_table(TABLE1, L_d=L_D)
@@ -119,6 +138,11 @@ def test_the_table_rows_are_the_functions_values(table):
         expected = model_k(400.0, 150.0, L_d=L_D, stiffness_ratio=ratio)
         assert row(label).k_mm_per_rad == pytest.approx(expected, rel=1e-12)
     assert row(k_model.K_STIFFNESS[1.0]).k_mm_per_rad == largest.k_mm_per_rad
+    data_growth = fit_k_growth(L_A - L_B, np.radians(TABLE1.beta_deg.to_numpy()))
+    model_growth = fit_k_growth(L_A - L_B, forward_kinematics(L_A, L_B, L_d=L_D).beta)
+    for label, fit in ((k_model.K_DATA_GROWTH, data_growth), (k_model.K_MODEL_GROWTH, model_growth)):
+        assert (row(label).k_mm_per_rad, row(label).k2_mm_per_rad3) == pytest.approx((fit.k0, fit.k2), rel=1e-12)
+    assert row(k_model.K_DATA_GROWTH).k2_std_error_mm_per_rad3 == pytest.approx(data_growth.k2_std_error, rel=1e-12)
     assert table["estimate"].is_unique
 
 
@@ -149,5 +173,11 @@ def test_bad_inputs_are_refused_by_name():
         k_vs_stiffness_ratio([0.0, 1.0], 150.0, L_max=400.0, L_d=L_D)
     with pytest.raises(TypeError, match="stiffness_ratio is varied by this function"):
         k_model.k_model_table(TABLE1, L_d=L_D, stiffness_ratio=2.0)
+    with pytest.raises(ValueError, match="beta needs at least two distinct non-zero magnitudes"):
+        fit_k_growth([50.0, -50.0, 0.0], [0.25, -0.25, 0.0])
+    with pytest.raises(ValueError, match="delta_L must be 1-d with at least 3"):
+        fit_k_growth([50.0, 100.0], [0.25, 0.5])
+    with pytest.raises(ValueError, match="one length"):
+        fit_k_growth([50.0, 100.0, 150.0], [0.25, 0.5, 0.7, 0.9])
     with pytest.raises(KeyError, match="beta_deg"):
         k_model.model_k_fit(TABLE1.drop(columns="beta_deg"), L_d=L_D)

@@ -15,6 +15,8 @@ says whether k is a constant and what it depends on:
 - :func:`k_vs_stiffness_ratio`: the same for panels of unequal stiffness EI_B / EI_A;
 - :func:`model_k_at_poses`, :func:`model_k_fit`, :func:`model_k_by_series`: the model at
   Table 1's commanded lengths, set against the measured poses;
+- :func:`fit_k_growth`: Eq 20 with a k that grows with the bend, k0 + k2 beta^2, with
+  standard errors (for the data and the model alike);
 - :func:`k_model_table`: the result table (``figures/k_model.csv``), rows labelled by
   the ``K_*`` constants below.
 
@@ -24,19 +26,24 @@ geometry (``platform_width``, ``base_clamp``, ``platform_clamp``) enter. k is in
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import pandas as pd
 
-from .._checks import broadcast_shape, count, flag, positive_array, positive_scalar, refuse_where, unwrap
+from .._checks import (broadcast_shape, count, flag, one_dimensional, positive_array, positive_scalar, real_array,
+                       refuse_where, unwrap)
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.k import MM_PER_RAD_TO_MM_PER_DEG, fit_k, k_by_series, k_standard_error
 from ..data import pose_arrays
 from ..equilibrium.forward import GEOMETRY_PARAMETERS, forward_kinematics
+from .model_ik import fit_k_beta
 
 __all__ = [
     "small_bend_k", "model_k", "k_over_workspace", "k_vs_stiffness_ratio", "model_k_at_poses", "model_k_fit",
-    "model_k_by_series", "k_model_table", "STIFFNESS_RATIOS", "K_DATA", "K_CONSTANT_CURVATURE", "K_SMALL_BEND",
-    "K_MODEL_SMALLEST", "K_MODEL_LARGEST", "K_MODEL_FIT", "K_STIFFNESS", "STRAIGHT_BETA",
+    "model_k_by_series", "fit_k_growth", "KGrowth", "k_model_table", "STIFFNESS_RATIOS", "K_DATA",
+    "K_CONSTANT_CURVATURE", "K_SMALL_BEND", "K_MODEL_SMALLEST", "K_MODEL_LARGEST", "K_MODEL_FIT", "K_DATA_GROWTH",
+    "K_MODEL_GROWTH", "K_STIFFNESS", "STRAIGHT_BETA",
 ]
 
 #: Stiffness ratios EI_B / EI_A of :func:`k_model_table`: equal panels, and one panel twice as stiff (either one).
@@ -49,6 +56,8 @@ K_SMALL_BEND = "model: small-bend limit at Table 1's shortest length"
 K_MODEL_SMALLEST = "model: smallest ΔL/β at Table 1's inputs"
 K_MODEL_LARGEST = "model: largest ΔL/β at Table 1's inputs"
 K_MODEL_FIT = "model: fit through the origin at Table 1's inputs"
+K_DATA_GROWTH = "data: k0 of ΔL = (k0 + k2 β²) β (Table 1)"
+K_MODEL_GROWTH = "model: k0 of ΔL = (k0 + k2 β²) β at Table 1's inputs"
 
 
 def _stiffness_label(ratio):
@@ -421,6 +430,70 @@ def model_k_by_series(poses, *, L_d, **geometry):
     return rows
 
 
+# ---- Eq 20 with a k that grows with the bend ---------------------------------------------------------------
+
+@dataclass(frozen=True)
+class KGrowth:
+    """ΔL = (k0 + k2 β²) β fitted by least squares (:func:`fit_k_growth`).
+
+    Attributes
+    ----------
+    k0, k0_std_error : float
+        The small-bend k and its standard error, mm/rad.
+    k2, k2_std_error : float
+        The growth of k with β², and its standard error, mm/rad³.
+    residual_sd : float
+        sqrt(RSS / (n - 2)), mm.
+    """
+
+    k0: float
+    k0_std_error: float
+    k2: float
+    k2_std_error: float
+    residual_sd: float
+
+
+def fit_k_growth(delta_L, beta):
+    """Eq 20 with k(β) = k0 + k2 β²: ΔL = k0 β + k2 β³ by least squares, with standard errors.
+
+    The values are :func:`flexpanel.studies.model_ik.fit_k_beta`'s; the standard errors
+    are those of ordinary least squares, s² (XᵀX)⁻¹ with X = [β, β³] and
+    s² = RSS / (n - 2). A k2 many standard errors from 0 says that ΔL/β changes with the
+    bend; Eq 20's constant k is k2 = 0.
+
+    Parameters
+    ----------
+    delta_L : array_like, 1-d
+        L_a - L_b, mm.
+    beta : array_like, 1-d
+        Tip angles, rad, the same length (at least three, of at least two distinct |β| > 0).
+
+    Returns
+    -------
+    KGrowth
+
+    Examples
+    --------
+    >>> beta = np.array([0.25, 0.5, 0.75, 1.0])
+    >>> fit = fit_k_growth((205.0 + 7.0 * beta**2) * beta + np.array([0.5, -0.5, 0.5, -0.5]), beta)
+    >>> print(f"k0 = {fit.k0:.2f} ± {fit.k0_std_error:.2f} mm/rad, "
+    ...       f"k2 = {fit.k2:.2f} ± {fit.k2_std_error:.2f} mm/rad^3")
+    k0 = 205.54 ± 1.23 mm/rad, k2 = 6.08 ± 1.54 mm/rad^3
+    """
+    delta_L = one_dimensional("delta_L", np.atleast_1d(real_array("delta_L", delta_L)), 3)
+    beta = one_dimensional("beta", np.atleast_1d(real_array("beta", beta)), 3)
+    if beta.shape != delta_L.shape:
+        raise ValueError(f"delta_L and beta must have one length; got {delta_L.size} and {beta.size}")
+    if np.unique(np.abs(beta[beta != 0])).size < 2:
+        raise ValueError("beta needs at least two distinct non-zero magnitudes: k0 and k2 are undetermined")
+    k0, k2 = fit_k_beta(delta_L, beta)
+    design = np.column_stack([beta, beta**3])
+    residual = delta_L - design @ np.array([k0, k2])
+    variance = float(residual @ residual) / (delta_L.size - 2)
+    k0_se, k2_se = np.sqrt(np.diag(variance * np.linalg.inv(design.T @ design)))
+    return KGrowth(k0, float(k0_se), k2, float(k2_se), float(np.sqrt(variance)))
+
+
 # ---- the result table ------------------------------------------------------------------------------------
 
 def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
@@ -443,12 +516,16 @@ def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
     pandas.DataFrame
         One row per estimate, labelled in ``estimate`` by :data:`K_DATA`,
         :data:`K_CONSTANT_CURVATURE`, :data:`K_SMALL_BEND`, :data:`K_MODEL_SMALLEST`,
-        :data:`K_MODEL_LARGEST`, :data:`K_MODEL_FIT` and the :data:`K_STIFFNESS` labels;
+        :data:`K_MODEL_LARGEST`, :data:`K_MODEL_FIT`, :data:`K_DATA_GROWTH`,
+        :data:`K_MODEL_GROWTH` and the :data:`K_STIFFNESS` labels;
         columns ``L_a``, ``L_b`` (mm, the pose of a single-pose row, else nan),
         ``stiffness_ratio`` (nan for the data and the constant-curvature rows),
         ``beta_deg`` (the model's β at that pose), ``k_mm_per_rad``, ``k_mm_per_deg``,
-        ``minus_L_d_mm_per_rad``, ``minus_data_in_se`` (k minus the data's fit, in
-        standard errors of that fit) and ``std_error_mm_per_rad`` (the data row's).
+        ``minus_L_d_mm_per_rad``, ``minus_data_in_se`` (k minus the data's fit through
+        the origin, in standard errors of that fit), ``std_error_mm_per_rad`` (of the
+        data's rows), and for the rows of :func:`fit_k_growth` (whose k is k0)
+        ``k2_mm_per_rad3`` and, for the data, ``k2_std_error_mm_per_rad3``;
+        ``residual_sd_mm`` for the data's two fits.
 
     Examples
     --------
@@ -462,6 +539,8 @@ def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
     model: smallest ΔL/β at Table 1's inputs              210.05
     model: largest ΔL/β at Table 1's inputs               217.50
     model: fit through the origin at Table 1's inputs     213.27
+    data: k0 of ΔL = (k0 + k2 β²) β (Table 1)             205.00
+    model: k0 of ΔL = (k0 + k2 β²) β at Table 1's inputs  208.69
     model: EI_B/EI_A = 0.5 at Table 1's largest ΔL        214.61
     model: EI_B/EI_A = 1 at Table 1's largest ΔL          217.50
     model: EI_B/EI_A = 2 at Table 1's largest ΔL          224.68
@@ -480,6 +559,8 @@ def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
     for label, i in ((K_MODEL_SMALLEST, int(np.argmin(k))), (K_MODEL_LARGEST, int(np.argmax(k)))):
         rows.append((label, L_a[i], L_b[i], 1.0, np.degrees(beta[i]), k[i]))
     rows.append((K_MODEL_FIT, nan, nan, 1.0, nan, fit_k(delta_L, beta)))
+    growth = {K_DATA_GROWTH: fit_k_growth(delta_L, p.beta), K_MODEL_GROWTH: fit_k_growth(delta_L, beta)}
+    rows += [(label, nan, nan, nan if label == K_DATA_GROWTH else 1.0, nan, fit.k0) for label, fit in growth.items()]
     largest = int(np.argmax(np.abs(delta_L)))
     beta_r, k_r = _model_ratio(np.full(ratios.size, L_a[largest]), np.full(ratios.size, L_b[largest]), L_d,
                                {**geometry, "stiffness_ratio": ratios})
@@ -490,5 +571,10 @@ def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
     table["k_mm_per_deg"] = table["k_mm_per_rad"] * MM_PER_RAD_TO_MM_PER_DEG
     table["minus_L_d_mm_per_rad"] = table["k_mm_per_rad"] - L_d
     table["minus_data_in_se"] = (table["k_mm_per_rad"] - k_data) / k_se
-    table["std_error_mm_per_rad"] = np.where(table["estimate"] == K_DATA, k_se, nan)
+    data_growth = growth[K_DATA_GROWTH]
+    constant_sd = float(np.sqrt(np.sum((delta_L - k_data * p.beta) ** 2) / (delta_L.size - 1)))
+    table["std_error_mm_per_rad"] = table["estimate"].map({K_DATA: k_se, K_DATA_GROWTH: data_growth.k0_std_error})
+    table["k2_mm_per_rad3"] = table["estimate"].map({label: fit.k2 for label, fit in growth.items()})
+    table["k2_std_error_mm_per_rad3"] = table["estimate"].map({K_DATA_GROWTH: data_growth.k2_std_error})
+    table["residual_sd_mm"] = table["estimate"].map({K_DATA: constant_sd, K_DATA_GROWTH: data_growth.residual_sd})
     return table
