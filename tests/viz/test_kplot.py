@@ -18,11 +18,14 @@ def test_every_curve_is_drawn_and_named():
     curves = k_model.k_over_workspace(np.sort(TABLE1.L_b.unique()), L_max=400.0, L_d=PAPER_L_D, n_points=6)
     stiffness = k_model.k_vs_stiffness_ratio((0.5, 1.0, 2.0), 150.0, L_max=400.0, L_d=PAPER_L_D, n_points=6)
     data_fit = (calibrate_k(TABLE1), k_standard_error(TABLE1.L_a - TABLE1.L_b, np.radians(TABLE1.beta_deg)))
+    growth = k_model.fit_k_growth(TABLE1.L_a - TABLE1.L_b, np.radians(TABLE1.beta_deg))
     fig = k_model_figure(curves, k_model.model_k_at_poses(TABLE1, L_d=PAPER_L_D),
-                         k_model.model_k_by_series(TABLE1, L_d=PAPER_L_D), stiffness, L_d=PAPER_L_D, data_fit=data_fit)
+                         k_model.model_k_by_series(TABLE1, L_d=PAPER_L_D), stiffness, L_d=PAPER_L_D, data_fit=data_fit,
+                         data_growth=(growth.k0, growth.k2))
     left, right = fig.axes
     labels = [[text.get_text() for text in ax.get_legend().get_texts()] for ax in (left, right)]
-    assert labels[0][:5] == [f"$L_b$ = {L:.0f} mm" for L in (150, 200, 250, 300, 350)] and len(labels[0]) == 10
+    assert labels[0][:5] == [f"$L_b$ = {L:.0f} mm" for L in (150, 200, 250, 300, 350)] and len(labels[0]) == 11
+    assert r"data: fit $k_0 + k_2\beta^2$" in labels[0]
     assert labels[1] == ["model, $EI_B/EI_A$ = 0.5", "model, $EI_B/EI_A$ = 1", "model, $EI_B/EI_A$ = 2",
                          "constant curvature: $k = L_d$"]
     # five model curves, five series of points and the L_d line on the left; three curves and L_d on the right

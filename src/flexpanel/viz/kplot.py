@@ -15,7 +15,7 @@ __all__ = ["k_model_figure", "RATIO_STYLES"]
 RATIO_STYLES = {0.5: ("#2166ac", "--"), 1.0: ("0.15", "-"), 2.0: ("#b2182b", "-.")}
 
 
-def _data_panel(ax, curves, at_poses, by_series, *, L_d, data_fit):
+def _data_panel(ax, curves, at_poses, by_series, *, L_d, data_fit, data_growth):
     for i, (short, line) in enumerate(curves[curves.direction == 1].groupby("L_short")):
         color = SERIES_COLORS[i % len(SERIES_COLORS)]
         ax.plot(line.beta_deg, line.k_mm_per_rad, "-", color=color, lw=1.4)
@@ -27,6 +27,12 @@ def _data_panel(ax, curves, at_poses, by_series, *, L_d, data_fit):
     k, k_se = data_fit
     ax.axhspan(k - k_se, k + k_se, color="0.6", alpha=0.35, lw=0)
     ax.axhline(L_d, color="k", ls="--", lw=1.0)
+    growth = []
+    if data_growth is not None:
+        k0, k2 = data_growth
+        beta = np.linspace(0.0, np.radians(at_poses.beta_deg.max()), 60)
+        growth = ax.plot(np.degrees(beta), k0 + k2 * beta**2, color="0.25", ls=":", lw=1.6,
+                         label=r"data: fit $k_0 + k_2\beta^2$")
     ax.set(xlabel=r"tip angle $\beta$ (deg)", ylabel=r"$\Delta L/\beta$ (mm/rad)",
            title=r"(a) equal panels ($EI_B = EI_A$): model and Table 1, $L_a > L_b$")
     ax.set_xlim(left=0.0)
@@ -38,7 +44,7 @@ def _data_panel(ax, curves, at_poses, by_series, *, L_d, data_fit):
                      label="data: fit per series ± SE"),
               Patch(color="0.6", alpha=0.35, label="data: fit over all poses ± SE"),
               Line2D([], [], color="k", ls="--", lw=1.0, label="constant curvature: $k = L_d$")]
-    return series + styles
+    return series + styles[:4] + growth + styles[4:]
 
 
 def _ratio_panel(ax, stiffness_curves, *, L_d):
@@ -58,7 +64,7 @@ def _ratio_panel(ax, stiffness_curves, *, L_d):
     return handles
 
 
-def k_model_figure(curves, at_poses, by_series, stiffness_curves, *, L_d, data_fit):
+def k_model_figure(curves, at_poses, by_series, stiffness_curves, *, L_d, data_fit, data_growth=None):
     """ΔL/β against β: the model along Table 1's series with the data, and the model for unequal panels.
 
     Parameters
@@ -76,13 +82,16 @@ def k_model_figure(curves, at_poses, by_series, stiffness_curves, *, L_d, data_f
         The constant-curvature k (mm/rad).
     data_fit : (float, float), keyword-only
         The data's k through the origin and its standard error (mm/rad), drawn as a band.
+    data_growth : (float, float), optional
+        The data's k0 (mm/rad) and k2 (mm/rad³) of
+        :func:`flexpanel.studies.k_model.fit_k_growth`, drawn as k0 + k2 β².
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     fig, (left, right) = plt.subplots(1, 2, figsize=(11.0, 4.6), constrained_layout=True)
-    left_handles = _data_panel(left, curves, at_poses, by_series, L_d=L_d, data_fit=data_fit)
+    left_handles = _data_panel(left, curves, at_poses, by_series, L_d=L_d, data_fit=data_fit, data_growth=data_growth)
     right_handles = _ratio_panel(right, stiffness_curves, L_d=L_d)
     low = min(left.get_ylim()[0], right.get_ylim()[0])
     high = max(left.get_ylim()[1], right.get_ylim()[1])
