@@ -6,7 +6,7 @@ import pytest
 
 from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, load_table1
 from flexpanel.backbone.k import fit_k
-from flexpanel.report.results import labelled_row
+from flexpanel.report.results import labelled_row, read_result, save_result
 from flexpanel.studies import k_model
 from flexpanel.studies.k_model import fit_k_growth, k_over_workspace, k_vs_stiffness_ratio, model_k, small_bend_k
 
@@ -144,6 +144,12 @@ def test_the_table_rows_are_the_functions_values(table):
         assert (row(label).k_mm_per_rad, row(label).k2_mm_per_rad3) == pytest.approx((fit.k0, fit.k2), rel=1e-12)
     assert row(k_model.K_DATA_GROWTH).k2_std_error_mm_per_rad3 == pytest.approx(data_growth.k2_std_error, rel=1e-12)
     assert table["estimate"].is_unique
+
+
+def test_stored_table_is_a_fresh_one(table, tmp_path):
+    stored = read_result("k_model")
+    pd.testing.assert_frame_equal(stored, read_result("k_model", save_result(table, "k_model", tmp_path).parent),
+                                  check_exact=False, rtol=1e-9)
 
 
 def test_bad_inputs_are_refused_by_name():
