@@ -30,6 +30,8 @@ from ..backbone.tables import SOURCE_MISPRINT
 from ..data import claim_criteria, load_tables2_6, paper_count, paper_value
 from ..data import claims as paper_claims
 from ..prbm.mobility import FIGURE3_LABEL, FIGURE3_PRBM
+from ..studies.k_model import (K_DATA, K_DATA_GROWTH, K_MODEL_FIT, K_MODEL_LARGEST, K_MODEL_SMALLEST,
+                               K_SMALL_BEND, K_STIFFNESS, STIFFNESS_RATIOS)
 from ..studies.model_ik import METHODS
 from ..studies.noise import RUN_K_REFITTED
 from ..studies.realtime import REAL_TIME_BUDGETS  # one cycle of a control loop, s
@@ -133,39 +135,58 @@ def _backbone_length(results, criterion, bound):
 def _k_linear(results, criterion):
     t1 = results["table1"]
     _, fit, _ = k_fit_rows(results)
+    growth = labelled_row(results["k_model"], "estimate", K_DATA_GROWTH, result="k_model")
     delta_L, beta = t1["delta_L"], np.radians(t1["beta_deg"])
     residual = delta_L - fit.k_mm_per_rad * beta
     r2 = 1 - float((residual**2).sum() / ((delta_L - delta_L.mean()) ** 2).sum())
     holds = r2 >= criterion.threshold
     return Verdict(
         f"ΔL = kβ through the origin: k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad "
-        f"({fit.k_mm_per_deg:.4f} mm/deg), R² = {r2:.4f}, residuals {residual.min():+.2f} to {residual.max():+.2f} mm",
+        f"({fit.k_mm_per_deg:.4f} mm/deg), R² = {r2:.4f}, residuals {residual.min():+.2f} to {residual.max():+.2f} mm; "
+        f"with k = k0 + k2 β²: k2 = {growth.k2_mm_per_rad3:.2f} ± {growth.k2_std_error_mm_per_rad3:.2f} mm/rad³",
         "reproduced" if holds else "contradicted",
         f"the line through the origin explains {100 * r2:.2f} % of the variance of ΔL (criterion: at least "
-        f"{100 * criterion.threshold:.4g} %); the paper prints no value of k to compare with",
+        f"{100 * criterion.threshold:.4g} %): a good description, though not exact proportionality, since a k growing "
+        f"with β fits better (k2 {growth.k2_mm_per_rad3 / growth.k2_std_error_mm_per_rad3:.1f} standard errors from "
+        f"zero; residual sd {_fit_residual_sd(results):.2f} -> {growth.residual_sd_mm:.2f} mm); the paper prints no value "
+        "of k to compare with",
         f"R² = {r2:.4f}",
         "03")
 
 
+def _fit_residual_sd(results):
+    """Residual standard deviation (mm) of Table 1's ΔL about the line through the origin (figures/k_model.csv)."""
+    return float(labelled_row(results["k_model"], "estimate", K_DATA, result="k_model").residual_sd_mm)
+
+
 def _k_material(results, criterion):
-    k, fit, geometric = k_fit_rows(results)
-    z = (fit.k_mm_per_rad - geometric.k_mm_per_rad) / fit.std_error_mm_per_rad
-    fk = results["fk_vs_table1"]
-    model_k = (fk["L_a"] - fk["L_b"]) / np.radians(fk["fk_beta_deg"])
-    bent = model_k[fk["L_a"] != fk["L_b"]]
+    frame = results["k_model"]
+
+    def row(label):
+        return labelled_row(frame, "estimate", label, result="k_model")
+
+    data, growth, small = row(K_DATA), row(K_DATA_GROWTH), row(K_SMALL_BEND)
+    low, high, model_fit = row(K_MODEL_SMALLEST), row(K_MODEL_LARGEST), row(K_MODEL_FIT)
+    stiff = [row(K_STIFFNESS[ratio]) for ratio in STIFFNESS_RATIOS]
+    z = data.minus_L_d_mm_per_rad / data.std_error_mm_per_rad
     materials = paper_count("panel_materials")
     checkable = materials >= criterion.threshold
+    ratios = ", ".join(f"{r.stiffness_ratio:g}" for r in stiff)
     return Verdict(
-        f"data: k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad, {z:+.2f} standard errors from "
-        f"L_d = {geometric.k_mm_per_rad:.0f} mm (the constant-curvature value); the exact equilibrium model at "
-        f"Table 1's inputs: ΔL/β from {bent.min():.2f} to {bent.max():.2f} mm/rad",
+        f"data: one k {data.k_mm_per_rad:.2f} ± {data.std_error_mm_per_rad:.2f} mm/rad ({z:+.2f} standard errors "
+        f"from L_d); k0 + k2 β²: k0 {growth.k_mm_per_rad:.2f} ± {growth.std_error_mm_per_rad:.2f}, k2 "
+        f"{growth.k2_mm_per_rad3:.2f} ± {growth.k2_std_error_mm_per_rad3:.2f} mm/rad³; exact model at Table 1's "
+        f"inputs: ΔL/β {low.k_mm_per_rad:.2f} to {high.k_mm_per_rad:.2f} mm/rad, fit {model_fit.k_mm_per_rad:.2f}; at "
+        f"({stiff[0].L_a:.0f}, {stiff[0].L_b:.0f}) mm, EI_B/EI_A = {ratios}: "
+        + ", ".join(f"{r.k_mm_per_rad:.2f}" for r in stiff) + " mm/rad",
         "not checkable" if not checkable else "reproduced",
         f"{materials} panel material tested (criterion: at least {criterion.threshold:.0f} to show a dependence on "
-        f"it); what the data show is k within {abs(z):.1f} standard errors of L_d, and what the exact model shows "
-        f"is a k that is not constant (it grows with the bend by {100 * (bent.max() / bent.min() - 1):.1f} % over "
-        "Table 1's inputs) and that depends on the panels' stiffness ratio, not on EI itself, which cancels",
+        f"it). The data give k = L_d only as one constant ({z:+.1f} standard errors); allowed to grow with β, their k "
+        f"does ({growth.k2_mm_per_rad3 / growth.k2_std_error_mm_per_rad3:+.1f} standard errors). The exact model gives "
+        f"L_d only in the small-bend limit ({small.k_mm_per_rad:.2f} mm/rad), a k growing with the bend, and one that "
+        "depends on the stiffness ratio of the two panels, not on EI, which cancels",
         f"{materials} material tested",
-        "03, 05")
+        "03")
 
 
 def _ik_under_2pct(results, criterion, bound):
