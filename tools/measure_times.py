@@ -42,7 +42,7 @@ COLUMNS = ("quantity", "description", "seconds", "runs", "date", "machine", "cpu
 SHOOTING = """
 import sys, time, statistics
 sys.path.insert(0, "benchmarks")
-from bench_forward import shooting
+from timing import shooting
 shooting(300.0, 200.0)
 wall, cpu = [], []
 for _ in range(5):
@@ -198,7 +198,7 @@ def render(rows: dict[str, dict]) -> str:
                  f" of it)")
     text += (
         f". `make html` takes about {duration(s['make_html'])}. For the machine's speed: on the same run the plain "
-        f"scipy shooting solve of `benchmarks/bench_forward.py` (line (d) of `make bench`) took "
+        f"scipy-shooting yardstick of `make bench` (`benchmarks/timing.py`) took "
         f"{float(reference['seconds']):.3f} s (wall; {float(rows['shooting_cpu']['seconds']):.3f} s CPU; before and "
         f"after the commands {', '.join(f'{float(r):.3f}' for r in reference['runs'].split(';'))} s). The figures are in "
         f"`benchmarks/results_commands.csv`."
