@@ -22,7 +22,8 @@ def product_files():
         path = ROOT / entry
         candidates = [path] if path.is_file() else sorted(p for p in path.rglob("*") if p.is_file())
         for file in candidates:
-            if file.suffix in SUFFIXES and not any(part == "__pycache__" or part.endswith(".egg-info") for part in file.parts):
+            skipped = any(part == "__pycache__" or part.endswith(".egg-info") for part in file.parts)
+            if file.suffix in SUFFIXES and not skipped:
                 yield file
 
 
