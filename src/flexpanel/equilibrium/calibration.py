@@ -26,7 +26,7 @@ import pandas as pd
 from scipy.optimize import least_squares
 
 from .._checks import choice, positive_scalar, real_array
-from ..data import pose_arrays
+from ..data import Poses, pose_arrays
 from .forward import GEOMETRY_PARAMETERS, forward_kinematics
 from .numerical_ik import inverse_kinematics_numerical
 
@@ -98,14 +98,21 @@ def _geometry(values, fitted, fixed, L_d):
     return geometry
 
 
+def _arrays(poses):
+    """The poses' columns as arrays (:func:`flexpanel.data.pose_arrays`), once: a fit evaluates them many times."""
+    return poses if isinstance(poses, Poses) else pose_arrays(poses)
+
+
 def pose_errors(poses, geometry, *, L_d, jacobian=False):
     """The model at each pose's commanded lengths, minus the measured pose: (dx, dz, dbeta) in mm, mm, rad.
+
+    ``poses``: a table as :func:`flexpanel.load_table1`, or its :func:`flexpanel.data.pose_arrays`.
 
     Returns
     -------
     (errors, forward) : (ndarray, shape (n, 3), ForwardResult)
     """
-    p = pose_arrays(poses)
+    p = _arrays(poses)
     forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, jacobian=jacobian, **geometry)
     if not np.all(forward.success):
         raise ValueError(f"the forward model fails at the poses' lengths with geometry {geometry}: {forward.message}")
@@ -130,7 +137,7 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, init
     ``initial`` (the IK's start, as in :func:`flexpanel.inverse_kinematics_numerical`)
     changes only the iterations, not the lengths found.
     """
-    p = pose_arrays(poses)
+    p = _arrays(poses)
     weights = _weights(weights, L_d)
     ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
                                       initial=initial, **geometry)
@@ -141,7 +148,7 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, init
     errors = 100 * (lengths - commanded) / commanded
     if not jacobian:
         return errors
-    forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, **geometry)
+    forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, initial=ik.forward, **geometry)
     w2 = (weights**2)[None, :, None]
     normal = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.jacobian)  # J_L^T W^2 J_L
     cross = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.geometry_jacobian)  # J_L^T W^2 J_g
@@ -159,6 +166,7 @@ def _weights(weights, L_d):
 def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
     """least_squares on the objective's residuals, with the model's exact geometry Jacobian."""
     columns = [GEOMETRY_PARAMETERS.index(name) for name in fitted]
+    poses = _arrays(poses)
     cache = {}
 
     def evaluate(values):
