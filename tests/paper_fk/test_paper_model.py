@@ -23,7 +23,9 @@ from flexpanel.paper_fk.model import (
     paper_forward_kinematics,
     platform_pose,
     tip_slope_closure,
+    tip_slope_sweep,
 )
+from flexpanel.paper_fk import model as paper_model
 
 F = 2e-5  # F/EI in 1/mm^2, of the size found for Table 1
 L_D = 210.0  # mm
@@ -201,6 +203,45 @@ def test_tip_slope_closure_only_closes_as_the_force_vanishes():
     closure = tip_slope_closure(200.0, 150.0, 1e-9, L_d=L_D)
     assert closure["theta"] == pytest.approx(50.0 / 210.0, rel=1e-5)  # the constant-curvature angle
     assert closure["moment_residual"] == pytest.approx(closure["theta"] * (1 / 150 + 1 / 200), rel=1e-3)
+
+
+@pytest.mark.parametrize("L_a, L_b", [(200.0, 150.0), (300.0, 200.0), (400.0, 300.0), (150.0, 250.0)])
+def test_tip_slope_sweep_is_the_closure_for_every_force(L_a, L_b):
+    """The array version against the scalar reference, over forces where it closes and where it does not."""
+    forces = np.geomspace(1e-8, 6e-5, 9)
+    gap, moment = tip_slope_sweep(L_a, L_b, forces, L_d=L_D)
+    reference = [tip_slope_closure(L_a, L_b, f, L_d=L_D) for f in forces]
+    expected_gap = np.array([c["normal_gap"] for c in reference])
+    expected_moment = L_D * np.array([c["moment_residual"] for c in reference])
+    np.testing.assert_array_equal(np.isnan(gap), np.isnan(expected_gap))
+    np.testing.assert_allclose(gap, expected_gap, rtol=0, atol=1e-9)  # mm
+    np.testing.assert_allclose(moment, expected_moment, rtol=0, atol=1e-11)
+
+
+def test_tip_slope_sweep_refuses_bad_forces():
+    with pytest.raises(ValueError, match="forces"):
+        tip_slope_sweep(200.0, 150.0, [1e-6, 0.0], L_d=L_D)
+    with pytest.raises(ValueError, match="no bend"):
+        tip_slope_sweep(200.0, 200.0, [1e-6], L_d=L_D)
+
+
+@pytest.mark.parametrize("side", [-1, 1])
+def test_eq4_state_is_the_public_functions_bit_for_bit(side):
+    """The fast evaluation inside the SLSQP loop gives exactly what the public functions give."""
+    rng = np.random.default_rng(7)
+    points = [(F, 0.3, 0.4, 1.08, -0.94), (F, 0.9, 0.7, 1.3, 0.5), (F, 0.5, 0.5, 1.2, 1.5), (F, 0.5, 0.5, 0.9, -0.5),
+              (F, 0.5, 1.2, 1.2, -0.5), (-F, 0.5, 0.5, 1.2, -0.5)]  # both branches of lambda_2, outside the domains
+    points += [(F * np.exp(rng.uniform(-2, 2)), *rng.uniform(0, 1.5, 2), 1 + rng.exponential(0.2), rng.uniform(-1, 3))
+               for _ in range(40)]
+    for f, th1, th2, lam1, lam2 in points:
+        A, B, beta, k1, k2, length_1, length_2 = paper_model._eq4_state(f, th1, th2, lam1, lam2, L_D, side)
+        A_ref, B_ref = end_points.unchecked(f, th1, th2, lam1, lam2, L_d=L_D, side=side)
+        with np.errstate(invalid="ignore"):
+            expected = [*A_ref, *B_ref, platform_pose(A_ref, B_ref)[2], end_curvature.unchecked(f, lam1, th1, 1),
+                        end_curvature.unchecked(f, lam2, th2, 2), panel1_length.unchecked(f, lam1, th1),
+                        panel2_length.unchecked(f, lam2, th2)]
+        got = [*A, *B, beta, k1, k2, length_1, length_2]
+        np.testing.assert_array_equal(np.array(got, dtype=float), np.array(expected, dtype=float))
 
 
 def test_end_points_sides():

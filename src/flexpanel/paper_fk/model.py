@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 from scipy.optimize import minimize
+from scipy.optimize.elementwise import find_root
 from scipy.special import ellipeinc, ellipkinc
 
 from .._checks import choice, count, nan_outside_domain, positive_scalar, real_array, within_scale
@@ -353,6 +354,66 @@ def end_points(f, theta_1, theta_2, lambda_1, lambda_2, *, L_d, side):
     return outside, inside + [0.0, -L_d]
 
 
+def _eq4_state(f, theta_1, theta_2, lambda_1, lambda_2, L_d, side):
+    """End points, tip angle, end curvatures and lengths of one Eq 4 point, for scalars, fast.
+
+    The same floating-point operations as :func:`end_points`, :func:`platform_pose`,
+    :func:`end_curvature`, :func:`panel1_length` and :func:`panel2_length` called one
+    after the other (each shared term computed once, only the lambda_2 branch that
+    applies), so the SLSQP iterations of :func:`paper_forward_kinematics` take the same
+    steps; the tests check that it equals those functions bit for bit.
+
+    Returns
+    -------
+    (A, B, beta, kappa_1, kappa_2, length_1, length_2)
+        NaN where a panel is outside its domain, as the ``.unchecked`` functions give.
+    """
+    nan = np.nan
+    with np.errstate(invalid="ignore", divide="ignore"):
+        root = np.sqrt(2.0 / f)
+        # Panel 1 (tension): Eqs 2, 5 (re-derived) and 7.
+        cos_1 = np.cos(theta_1)
+        amplitude = np.arcsin(np.sqrt(np.clip((lambda_1 + 1) * np.sin(0.5 * theta_1) ** 2 / (lambda_1 - cos_1), 0.0, 1.0)))
+        m = 2.0 / (1.0 + lambda_1)
+        scale = root / np.sqrt(lambda_1 + 1.0)
+        first_kind = ellipkinc(amplitude, m)
+        bracket = lambda_1 * first_kind - (lambda_1 + 1) * ellipeinc(amplitude, m) + 2 * np.sin(amplitude) * np.cos(0.5 * theta_1)
+        valid_1 = (lambda_1 > 1) & (f > 0)
+        length_1 = scale * first_kind if valid_1 else nan
+        x_1 = scale * bracket if valid_1 else nan
+        z_1 = root * (np.sqrt(lambda_1 - cos_1) - np.sqrt(lambda_1 - 1.0)) if (lambda_1 >= 1) & (f > 0) else nan
+        # Panel 2 (compression): Eqs 3, 6 and 8, on the branch of lambda_2.
+        cos_2 = np.cos(theta_2)
+        if lambda_2 >= 1:
+            lam_hi = np.maximum(lambda_2, 1.0)
+            m = 2.0 / (1.0 + lam_hi)
+            scale = root / np.sqrt(lam_hi + 1.0)
+            first_kind = ellipkinc(0.5 * theta_2, m)
+            length_2 = scale * first_kind
+            x_2 = scale * ((lam_hi + 1) * ellipeinc(0.5 * theta_2, m) - lam_hi * first_kind)
+        else:
+            n = 0.5 * (1.0 + np.clip(lambda_2, -1.0 + 1e-300, 1.0))
+            b = np.arcsin(np.clip(np.sin(0.5 * theta_2) / np.sqrt(n), 0.0, 1.0))
+            first_kind = ellipkinc(b, n)
+            length_2 = first_kind / np.sqrt(f)
+            x_2 = (2 * ellipeinc(b, n) - first_kind) / np.sqrt(f)
+        valid_2 = (f > 0) & (lambda_2 > -1) & (lambda_2 + cos_2 >= 0)
+        if not valid_2:
+            length_2 = x_2 = nan
+        z_2 = root * (np.sqrt(lambda_2 + 1.0) - np.sqrt(lambda_2 + cos_2)) if valid_2 else nan
+        # End points (end_points), tip angle (Eq 10) and end curvatures.
+        inside = np.array([x_1, side * z_1], dtype=float)
+        outside = np.array([x_2, side * z_2], dtype=float)
+        if side > 0:
+            A, B = inside, outside + [0.0, -L_d]
+        else:
+            A, B = outside, inside + [0.0, -L_d]
+        beta = np.arctan((A[0] - B[0]) / (A[1] - B[1]))
+        kappa_1 = np.sqrt(2 * f * (lambda_1 - cos_1))
+        kappa_2 = np.sqrt(2 * f * (lambda_2 + cos_2))
+    return A, B, beta, kappa_1, kappa_2, length_1, length_2
+
+
 def _lambda_for_length(panel, f, theta, length):
     """lambda_i that gives panel i the given length at end slope theta (a 1-D root of Eq 2 or 3)."""
     from scipy.optimize import brentq
@@ -585,10 +646,7 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
             v = _to_lambdas(u)
             p, th1, th2, lam1, lam2 = v
             f = p / L_d**2
-            A, B = end_points.unchecked(f, th1, th2, lam1, lam2, L_d=L_d, side=side)  # NaN: SLSQP's penalty below
-            beta = platform_pose(A, B)[2]
-            k1, k2 = end_curvature.unchecked(f, lam1, th1, 1), end_curvature.unchecked(f, lam2, th2, 2)
-            lengths = (panel1_length.unchecked(f, lam1, th1), panel2_length.unchecked(f, lam2, th2))
+            A, B, beta, k1, k2, *lengths = _eq4_state(f, th1, th2, lam1, lam2, L_d, side)  # NaN: SLSQP's penalty below
             evaluated[key] = (v, f, A, B, beta, k1, k2, lengths)
         return evaluated[key]
 
@@ -681,19 +739,105 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
     )
 
 
+def _lambdas_for_lengths(panel, f, theta, length):
+    """:func:`_lambda_for_length` for arrays of (f, theta) at once: the same bracket, the same tolerances.
+
+    The length falls monotonically as lambda grows. The bracket is the scalar version's
+    (``lambda`` just above its domain's bound, and ``2, 20, 200, ...`` up to 1e15), the
+    root is found by scipy's elementwise Chandrupatla search (``find_root``) to brentq's
+    tolerances in the scalar version. NaN where the bracket holds no root.
+    """
+    fun = panel1_length.unchecked if panel == 1 else panel2_length.unchecked
+    f, theta = np.broadcast_arrays(np.asarray(f, dtype=float), np.asarray(theta, dtype=float))
+    low = (np.ones(theta.shape) if panel == 1 else np.maximum(-1.0, -np.cos(theta))) + 1e-14
+
+    def g(lam, f, theta):
+        return fun(f, lam, theta) - length
+
+    high = np.full(theta.shape, 2.0)
+    with np.errstate(invalid="ignore"):
+        while True:
+            grow = (g(high, f, theta) > 0) & (high < 1e15)
+            if not grow.any():
+                break
+            high = np.where(grow, 10.0 * high, high)
+        bracketed = (g(low, f, theta) > 0) & (g(high, f, theta) < 0)
+        root = find_root(g, (low, high), args=(f, theta), tolerances={"xatol": 1e-15, "xrtol": 1e-14})
+    return np.where(bracketed & root.success, root.x, np.nan)
+
+
+def _tip_slope_states(L_in, L_out, f, theta, side, L_d):
+    """lambda_1, lambda_2, and the tangential and normal components of A - B - L_d n, for arrays of (f, theta)."""
+    lam1 = _lambdas_for_lengths(1, f, theta, L_in)
+    lam2 = _lambdas_for_lengths(2, f, theta, L_out)
+    inside = (panel1_x.unchecked(f, lam1, theta), side * panel1_z.unchecked(f, lam1, theta))
+    outside = (panel2_x.unchecked(f, lam2, theta), side * panel2_z.unchecked(f, lam2, theta))
+    if side > 0:  # as in end_points: A is inside when the bend goes toward +Z
+        (x_A, z_A), (x_B, z_B) = inside, (outside[0], outside[1] - L_d)
+    else:
+        (x_A, z_A), (x_B, z_B) = outside, (inside[0], inside[1] - L_d)
+    dx, dz = x_A - x_B, z_A - z_B
+    along = dx * np.cos(theta) + dz * side * np.sin(theta)
+    normal = -dx * side * np.sin(theta) + dz * np.cos(theta) - L_d
+    return lam1, lam2, along, normal
+
+
 def tip_slope_sweep(L_a, L_b, forces, *, L_d):
     """:func:`tip_slope_closure` over a range of axial forces: the normal gap (mm) and L_d x the moment residual.
+
+    The same construction as :func:`tip_slope_closure` (the same grid of end slopes, the
+    first sign change of the tangential closure, its root to 1e-14 rad), evaluated for
+    all forces at once: scipy's elementwise root search (``find_root``) in place of the
+    scalar ``brentq`` calls, to the same tolerances. The tests hold it to
+    :func:`tip_slope_closure`.
+
+    Parameters
+    ----------
+    L_a, L_b : float
+        Panel lengths (mm), different.
+    forces : array_like
+        F_x/EI values (1/mm^2), > 0.
+    L_d : float, keyword-only
 
     Returns
     -------
     (gap, moment) : tuple of ndarray, shape (len(forces),)
         NaN where no end slope closes the tangential component.
+
+    Examples
+    --------
+    >>> gap, moment = tip_slope_sweep(200.0, 150.0, [1e-6], L_d=210.0)
+    >>> print(f"{gap[0]:.4f} {moment[0] / 210.0:.6f}")
+    -0.1133 0.002570
     """
+    L_a, L_b = positive_scalar("L_a", L_a, "mm"), positive_scalar("L_b", L_b, "mm")
+    L_d = positive_scalar("L_d", L_d, "mm")
+    if L_a == L_b:
+        raise ValueError(f"L_a = L_b = {L_a!r}: no bend, no force")
     forces = np.atleast_1d(real_array("forces", forces))
-    closures = [tip_slope_closure(L_a, L_b, f, L_d=L_d) for f in forces]
-    gap = np.array([c["normal_gap"] for c in closures])
-    moment = np.array([c["moment_residual"] for c in closures]) * L_d
-    return gap, moment
+    if not np.all(forces > 0):
+        raise ValueError(f"forces must be > 0 (F_x/EI in 1/mm^2); got {forces[~(forces > 0)][0]!r}")
+    side = -1 if L_a > L_b else 1
+    L_in, L_out = min(L_a, L_b), max(L_a, L_b)
+    grid = np.linspace(1e-3, np.pi / 2 - 1e-3, 64)  # tip_slope_closure's grid of end slopes
+    along = _tip_slope_states(L_in, L_out, forces[:, None], grid[None, :], side, L_d)[2]
+    change = np.isfinite(along[:, :-1]) & np.isfinite(along[:, 1:]) & (np.sign(along[:, :-1]) != np.sign(along[:, 1:]))
+    found = change.any(axis=1)
+    first = np.argmax(change, axis=1)  # the first sign change, as in tip_slope_closure
+
+    def along_at(theta, f):
+        return _tip_slope_states(L_in, L_out, f, theta, side, L_d)[2]
+
+    theta = np.full(forces.shape, np.nan)
+    with np.errstate(invalid="ignore"):
+        root = find_root(along_at, (grid[first[found]], grid[first[found] + 1]), args=(forces[found],),
+                         tolerances={"xatol": 1e-14})  # brentq's xtol in tip_slope_closure
+    theta[found] = np.where(root.success, root.x, np.nan)
+    found = np.isfinite(theta)
+    lam1, lam2, _, gap = _tip_slope_states(L_in, L_out, forces, theta, side, L_d)
+    k1, k2 = end_curvature.unchecked(forces, lam1, theta, 1), end_curvature.unchecked(forces, lam2, theta, 2)
+    moment = moment_balance(k1, k2, forces, L_d, theta)
+    return np.where(found, gap, np.nan), np.where(found, moment * L_d, np.nan)
 
 
 def printed_multistart(L_a, L_b, *, L_d, rng, n_starts=10):
