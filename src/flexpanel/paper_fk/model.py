@@ -373,11 +373,13 @@ def _eq4_state(f, theta_1, theta_2, lambda_1, lambda_2, L_d, side):
         root = np.sqrt(2.0 / f)
         # Panel 1 (tension): Eqs 2, 5 (re-derived) and 7.
         cos_1 = np.cos(theta_1)
-        amplitude = np.arcsin(np.sqrt(np.clip((lambda_1 + 1) * np.sin(0.5 * theta_1) ** 2 / (lambda_1 - cos_1), 0.0, 1.0)))
+        half = np.sin(0.5 * theta_1) ** 2  # as in _panel1_amplitude
+        amplitude = np.arcsin(np.sqrt(np.clip((lambda_1 + 1) * half / (lambda_1 - cos_1), 0.0, 1.0)))
         m = 2.0 / (1.0 + lambda_1)
         scale = root / np.sqrt(lambda_1 + 1.0)
         first_kind = ellipkinc(amplitude, m)
-        bracket = lambda_1 * first_kind - (lambda_1 + 1) * ellipeinc(amplitude, m) + 2 * np.sin(amplitude) * np.cos(0.5 * theta_1)
+        bracket = (lambda_1 * first_kind - (lambda_1 + 1) * ellipeinc(amplitude, m)
+                   + 2 * np.sin(amplitude) * np.cos(0.5 * theta_1))
         valid_1 = (lambda_1 > 1) & (f > 0)
         length_1 = scale * first_kind if valid_1 else nan
         x_1 = scale * bracket if valid_1 else nan
