@@ -5,6 +5,7 @@ Only presentation lives here; the models are elsewhere in the package.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import matplotlib as mpl
@@ -12,10 +13,66 @@ import matplotlib.pyplot as plt
 
 from ..data.paths import FIGURES_DIR
 
-__all__ = ["use_style", "savefig", "close", "html_table", "SERIES_COLORS"]
+__all__ = ["use_style", "savefig", "close", "html_table", "SERIES_COLORS", "SYMBOLS", "axis_label", "series_label",
+           "plain_symbols"]
 
 #: One colour per Table 1 series (L_b = 150, 200, 250, 300, 350 mm).
 SERIES_COLORS = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e")
+
+#: The paper's symbols as mathtext, one spelling for every label, tick, legend and title:
+#: ``f"{SYMBOLS['L_a']} = 300 mm"``. Keys are the names the code uses.
+SYMBOLS = {
+    "L_a": "$L_a$", "L_b": "$L_b$", "L_d": "$L_d$", "L_m": "$L_m$", "e_L": "$e_L$",
+    "x_M": "$x_M$", "z_M": "$z_M$", "x": "$x$", "z": "$z$",
+    "beta": r"$\beta$", "theta": r"$\theta$", "delta_L": r"$\Delta L$", "k": "$k$",
+    "F_x": "$F_x$", "EI": "$EI$", "alpha": r"$\alpha$", "n": "$n$", "P_L": "$P_L$", "D_f": "$D_f$",
+    "delta_L=": r"$\Delta L = L_a - L_b$", "L_a/L_d": "$L_a/L_d$", "beta-theta": r"$\beta - \theta$",
+    "F_x L_d^2/EI": "$F_x L_d^2/EI$", "L_d'": "$L_d'$", "c": "$c$",
+}
+
+
+def axis_label(name, unit=None):
+    """An axis label from :data:`SYMBOLS`, with its unit in parentheses.
+
+    >>> print(axis_label("L_a", "mm"), axis_label("beta-theta", "deg"), axis_label("L_a/L_d"), sep="; ")
+    $L_a$ (mm); $\\beta - \\theta$ (deg); $L_a/L_d$
+    """
+    return SYMBOLS[name] + (f" ({unit})" if unit else "")
+
+
+def series_label(L_b):
+    """The label of a Table 1 series, by its bottom panel length (mm).
+
+    >>> series_label(150.0)
+    '$L_b$ = 150 mm'
+    """
+    return f"{SYMBOLS['L_b']} = {L_b:.0f} mm"
+
+
+# A symbol written as plain text: a subscripted name, a Greek letter's name or letter, or x, z
+# or k standing alone as a variable ("x (mm)", "k = 210"). Mathtext ($...$) is removed first.
+_PLAIN = re.compile(r"\b(?:[LexzFPD]_[A-Za-z]+|beta|theta|alpha|lambda|delta_L)\b|[αβθλΔΠ]|"
+                    r"(?<![\w'])[xzk](?= \(| =|$)")
+
+
+def plain_symbols(fig):
+    """Every text of a figure that writes a symbol in plain text instead of mathtext.
+
+    Titles, axis labels, tick labels, legends, annotations and colour-bar labels: the
+    texts a reader sees. An empty list means every symbol is set as mathtext.
+
+    >>> fig, ax = plt.subplots()
+    >>> _ = ax.set(xlabel=axis_label("L_a", "mm"), ylabel="beta (deg)", title="k = 210 mm/rad")
+    >>> plain_symbols(fig)
+    ['beta (deg)', 'k = 210 mm/rad']
+    >>> close(fig)
+    """
+    found = []
+    for text in fig.findobj(mpl.text.Text):
+        content = text.get_text()
+        if text.get_visible() and content and _PLAIN.search(re.sub(r"\$[^$]*\$", "", content)):
+            found.append(content)
+    return found
 
 _STYLE = {
     "figure.dpi": 100,
