@@ -1,14 +1,23 @@
-"""Presentation only: the house style of the figures, drawings of the robot and of Figure 3, animations.
+"""Presentation only: the house style of the figures, and one function per figure of the notebooks.
 
-- :mod:`.style`: :func:`use_style`, :func:`savefig` (byte-identical files), :func:`html_table`;
-- :mod:`.robot`: the panels and the platform of a forward-model pose;
-- :mod:`.prbm`: the pseudo-rigid-body model of Figure 3, drawn from its data;
-- :mod:`.animation`: GIF files that are byte-identical from run to run.
+- :mod:`.style`: :func:`use_style`, :func:`savefig` (byte-identical files), :func:`html_table`, and the
+  symbols as mathtext (:data:`SYMBOLS`, :func:`axis_label`, :func:`series_label`; :func:`plain_symbols`
+  finds a symbol a figure writes in plain text);
+- :mod:`.backbone`: Figure 4a and θ against β (notebook 02);
+- :mod:`.figure5`: Figure 5 (notebook 03);
+- :mod:`.figure6`: Figure 6, the maximum error against k (notebook 04), Figure 6 with noise bands (notebook 06);
+- :mod:`.forward`: the forward model's convergence and residual what-ifs (notebook 05);
+- :mod:`.paper_model`: the x-force model's tip-slope sweep and its poses (notebook 05b);
+- :mod:`.prbm`: the pseudo-rigid-body model of Figure 3, drawn from its data (notebook 05b);
+- :mod:`.maps`: maps over the lengths and over the reachable positions (notebooks 05b, 06);
+- :mod:`.robot`: the panels and the platform of a forward-model pose, Figure 2 as an equilibrium (notebook 05);
+- :mod:`.morphing`, :mod:`.animation`: a tracked path, its still and its GIF, byte-identical (notebook 08);
+- :mod:`.timing`: recorded timings against real-time budgets (notebook 07).
 
 May import: :mod:`flexpanel.data` (the figures folder), :mod:`flexpanel.prbm` (the model drawn),
-:mod:`flexpanel.backbone` (the arcs drawn).
+:mod:`flexpanel.backbone` (the arcs drawn, the names of the estimates of k).
 """
 
-from .style import SERIES_COLORS, close, html_table, savefig, use_style
+from .style import SERIES_COLORS, SYMBOLS, axis_label, close, html_table, savefig, series_label, use_style
 
-__all__ = ["use_style", "savefig", "close", "html_table", "SERIES_COLORS"]
+__all__ = ["use_style", "savefig", "close", "html_table", "SERIES_COLORS", "SYMBOLS", "axis_label", "series_label"]

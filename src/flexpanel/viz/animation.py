@@ -17,8 +17,9 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 
 from .._checks import count
 from ..data.paths import FIGURES_DIR
+from .morphing import MORPHING_LIMITS
 from .robot import draw_bases, draw_pose, set_pose
-from .style import SERIES_COLORS
+from .style import SERIES_COLORS, SYMBOLS, axis_label
 
 __all__ = ["save_gif", "morphing_animation"]
 
@@ -76,19 +77,20 @@ def morphing_animation(path, line, L_d):
     fig, ax = plt.subplots(figsize=(4.6, 4.6))
     ax.plot(*line, "-", color="0.6", lw=3, alpha=0.5)
     draw_bases(ax, L_d)
-    ax.set(xlim=(-20, 440), ylim=(-330, 130), aspect="equal", xlabel="x (mm)", ylabel="z (mm)")
+    ax.set(aspect="equal", xlabel=axis_label("x", "mm"), ylabel=axis_label("z", "mm"), **MORPHING_LIMITS)
     pose_artists = draw_pose(ax, reached, 0, SERIES_COLORS[2])
     (trail,) = ax.plot([], [], ".", color=SERIES_COLORS[1], ms=4)
     (target_point,) = ax.plot([], [], "x", color="k", ms=7)
-    label = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=8, family="monospace")
+    label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=10, family="monospace")
     fig.tight_layout()
 
     def update(i):
         set_pose(pose_artists, reached, i)
         trail.set_data(reached.x_M[: i + 1], reached.z_M[: i + 1])
         target_point.set_data([path.target_x_M[i]], [path.target_z_M[i]])
-        label.set_text(f"L_a = {path.ik_L_a[i]:6.1f} mm  L_b = {path.ik_L_b[i]:6.1f} mm\n"
-                       f"beta = {np.degrees(reached.beta[i]):+6.1f} deg  error {path.position_error[i]:4.2f} mm")
+        beta = f"{np.degrees(reached.beta[i]):+6.1f}".replace("-", "\u2212")
+        label.set_text(f"{SYMBOLS['L_a']} = {path.ik_L_a[i]:6.1f} mm  {SYMBOLS['L_b']} = {path.ik_L_b[i]:6.1f} mm\n"
+                       f"{SYMBOLS['beta']} = {beta}°  error {path.position_error[i]:4.2f} mm")
         return [*pose_artists, trail, target_point, label]
 
     return FuncAnimation(fig, update, frames=len(reached.x_M), blit=False), fig

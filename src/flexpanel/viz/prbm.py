@@ -6,12 +6,14 @@ places its pairs on the page (an illustrative bent pose, in mm) and draws them.
 
 from __future__ import annotations
 
+import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Circle, Rectangle
 
-from ..prbm.mobility import FIGURE3_PRBM, GROUND
+from ..prbm.mobility import FIGURE3_PRBM, GROUND, count_links_and_pairs, mechanism_mobility
+from .style import SYMBOLS, axis_label
 
-__all__ = ["FIGURE3_LAYOUT", "draw_prbm"]
+__all__ = ["FIGURE3_LAYOUT", "draw_prbm", "figure3"]
 
 #: Where each pair of Figure 3 is drawn (x, z in mm): an illustrative pose bent toward -Z,
 #: the platform (part 3) at about 40 degrees, the sliders a and f on the roller axes z = 0
@@ -75,5 +77,22 @@ def draw_prbm(ax, pairs=FIGURE3_PRBM, layout=FIGURE3_LAYOUT, platform="part 3"):
             ax.add_patch(Rectangle((x - 14, z - 7), 28, 14, facecolor="white", edgecolor="black", lw=1.5, zorder=3))
             ax.annotate(f"{p.name} (P)", (x, z), xytext=(x - 14, z + 12), fontsize=9, color="#d95f02")
     ax.set_aspect("equal")
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("z (mm)")
+    ax.set_xlabel(axis_label("x", "mm"))
+    ax.set_ylabel(axis_label("z", "mm"))
+
+
+def figure3(pairs=FIGURE3_PRBM):
+    """Figure 3 drawn from its data, titled with the count of Eq 11 (links n, lower pairs P_L, mobility D_f).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    counts = count_links_and_pairs(pairs)
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    draw_prbm(ax, pairs)
+    ax.set_title(f"Figure 3 as data: {SYMBOLS['n']} = {counts['n_links']}, {SYMBOLS['P_L']} = "
+                 f"{counts['n_lower_pairs']}, {SYMBOLS['D_f']} = {mechanism_mobility(pairs)}", fontsize=11)
+    ax.set_xlim(-100, 290)
+    ax.set_ylim(-290, 40)
+    return fig

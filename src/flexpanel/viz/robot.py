@@ -5,9 +5,10 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..backbone.arc import arc_pose
+from .style import axis_label, series_label
 
-__all__ = ["draw_pose", "set_pose", "draw_bases", "shapes_by_series", "figure4a", "geometry_sketch", "PANEL_WIDTH",
+
+__all__ = ["draw_pose", "set_pose", "draw_bases", "shapes_by_series", "geometry_sketch", "PANEL_WIDTH",
            "PLATFORM_WIDTH"]
 
 #: Line widths of the panels and of the platform.
@@ -73,8 +74,9 @@ def shapes_by_series(forward, poses, measured, *, L_d, colors):
             ax.plot([x_A[i], x_B[i]], [z_A[i], z_B[i]], color="k", lw=1.0)
             ax.plot(poses["x_M"].iloc[i], poses["z_M"].iloc[i], "x", color="k", ms=4)
         draw_bases(ax, L_d)
-        ax.set_title(f"series {series}: $L_b$ = {poses['L_b'][series_of == series].iloc[0]:.0f} mm", fontsize=9)
-        ax.set(xlim=(-20, 420), ylim=(-310, 25), aspect="equal", xlabel="x (mm)", ylabel="z (mm)")
+        ax.set_title(f"series {series}: {series_label(poses['L_b'][series_of == series].iloc[0])}", fontsize=10)
+        ax.set(xlim=(-20, 420), ylim=(-310, 25), aspect="equal", xlabel=axis_label("x", "mm"),
+               ylabel=axis_label("z", "mm"))
     handles = [
         plt.Line2D([], [], color="0.4", lw=PANEL_WIDTH, label="panel A (model)"),
         plt.Line2D([], [], color="0.4", lw=PANEL_WIDTH, ls="--", label="panel B (model)"),
@@ -84,50 +86,6 @@ def shapes_by_series(forward, poses, measured, *, L_d, colors):
     axes[-1].axis("off")
     axes[-1].legend(handles=handles, loc="center", fontsize=9)
     fig.suptitle("Equilibrium shapes for the Table 1 inputs, measured platforms on top", fontsize=10)
-    fig.tight_layout()
-    return fig
-
-
-def figure4a(poses, arc, measured, *, L_d, colors):
-    """Figure 4a to scale: the platforms reconstructed from Table 1 and the virtual backbone arcs M'M.
-
-    Parameters
-    ----------
-    poses : pandas.DataFrame
-        Table 1.
-    arc : BackboneArc
-        :func:`flexpanel.backbone_arc` of the poses.
-    measured : ((x_A, z_A), (x_B, z_B))
-        The platforms' end points.
-    L_d : float
-    colors : sequence
-        One colour per series.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    (x_A, z_A), (x_B, z_B) = measured
-    fractions = np.linspace(0.0, 1.0, 101)[1:]
-    fig, ax = plt.subplots(figsize=(6.4, 5.2))
-    for i, (series, group) in enumerate(poses.groupby("series")):
-        for j, row in enumerate(group.index):
-            arc_x, arc_z = arc_pose(fractions * arc.L_m[row], fractions * arc.theta[row], L_d)
-            label = f"$L_b$ = {group.L_b.iloc[0]:.0f} mm" if j == 0 else None
-            ax.plot(np.r_[0.0, arc_x], np.r_[-L_d / 2, arc_z], "-", color=colors[i], lw=1.0, label=label)
-            ax.plot([x_A[row], x_B[row]], [z_A[row], z_B[row]], "-", color=colors[i], lw=2.2)
-            ax.plot(poses.x_M[row], poses.z_M[row], "o", color=colors[i], ms=3.5)
-    ax.plot([0, 0], [0, -L_d], "k-", lw=3, solid_capstyle="butt")
-    ax.plot([0], [-L_d / 2], "kx")
-    for name, z in (("C", 0.0), ("D", -L_d)):
-        ax.annotate(name, (0, z), xytext=(-14, -3), textcoords="offset points")
-    ax.annotate("M'", (0, -L_d / 2), xytext=(-6, 5), textcoords="offset points", ha="right")  # clear of its marker
-    ax.plot([], [], "-", color="0.5", lw=2.2, label="platform AB (reconstructed)")
-    ax.plot([], [], "-", color="0.5", lw=1.0, label="virtual backbone arc M'M")
-    ax.plot([], [], "k-", lw=3, label="panel bases C–D at X = 0")
-    ax.set_aspect("equal")
-    ax.set(xlabel="X (mm)", ylabel="Z (mm)", title="Figure 4a: platforms and virtual backbones of the 15 poses")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(0.07, 1.0))  # the free corner between C and the platforms
     fig.tight_layout()
     return fig
 
@@ -163,4 +121,4 @@ def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
                 fontsize=8, ha="right")
     ax.text(0.02, 0.03, f"stiffness ratio $EI_B/EI_A$ = {geometry['stiffness_ratio']:g}", transform=ax.transAxes,
             fontsize=8)
-    ax.set(aspect="equal", xlabel="x (mm)", ylabel="z (mm)")
+    ax.set(aspect="equal", xlabel=axis_label("x", "mm"), ylabel=axis_label("z", "mm"))

@@ -1,0 +1,194 @@
+"""The figures: symbols set as mathtext, every legend line visible, byte-identical files.
+
+Each figure of the notebooks is drawn by a function of :mod:`flexpanel.viz`; here each is drawn
+from the package's results (on small grids where the notebooks use large ones) and checked for
+what a reader sees: no symbol written in plain text, and no line of a legend lying hidden under
+another line of the same axes.
+"""
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+
+import flexpanel  # noqa: E402
+from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, ik_error_grid  # noqa: E402
+from flexpanel.backbone.arc import backbone_arc, platform_points  # noqa: E402
+from flexpanel.backbone.ik import ik_errors, max_error_vs_k  # noqa: E402
+from flexpanel.backbone.k import K_GEOMETRY, K_THROUGH_ORIGIN, k_estimates  # noqa: E402
+from flexpanel.backbone.tables import theta_vs_beta  # noqa: E402
+from flexpanel.data import pose_arrays  # noqa: E402
+from flexpanel.paper_fk.model import tip_slope_sweep  # noqa: E402
+from flexpanel.studies.morphing import PATH_END, PATH_START, straight_midpoint_path  # noqa: E402
+from flexpanel.studies.workspace import table1_hull_vertices  # noqa: E402
+from flexpanel.viz import SERIES_COLORS, savefig, use_style  # noqa: E402
+from flexpanel.viz import backbone, figure5, figure6, forward, maps, morphing, paper_model, prbm, robot  # noqa: E402
+from flexpanel.viz.animation import morphing_animation, save_gif  # noqa: E402
+from flexpanel.viz.style import SYMBOLS, axis_label, plain_symbols  # noqa: E402
+
+TABLE1 = flexpanel.load_table1()
+K = calibrate_k(TABLE1)
+
+
+def hidden_lines(fig, share=0.5):
+    """Pairs of lines of one axes, one of them in the legend, of which one hides the other along most of its length.
+
+    Two lines coincide where their points lie within half a percent of the axes' ranges of
+    each other. Both show if the one drawn later is much thinner (the earlier shows beside
+    it), or if they differ in colour and the later one is broken (dashed, dotted) or thinner
+    (the earlier shows through it).
+    """
+    hidden = []
+    for ax in fig.axes:
+        labelled = {h.get_label() for h in ax.get_legend().legend_handles} if ax.get_legend() else set()
+        lines = [line for line in ax.get_lines() if len(line.get_xdata()) > 1]
+        scale = np.array([np.ptp(ax.get_xlim()), np.ptp(ax.get_ylim())])
+        for i, low in enumerate(lines):
+            for high in lines[i + 1:]:
+                if not {low.get_label(), high.get_label()} & labelled:
+                    continue
+                points = np.column_stack([low.get_xdata(), low.get_ydata()]).astype(float)
+                other = np.column_stack([high.get_xdata(), high.get_ydata()]).astype(float)
+                near = [np.min(np.max(np.abs(other - p) / scale, axis=1)) < 0.005 for p in points]
+                if np.mean(near) <= share:
+                    continue
+                differ = matplotlib.colors.to_rgba(low.get_color()) != matplotlib.colors.to_rgba(high.get_color())
+                through = high.get_linestyle() not in ("-", "solid") or high.get_linewidth() < low.get_linewidth()
+                beside = 1.5 * high.get_linewidth() <= low.get_linewidth()
+                if not (beside or (differ and through)):
+                    hidden.append((low.get_label(), high.get_label()))
+    return hidden
+
+
+def check(fig):
+    assert plain_symbols(fig) == []
+    assert hidden_lines(fig) == []
+    plt.close(fig)
+
+
+@pytest.fixture(autouse=True)
+def house_style():
+    use_style()
+    yield
+    plt.close("all")
+
+
+def test_symbols_and_axis_labels():
+    assert axis_label("L_a", "mm") == "$L_a$ (mm)"
+    assert SYMBOLS["beta"] == r"$\beta$" and SYMBOLS["delta_L"] == r"$\Delta L$"
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], label="L_b = 150 mm")
+    ax.legend()
+    ax.set_xlabel("ΔL (mm)")
+    ax.set_title(f"{SYMBOLS['k']} = 210 mm/rad")
+    assert sorted(plain_symbols(fig)) == ["L_b = 150 mm", "ΔL (mm)"]
+
+
+def test_hidden_lines_finds_coinciding_lines():
+    x = np.linspace(0, 1, 20)
+    for (style_1, color_1, style_2, color_2), hidden in [
+            (("--", "C0", "-", "C1"), True),  # a solid line over a dashed one
+            (("-", "k", "--", "k"), True),  # black dashes on a black line (Figure 5 as drawn before)
+            (("-", "k", "--", "C1"), False)]:  # coloured dashes on a black line
+        fig, ax = plt.subplots()
+        ax.plot(x, x, style_1, color=color_1, lw=1.2, label="first")
+        ax.plot(x, x * 1.001, style_2, color=color_2, lw=1.2, label="second")
+        ax.legend()
+        assert hidden_lines(fig) == ([("first", "second")] if hidden else [])
+
+
+def test_figure5_shows_both_lines():
+    estimates = k_estimates(TABLE1, L_d=PAPER_L_D).set_index("estimate")["k_mm_per_rad"]
+    fig = figure5.figure5(TABLE1, k=estimates[K_THROUGH_ORIGIN], k_geometry=estimates[K_GEOMETRY], colors=SERIES_COLORS)
+    upper, lower = fig.axes
+    fit, geometry = lower.get_lines()[-2:]
+    assert np.ptp(fit.get_ydata()) == 0 and np.ptp(geometry.get_ydata()) > 0.05  # separated in the lower panel (deg)
+    assert [line.get_linestyle() for line in upper.get_lines()[-2:]] == ["-", "--"]
+    check(fig)
+
+
+def test_backbone_figures():
+    x_M, z_M = TABLE1["x_M"].to_numpy(), TABLE1["z_M"].to_numpy()
+    measured = platform_points(x_M, z_M, np.radians(TABLE1["beta_deg"].to_numpy()), PAPER_L_D)
+    fig = backbone.figure4a(TABLE1, backbone_arc(x_M, z_M, PAPER_L_D), measured, L_d=PAPER_L_D, colors=SERIES_COLORS)
+    assert len(fig.axes) == 1 + TABLE1["series"].nunique()
+    check(fig)
+    check(backbone.theta_vs_beta(theta_vs_beta(TABLE1, L_d=PAPER_L_D), colors=SERIES_COLORS))
+
+
+def test_figure6_figures():
+    errors = ik_errors(TABLE1, k=K, L_d=PAPER_L_D)
+    check(figure6.figure6(errors, limit=2.0, k=K, L_d=PAPER_L_D, colors=SERIES_COLORS))
+    k_grid = np.linspace(195.0, 226.0, 32)
+    marked = k_estimates(TABLE1, L_d=PAPER_L_D).set_index("estimate")["k_mm_per_rad"]
+    check(figure6.error_vs_k(k_grid, max_error_vs_k(TABLE1, k_grid, L_d=PAPER_L_D), marked,
+                             max_error_vs_k(TABLE1, marked.to_numpy(), L_d=PAPER_L_D), k_loo=errors["k_loo"],
+                             limit=2.0, colors=SERIES_COLORS))
+    bands = errors[["series", "L_b", "L_a"]].assign(
+        error_a_pct=errors.error_L_a_pct, low_a_pct=errors.error_L_a_pct - 0.1, high_a_pct=errors.error_L_a_pct + 0.1,
+        error_b_pct=errors.error_L_b_pct, low_b_pct=errors.error_L_b_pct - 0.1, high_b_pct=errors.error_L_b_pct + 0.1)
+    samples = np.random.default_rng(1).normal(1.6, 0.05, 50)
+    check(figure6.figure6_noise(bands, samples, samples + 0.01, limit=2.0, sigma_mm=0.25, n_samples=50, L_d=PAPER_L_D,
+                                colors=SERIES_COLORS))
+
+
+def test_workspace_maps_label_every_contour():
+    lines = np.linspace(150.0, 400.0, 21)
+    grid = ik_error_grid(lines, lines, k=K, L_d=PAPER_L_D)
+    L_a, L_b = pose_arrays(TABLE1)[:2]
+    fig = maps.workspace_maps(grid, (L_a, L_b), table1_hull_vertices(TABLE1), limit=2.0)
+    assert fig._suptitle.get_text().count("\n") == 0  # one line: the line styles are in the legend
+    labels = [t.get_text() for ax in fig.axes for t in ax.texts]
+    assert {"1 %", "0.5 %", "0.25 %"} <= set(labels)
+    assert all(t.get_fontsize() >= 9 for ax in fig.axes for t in ax.texts)
+    check(fig)
+
+
+def test_forward_model_figures():
+    poses = pose_arrays(TABLE1)
+    convergence = pd.DataFrame({"pose_error_mm": [1e-1, 1e-5, 1e-11], "cantilever_error_mm": [2e-1, 2e-5, 3e-11]},
+                               index=[5, 13, 21])
+    check(forward.convergence_figure(convergence, default_nodes=21, alpha=5.0))
+    sweep = pd.DataFrame({"position_rms_mm": [5.7, 2.6, 7.4], "beta_rms_deg": [0.56, 0.55, 0.53]},
+                         index=[0.0, 20.0, 40.0])
+    check(forward.residual_causes_figure(sweep, sweep.set_axis([200.0, 210.0, 220.0]), L_d=PAPER_L_D))
+    model = forward_kinematics(poses.L_a, poses.L_b, L_d=PAPER_L_D, shapes=True)
+    measured = platform_points(poses.x_M, poses.z_M, poses.beta, PAPER_L_D)
+    check(robot.shapes_by_series(model, TABLE1, measured, L_d=PAPER_L_D, colors=SERIES_COLORS))
+
+
+def test_paper_model_figures():
+    forces = np.geomspace(1e-8, 6e-5, 8)
+    sweeps = [((a, b), forces, *tip_slope_sweep(a, b, forces, L_d=PAPER_L_D))
+              for a, b in ((200.0, 150.0), (400.0, 300.0))]
+    fig = paper_model.tip_slope_figure(sweeps, L_d=PAPER_L_D)
+    moments = [line.get_ydata() for line in fig.axes[1].get_lines()[:2]]
+    assert moments[0][0] == pytest.approx(moments[1][0], rel=1e-3)  # the two coincide as F -> 0 ...
+    check(fig)  # ... and both show
+    comparison = pd.DataFrame({"L_a": [200.0, 300.0], "L_b": [150.0, 150.0]})
+    for quantity, unit in (("dpos", "mm"), ("dbeta", "deg")):
+        for left, right, _, _ in paper_model.COMPARISONS:
+            comparison[f"{quantity}_{left}_{right}_{unit}"] = [1.0, 2.0]
+    check(paper_model.paper_vs_equilibrium_figure(comparison, [True, False]))
+    check(prbm.figure3())
+
+
+def test_morphing_figures(tmp_path):
+    path, line, s = straight_midpoint_path(PATH_START, PATH_END, 4, k=K, L_d=PAPER_L_D)
+    check(morphing.morphing_profiles(path, line, s, k=K))
+    check(morphing.morphing_still(path, line, L_d=PAPER_L_D, frames=3))
+    animation, fig = morphing_animation(path, line, PAPER_L_D)
+    save_gif(animation, "morphing", fps=4, dpi=30, folder=tmp_path)  # leaves the last frame drawn
+    assert plain_symbols(fig) == []
+
+
+def test_savefig_writes_identical_bytes(tmp_path):
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1], label=SYMBOLS["L_a"])
+    ax.legend()
+    first = [p.read_bytes() for p in savefig(fig, "check", folder=tmp_path)]
+    second = [p.read_bytes() for p in savefig(fig, "check", folder=tmp_path)]
+    assert first == second and len(first) == 2
