@@ -222,3 +222,11 @@ def test_platform_points_invert_eqs_9_and_10():
     np.testing.assert_allclose((x_A + x_B) / 2, x_M, rtol=1e-14)
     np.testing.assert_allclose((z_A + z_B) / 2, z_M, rtol=1e-14)
     np.testing.assert_allclose(np.arctan((x_A - x_B) / (z_A - z_B)), beta, rtol=1e-13)
+
+
+def test_a_radius_that_overflows_is_refused_but_the_straight_arc_keeps_its_infinite_radius():
+    # Found by the property test: x_M = 1.27e155 bends the arc by 7e-154 rad, whose radius overflows.
+    with pytest.raises(ValueError, match="radius"):
+        backbone_arc(1.2719763446605773e155, -150.0, 210.0)
+    straight = backbone_arc(180.0, -105.0, 210.0)
+    assert straight.r == np.inf and straight.z_o == -np.inf and straight.theta == 0.0

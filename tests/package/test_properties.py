@@ -38,10 +38,11 @@ def test_the_closed_form_inverts_the_constant_curvature_model(L_a, L_b, L_d):
 
 
 @SETTINGS
-@given(x_M=st.floats(1.0, 1e4), height=st.floats(-1.0, 1.0), L_d=separations, beta=st.floats(-1.0, 1.0),
+@given(x_M=st.floats(1.0, 1e4), height=st.floats(-0.999, 0.999), L_d=separations, beta=st.floats(-1.0, 1.0),
        k=st.floats(1.0, 1e3))
 def test_the_closed_form_is_mirror_symmetric(x_M, height, L_d, beta, k):
-    z_M = -L_d / 2 + height * x_M  # |z_M + L_d/2| <= x_M
+    # |z_M + L_d/2| < x_M: on the edge of Eq 15's range itself, the mirrored -L_d - z_M rounds to either side
+    z_M = -L_d / 2 + height * x_M
     try:
         down = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
     except ValueError:  # a panel length <= 0: refused the same way mirrored

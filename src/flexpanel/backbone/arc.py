@@ -126,7 +126,8 @@ def backbone_arc(x_M, z_M, L_d):
     ValueError
         Naming the input: a non-finite value, x_M <= 0, L_d <= 0, or a point that
         no arc tangent to X at M' reaches with |theta| <= pi/2 (Eq 15's range),
-        i.e. |z_M + L_d/2| > x_M.
+        i.e. |z_M + L_d/2| > x_M, or an arc so nearly straight that its radius
+        overflows (only the exactly straight arc has r = inf, z_o = -inf).
 
     Notes
     -----
@@ -177,6 +178,8 @@ def backbone_arc(x_M, z_M, L_d):
         r = np.where(straight, np.inf, 1.0 / np.abs(safe))  # Eq 14, sign corrected
         # Eq 13: the centre lies on the side the arc bends to; at infinity when straight.
         z_o = np.where(straight, -np.inf, -L_d / 2 - 1.0 / safe)
+        refuse_where("the radius 1 / curvature of a bent arc overflows", ~straight & ~np.isfinite(r + z_o),
+                     x_M=x_M, z_M=z_M, L_d=L_d)
     return BackboneArc(z_o=unwrap(z_o), r=unwrap(r), theta=unwrap(theta), L_m=unwrap(L_m), curvature=unwrap(curvature))
 
 

@@ -141,9 +141,9 @@ def k_mean_ratio(delta_L, beta):
     if np.any(beta == 0):
         raise ValueError("k_mean_ratio needs every beta non-zero; got beta = 0.0")
     scaled_L, scaled_beta, factor = _scaled(delta_L, beta)
-    with np.errstate(over="ignore"):  # a ratio (at most 1 / min|beta/max beta|) or their sum may overflow ...
+    with np.errstate(over="ignore", divide="ignore"):  # a ratio or their sum may overflow (a scaled beta may even ...
         mean = float(np.mean(scaled_L / scaled_beta))
-    return _in_range("the mean ratio", mean, factor)  # ... which this refuses, naming the result
+    return _in_range("the mean ratio", mean, factor)  # ... underflow to 0), which this refuses, naming the result
 
 
 def fit_k_with_intercept(delta_L, beta):
