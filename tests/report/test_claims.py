@@ -14,15 +14,9 @@ from flexpanel.backbone.tables import SOURCE_MISPRINT, SOURCE_TABLE1
 from flexpanel.data import claim_criteria
 from flexpanel.report import STATUSES, claims_table, reading
 from flexpanel.report.claims import EXTENSIONS
-from flexpanel.report.compute import compute_results
 from flexpanel.report.results import Results
 from flexpanel.studies.model_ik import METHODS
 from flexpanel.studies.workspace import REGION_WHOLE
-
-
-@pytest.fixture(scope="module")
-def fresh():
-    return compute_results(n_samples=200)
 
 
 @pytest.fixture(scope="module")

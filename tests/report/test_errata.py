@@ -10,16 +10,9 @@ from flexpanel.backbone.tables import SOURCE_MISPRINT, SOURCE_TABLE1, table1_rat
 from flexpanel.data import DATA_DIR, load_table1, load_tables2_6
 from flexpanel.paper_fk.printed import EQ5, SAMPLE_LAMBDA_1
 from flexpanel.report import errata as errata_module
-from flexpanel.report.compute import compute_results
 from flexpanel.report.errata import AMBIGUOUS, DECIDABLE_YES, ERRATA_COLUMNS, NOT_DECIDABLE, derived_evidence, \
     errata_table
 from flexpanel.report.results import Results, ResultMissing
-
-
-@pytest.fixture(scope="module")
-def fresh():
-    """Every result table computed afresh by the package, with fewer Monte Carlo samples."""
-    return compute_results(n_samples=200)
 
 
 @pytest.fixture(scope="module")

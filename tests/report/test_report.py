@@ -6,16 +6,9 @@ import pytest
 from flexpanel.backbone.k import K_THROUGH_ORIGIN
 from flexpanel.data import claims
 from flexpanel.report import STATUSES, claims_table, errata_table
-from flexpanel.report.compute import compute_results
 from flexpanel.report.results import RESULTS, Results, ResultMissing, read_result, save_result
 from flexpanel.studies.noise import RUN_K_REFITTED
 from flexpanel.studies.workspace import REGION_WHOLE
-
-
-@pytest.fixture(scope="module")
-def fresh():
-    """Every result table computed afresh by the package (no notebook run), with fewer Monte Carlo samples."""
-    return compute_results(n_samples=200)
 
 
 def altered(fresh, name, change):

@@ -56,11 +56,6 @@ def test_fit_k_beta_recovers_a_quadratic_k():
     assert (k0, k2) == pytest.approx((210.0, 5.0), rel=1e-10)
 
 
-@pytest.fixture(scope="module")
-def study():
-    return model_ik.model_ik_study(TABLE1, L_d=L_D)
-
-
 def test_the_simplified_row_is_notebook_04s_leave_one_out(study):
     simplified = study.comparison.set_index("method").loc[model_ik.METHODS["simplified"]]
     _, error_a, error_b = leave_one_out_errors(TABLE1, L_d=L_D)

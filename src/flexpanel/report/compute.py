@@ -33,7 +33,7 @@ from .recorded import read_recorded
 __all__ = ["compute_results"]
 
 
-def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=noise.SEED):
+def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=noise.SEED, study=None):
     """The result tables of every notebook, by name (as :data:`flexpanel.report.results.RESULTS`).
 
     Parameters
@@ -44,6 +44,9 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
         Grid lines of the workspace map (mm; notebook 06's by default).
     seed : int
         The Monte Carlo seed (notebook 06's).
+    study : ModelIKStudy, optional
+        :func:`flexpanel.studies.model_ik.model_ik_study` of Table 1, if already computed (it is
+        the longest part: a test session computes it once).
 
     Returns
     -------
@@ -79,7 +82,7 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
     results["realtime"] = read_recorded(BENCHMARKS_DIR / "results_ik.csv")
     path, _, s = straight_midpoint_path(PATH_START, PATH_END, PATH_POINTS, k=k, L_d=L_d, shapes=False)
     results["morphing_path"] = morphing_table(path, s)
-    study = model_ik_study(table1, L_d=L_d)
+    study = model_ik_study(table1, L_d=L_d) if study is None else study
     results["ik_model_vs_simplified"] = study.comparison
     results["calibration"] = study.calibration
     results["calibration_candidates"] = study.candidate_table
