@@ -184,10 +184,16 @@ def test_warm_starts_along_a_path_predict_to_first_order():
 
 
 def test_failure_is_reported_not_hidden():
-    far = forward_kinematics(1500.0, 100.0, L_d=L_D)          # L_a = 15 L_b, far outside the paper
-    assert not far.success and far.status != 0
+    # L_a = 15 L_b, far outside the paper. The raw Newton iteration from the constant-curvature
+    # start (branch="nearest") diverges there; this test expected that of the default before the
+    # default continued to such poses from the verified region (tests/equilibrium/test_reliability.py).
+    far = forward_kinematics(1500.0, 100.0, L_d=L_D, branch="nearest")
+    assert not far.success and far.status == 2 and not far.converged
     assert np.isnan([far.x_M, far.z_M, far.beta]).all() and np.isnan(far.force).all()
-    assert "diverged" in far.message or "not converged" in far.message
+    assert "diverged" in far.message
+    # The default reaches the primary branch there by continuation, and says so.
+    primary = forward_kinematics(1500.0, 100.0, L_d=L_D)
+    assert primary.success and primary.continuation_steps == 10 and abs(np.degrees(primary.beta) - 64.38) < 0.01
     # Out of iterations is reported too.
     short = forward_kinematics(400.0, 150.0, L_d=L_D, max_iter=1)
     assert not short.success and short.status == 1 and "maximum number" in short.message
@@ -197,7 +203,7 @@ def test_failure_is_reported_not_hidden():
 def test_a_batch_with_failures_returns_the_others():
     L_a = np.array([250.0, 1500.0, 400.0, 3000.0])
     L_b = np.array([200.0, 100.0, 150.0, 100.0])
-    r = forward_kinematics(L_a, L_b, L_d=L_D)
+    r = forward_kinematics(L_a, L_b, L_d=L_D, branch="nearest")       # the raw cold solves fail at 1 and 3
     np.testing.assert_array_equal(r.success, [True, False, True, False])
     assert r.message.startswith("2 of 4 poses failed")
     for i in (0, 2):
@@ -205,8 +211,15 @@ def test_a_batch_with_failures_returns_the_others():
         assert single.x_M == pytest.approx(r.x_M[i], abs=1e-11) and single.beta == pytest.approx(r.beta[i], abs=1e-13)
     assert np.isnan(r.x_M[[1, 3]]).all()
     # Warm-starting from a result with failures: the failed poses start cold.
-    again = forward_kinematics(L_a, L_b, L_d=L_D, initial=r)
+    again = forward_kinematics(L_a, L_b, L_d=L_D, initial=r, branch="nearest")
     np.testing.assert_array_equal(again.success, r.success)
+    # ... and with the default branch they are cold poses of the primary branch: (1500, 100) is
+    # reached by continuation, (3000, 100) too, but there the longer panel crosses itself
+    # (status 5): converged, its pose kept, not a success.
+    primary = forward_kinematics(L_a, L_b, L_d=L_D, initial=r)
+    np.testing.assert_array_equal(primary.status, [0, 0, 0, 5])
+    np.testing.assert_array_equal(primary.converged, [True] * 4)
+    assert np.isfinite(primary.x_M).all() and primary.self_contact.tolist() == [False, False, False, True]
 
 
 @pytest.mark.parametrize("name", ["L_a", "L_b", "L_d"])

@@ -10,6 +10,7 @@ from scipy.integrate import solve_bvp
 
 from flexpanel import PAPER_L_D, forward_kinematics, load_table1
 from flexpanel.equilibrium.forward import GEOMETRY_PARAMETERS
+from primary_reference import fine_continuation
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
@@ -108,10 +109,19 @@ def test_defaults_reproduce_table1():
 
 
 def test_defaults_reproduce_a_wide_grid():
-    """60-800 mm, both bending directions, the model's failures (nan) included."""
+    """60-800 mm, both bending directions. The model before the geometry options failed (nan) at
+    (800, 60), (800, 120) and their mirrors; the raw cold solve still does (branch="nearest"), and
+    the default reaches them by continuation from the verified region, on the primary branch
+    (against fine steps from equal lengths)."""
+    nearest = forward_kinematics(WIDE_REFERENCE[:, 0], WIDE_REFERENCE[:, 1], L_d=L_D, branch="nearest")
+    failed = np.isnan(WIDE_REFERENCE[:, 2])
+    np.testing.assert_array_equal(nearest.converged, ~failed)
     r = forward_kinematics(WIDE_REFERENCE[:, 0], WIDE_REFERENCE[:, 1], L_d=L_D)
-    np.testing.assert_array_equal(r.success, ~np.isnan(WIDE_REFERENCE[:, 2]))
-    assert_same_pose(pose_of(r), WIDE_REFERENCE[:, 2:])
+    assert r.success.all() and (r.continuation_steps[failed] > 0).all()
+    assert_same_pose(pose_of(r)[~failed], WIDE_REFERENCE[~failed, 2:])
+    assert_same_pose(pose_of(nearest)[~failed], WIDE_REFERENCE[~failed, 2:])
+    reference = fine_continuation(WIDE_REFERENCE[failed, 0], WIDE_REFERENCE[failed, 1], L_d=L_D)
+    assert_same_pose(pose_of(r)[failed], pose_of(reference), mm=1e-8)
 
 
 def test_explicit_defaults_and_the_jacobian_option_change_nothing():

@@ -115,10 +115,14 @@ def test_homogeneity_gives_the_derivative_in_L_d():
 
 def test_shapes_failures_and_the_continuation():
     L_a = np.array([[250.0, 1500.0, 300.0], [180.0, 320.0, 400.0]])
-    r = forward_kinematics(L_a, 200.0, L_d=L_D, jacobian=True)
+    # (1500, 200) fails as a raw cold solve (branch="nearest"; the default continues to it)
+    r = forward_kinematics(L_a, 200.0, L_d=L_D, jacobian=True, branch="nearest")
     assert r.jacobian.shape == (2, 3, 3, 2) and r.geometry_jacobian.shape == (2, 3, 3, 4)
     np.testing.assert_array_equal(np.isnan(r.jacobian).all(axis=(-1, -2)), ~r.success)
     assert not r.success[0, 1] and np.isfinite(r.jacobian[r.success]).all()
+    continued = forward_kinematics(L_a, 200.0, L_d=L_D, jacobian=True)
+    assert continued.success.all() and np.isfinite(continued.jacobian).all()
+    np.testing.assert_allclose(continued.jacobian[r.success], r.jacobian[r.success], rtol=0, atol=1e-12)
     # The exact derivatives also feed the warm-start predictor.
     assert r.continuation is not None
     single = forward_kinematics(300.0, 200.0, L_d=L_D, jacobian=True)

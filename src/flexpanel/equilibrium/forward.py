@@ -58,12 +58,15 @@ import numpy as np
 from numpy.polynomial import chebyshev
 from scipy.linalg.lapack import dgesv as _dgesv
 
-from .._checks import broadcast_shape, count, flag, nonnegative_array, positive_array, positive_scalar, within_scale
+from .._checks import (SCALE_RANGE, broadcast_shape, choice, count, flag, nonnegative_array, positive_array,
+                       positive_scalar, within_scale)
 from .collocation import chebyshev_grid
 from .elastica import elastica_rows
+from .reliability import CONTINUATION_STEP, MAX_HALVINGS, contact_flags, stability_index, verified_theta
 
 __all__ = [
     "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "GEOMETRY_PARAMETERS",
+    "CONVERGED_STATUS",
 ]
 
 #: Collocation nodes per panel. The convergence study (tests/test_forward.py and
@@ -77,7 +80,20 @@ STATUS_MESSAGES = {
     1: "not converged: maximum number of Newton iterations reached",
     2: "diverged: the Newton iteration produced a non-finite or runaway state",
     3: "not converged: the Newton step vanished but the equations are not satisfied",
+    4: "continuation failed: a step from the verified region did not converge after halving it 3 times",
+    5: "self-contact: a panel crosses itself (the model has no contact; the solution is kept)",
+    6: "panel contact: the panels cross each other (the model has no contact; the solution is kept)",
+    7: "platform contact: a panel crosses the platform AB (the model has no contact; the solution is kept)",
+    8: "unstable: the second variation of the energy is not positive definite (see stability_index)",
+    9: "unverified branch: a cold solve outside the verified region may be another equilibrium (branch='nearest')",
 }
+#: Status codes of poses whose Newton iteration converged (the solution is returned, not nan).
+CONVERGED_STATUS = (0, 5, 6, 7, 8, 9)
+#: Node counts at which the region of cold solves was verified (outside them every pose is checked).
+VERIFIED_NODES = (15, 31)
+#: With a platform width w != L_d, cold solves are verified only for panels long enough to bridge
+#: the difference: lambda_s >= MIN_BRIDGE sqrt(|w / L_d - 1|) (below, equal lengths fold in the width).
+MIN_BRIDGE = 0.8
 
 #: Order of the geometry parameters in ``ForwardResult.geometry_jacobian`` (its last axis).
 GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
@@ -193,6 +209,14 @@ class ForwardResult:
     jacobian: np.ndarray | None = field(default=None, repr=False)
     geometry_jacobian: np.ndarray | None = field(default=None, repr=False)
     geometry_parameters: tuple = GEOMETRY_PARAMETERS
+    converged: np.ndarray | None = field(default=None, repr=False)
+    self_contact: np.ndarray | None = field(default=None, repr=False)
+    panel_contact: np.ndarray | None = field(default=None, repr=False)
+    platform_contact: np.ndarray | None = field(default=None, repr=False)
+    stable: np.ndarray | None = field(default=None, repr=False)
+    stability_index: np.ndarray | None = field(default=None, repr=False)
+    checked: np.ndarray | None = field(default=None, repr=False)
+    continuation_steps: np.ndarray | None = field(default=None, repr=False)
 
 
 def _positive_lengths(name, value):
@@ -448,16 +472,8 @@ class DenseModel:
             return residual, phi, (cos_a, cos_b), (sin_a, sin_b), (slope_a, slope_b)
         return residual
 
-    def linearise(self, u, lam_a, lam_b, omega, kappa, base, tip):
-        """One evaluation at the state u and the elastic lengths (units of L_d).
-
-        Returns the Newton step du_0 = -R_u^-1 R (size,), du/dlam = -R_u^-1 R_lam (size, 2),
-        the pose h = (x_M / L_d, z_M / L_d, beta) corrected by the Newton step,
-        h + h_u du_0 (a list of 3 floats), and the pose Jacobian J = h_lam + h_u du/dlam
-        (3 x 2 nested list). ``base`` and ``tip`` are the clamps in units of L_d (they
-        shift the pose, see the module docstring). At a solution (du_0 = 0), du/dlam and
-        J are the implicit-function theorem's exact derivatives.
-        """
+    def _solved(self, u, lam_a, lam_b, omega, kappa):
+        """The dense system at u, solved: R_u^-1 [R, R_lam] (size, 3), and the sums the pose needs."""
         m, size = self.m, self.size
         phi = self.angles(u)
         beta, force_x, force_z = u[2 * m:].tolist()
@@ -499,6 +515,28 @@ class DenseModel:
         _, _, solved, info = _dgesv(jacobian, right, overwrite_a=True, overwrite_b=True)
         if info != 0:                                              # singular: a non-finite step, no exception
             solved = np.full((size, 3), np.nan)
+        return solved, (w_sin, w_cos, sin_beta, cos_beta, beta, cos_a, cos_b, sin_a, sin_b, tip_sin_a, tip_sin_b,
+                        tip_cos_a, tip_cos_b)
+
+    def newton_step(self, u, lam_a, lam_b, omega, kappa):
+        """The Newton step du_0 = -R_u^-1 R (size,) and du/dlam = -R_u^-1 R_lam (size, 2) at u (one dgesv)."""
+        solved = self._solved(u, lam_a, lam_b, omega, kappa)[0]
+        return -solved[:, 0], -solved[:, 1:]
+
+    def linearise(self, u, lam_a, lam_b, omega, kappa, base, tip):
+        """One evaluation at the state u and the elastic lengths (units of L_d).
+
+        Returns the Newton step du_0 = -R_u^-1 R (size,), du/dlam = -R_u^-1 R_lam (size, 2),
+        the pose h = (x_M / L_d, z_M / L_d, beta) corrected by the Newton step,
+        h + h_u du_0 (a list of 3 floats), and the pose Jacobian J = h_lam + h_u du/dlam
+        (3 x 2 nested list). ``base`` and ``tip`` are the clamps in units of L_d (they
+        shift the pose, see the module docstring). At a solution (du_0 = 0), du/dlam and
+        J are the implicit-function theorem's exact derivatives.
+        """
+        m, size = self.m, self.size
+        solved, (w_sin, w_cos, sin_beta, cos_beta, beta, cos_a, cos_b, sin_a, sin_b, tip_sin_a, tip_sin_b, tip_cos_a,
+                 tip_cos_b) = self._solved(u, lam_a, lam_b, omega, kappa)
+        w_tip = self.weight_tip
         # The pose and its derivatives with respect to u (through phi(L) = -beta for the tips).
         pose_rows = np.zeros((3, size))
         pose_rows[0, :2 * m] = (w_sin * ((-0.5 * lam_a,), (-0.5 * lam_b,))).ravel()
@@ -687,24 +725,32 @@ def _constant_curvature(lam, geo, grid):
     return phi, np.stack([theta, couple * np.cos(theta), -couple * np.sin(theta)], axis=1)
 
 
-def initial_state(lam, L_d, geo, geometry, grid, initial, shape):
+def initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=False):
     """Constant-curvature guess, or the state of a previous result (warm start).
 
-    Poses of ``initial`` that failed (nan) start from the constant-curvature guess.
+    Poses of ``initial`` that failed (nan) start from the constant-curvature guess; with
+    ``with_unusable`` their mask (M,) bool is returned too (all True without ``initial``).
+    The tip angle of a previous state is its own (unwrapped, -phi at the tips), not the
+    result's ``beta`` (wrapped by arctan2).
     """
     if initial is None:
-        return _constant_curvature(lam, geo, grid)
+        phi, globals_ = _constant_curvature(lam, geo, grid)
+        return (phi, globals_, np.ones(lam.shape[0], dtype=bool)) if with_unusable else (phi, globals_)
     if not isinstance(initial, ForwardResult):
         raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
     n_poses = lam.shape[0]
     previous = np.asarray(initial.phi_nodes, dtype=float)
     n_previous = previous.shape[-1]
+    if shape == () and previous.shape == (2, grid.n_nodes):
+        state = _one_previous_state(previous, initial, lam, L_d, geometry)
+        if state is not None:
+            return state + (np.zeros(1, dtype=bool),) if with_unusable else state
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
         phi = as_batch(previous, shape, 2).copy()
         globals_ = np.empty((n_poses, 3))
-        globals_[:, 0] = as_batch(initial.beta, shape, 0)
+        globals_[:, 0] = -phi[:, 0, -1]
         globals_[:, 1:] = as_batch(initial.force, shape, 1)
     except ValueError:
         raise ValueError(
@@ -721,6 +767,28 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape):
     # The boundary conditions hold exactly in every iterate.
     phi[..., 0] = 0.0
     phi[..., -1] = -globals_[:, :1]
+    return (phi, globals_, unusable) if with_unusable else (phi, globals_)
+
+
+def _one_previous_state(previous, initial, lam, L_d, geometry):
+    """:func:`initial_state` for one pose from one previous pose, with the same predictor rule as
+    :func:`_predict`, in few array operations; None if the state is not finite (the general path)."""
+    phi = previous.reshape(1, 2, -1).copy()
+    force = np.asarray(initial.force, dtype=float)
+    scale = float(L_d[0]) ** 2
+    globals_ = np.array([[-phi[0, 0, -1], force[0] * scale, force[1] * scale]])
+    continuation = initial.continuation
+    if continuation is not None and len(continuation) == 5 and np.ndim(continuation[0]) == 0:
+        previous_L_d, previous_lam, d_phi, d_globals, previous_geometry = continuation
+        change = lam[0] - previous_lam
+        if (float(previous_L_d) == float(L_d[0]) and float(np.abs(change).max()) <= 0.25
+                and (previous_geometry == geometry[0]).all()):
+            phi[0] += d_phi @ change
+            globals_[0] += d_globals @ change
+    if not (np.isfinite(phi).all() and np.isfinite(globals_).all()):
+        return None
+    phi[0, :, 0] = 0.0
+    phi[0, :, -1] = -globals_[0, 0]
     return phi, globals_
 
 
@@ -755,6 +823,31 @@ def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
         globals_[usable] += (d_globals[usable] @ change[usable, :, None])[..., 0]
 
 
+def _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
+    """:func:`_prepare` for one pose given as Python (or numpy) floats that pass every check; else None.
+
+    The same checks as the general path, on floats (the common single call along a path);
+    anything else, or any value that fails, goes the general way, which names the failure.
+    """
+    values = (L_a, L_b, L_d, base_clamp, platform_clamp, stiffness_ratio) + (
+        () if platform_width is None else (platform_width,))
+    if not all(isinstance(value, float) for value in values):
+        return None
+    L_a, L_b, L_d, base, tip, ratio = (float(value) for value in values[:6])
+    width = L_d if platform_width is None else float(platform_width)
+    low, high = SCALE_RANGE
+    elastic_a, elastic_b = L_a - (base + tip), L_b - (base + tip)
+    if not (0.0 < L_d < math.inf and low * L_d <= L_a <= high * L_d and low * L_d <= L_b <= high * L_d
+            and low * L_d <= width <= high * L_d and 0.0 <= base <= high * L_d and 0.0 <= tip <= high * L_d
+            and 1e-6 <= ratio <= 1e6 and elastic_a > 0.0 and elastic_b > 0.0):
+        return None
+    L_d_batch = np.array([L_d])
+    geometry = np.array([[width, base, tip, ratio]])
+    lam = np.array([[elastic_a, elastic_b]]) / L_d_batch
+    geo = np.array([[width / L_d, 1.0, ratio]])
+    return (), L_d_batch, lam, geo, geometry
+
+
 def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
     """Validate the lengths and the geometry; flatten them to a batch.
 
@@ -762,6 +855,9 @@ def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffnes
     of L_d, geo (M, 3) = (w / L_d, 1, kappa) for :func:`collocation_equations` and geometry (M, 4) =
     (w, c_0, c_1, kappa) in mm (and the ratio).
     """
+    scalars = _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio)
+    if scalars is not None:
+        return scalars
     L_a = _positive_lengths("L_a", L_a)
     L_b = _positive_lengths("L_b", L_b)
     L_d = _positive_lengths("L_d", L_d)
@@ -804,7 +900,8 @@ def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffnes
 
 def forward_kinematics(
     L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
-    n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False,
+    n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False, branch="primary",
+    check="auto",
 ):
     """The platform pose (x_M, z_M, beta) for given panel lengths: Eqs 1–10 as equilibrium.
 
@@ -890,8 +987,16 @@ def forward_kinematics(
     >>> batch = forward_kinematics([200.0, 250.0, 300.0], 200.0, L_d=210.0)
     >>> print(" ".join(f"{b:.4f}" for b in np.degrees(batch.beta)), batch.success.all())
     0.0000 13.6366 27.2243 True
+
+    Far outside the paper's range the constant-curvature start leads Newton's method astray
+    (here it diverges; elsewhere it may converge to another equilibrium); the default
+    continues from the verified region instead:
+
     >>> far = forward_kinematics(1500.0, 100.0, L_d=210.0)
-    >>> print(far.success, far.x_M, far.message)
+    >>> print(far.success, f"{np.degrees(far.beta):.2f} deg", far.continuation_steps, far.message)
+    True 64.38 deg 10 converged
+    >>> raw = forward_kinematics(1500.0, 100.0, L_d=210.0, branch="nearest")
+    >>> print(raw.success, raw.x_M, raw.message)
     False nan diverged: the Newton iteration produced a non-finite or runaway state
 
     Exact sensitivities: rows x_M, z_M, beta; columns L_a, L_b (mm/mm, rad/mm), then the
@@ -919,6 +1024,8 @@ def forward_kinematics(
     positive_scalar("tol", tol)
     count("max_iter", max_iter, 1)
     flag("jacobian", jacobian)
+    branch = choice("branch", branch, ("primary", "nearest"))
+    check = choice("check", check, ("auto", "always"))
     if not isinstance(shapes, (bool, np.bool_)):
         count("shapes", shapes, 2)
     grid = chebyshev_grid(n_nodes)
@@ -926,45 +1033,266 @@ def forward_kinematics(
         L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio
     )
 
-    phi, globals_ = initial_state(lam, L_d, geo, geometry, grid, initial, shape)
-    # Newton's method is vectorised over the poses; large batches go in chunks, so that
-    # the stacked Jacobians of a chunk stay in cache (about 1.5x faster for 10,000 poses).
     n_poses = lam.shape[0]
-    status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
     # A warm-started solve is taken to be a step along a path: it also returns the
     # solution's derivative with respect to the lengths, for the next step's predictor
     # (with ``jacobian`` the exact one at the solution replaces it below).
     path = initial is not None and not jacobian
+    phi, globals_, cold = initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=True)
+    status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
+    steps = np.zeros(n_poses, dtype=int)
     if path:
-        tangent_phi = np.empty(phi.shape + (2,))
-        tangent_globals = np.empty((n_poses, 3, 2))
-    for start in range(0, n_poses, _CHUNK):
-        part = slice(start, start + _CHUNK)
-        out = newton(phi[part], globals_[part], lam[part], geo[part], grid, tol, max_iter, tangent=path)
-        status[part], nit[part] = out[:2]
-        if path:
-            tangent_phi[part], tangent_globals[part] = out[2:]
-    with np.errstate(all="ignore"):
-        F, G = collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
-        residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
-    residual = np.where(np.isfinite(residual), residual, np.nan)
-    limit = max(RESIDUAL_LIMIT, ROUNDOFF_FACTOR * np.abs(grid.D2).max())
-    status[(status == 0) & ~(residual <= limit)] = 3
-    success = status == 0
-    result = forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, residual, nit, shape, shapes)
+        tangent_phi = np.full(phi.shape + (2,), np.nan)
+        tangent_globals = np.full((n_poses, 3, 2), np.nan)
+    tangents = (tangent_phi, tangent_globals) if path else None
+    # Cold poses: the region rule, and continuation beyond it (branch="primary").
+    checked = np.zeros(n_poses, dtype=bool) if initial is None else ~cold
+    unverified = np.zeros(n_poses, dtype=bool)
+    continued = outside = None
+    solve_lam = lam
+    if initial is None or cold.any():
+        rows = np.flatnonzero(cold) if initial is not None else np.arange(n_poses)
+        limit = verified_limit(lam[rows], geo[rows], grid.n_nodes)
+        theta = lam[rows, 0] - lam[rows, 1]
+        outside = ~(np.abs(theta) <= limit * (1 + 1e-12))
+        if branch == "nearest":
+            unverified[rows[outside]] = True
+            checked[rows[outside]] = True
+        elif outside.any():
+            # Cold at the region's boundary: the shorter panel as given, the longer theta_v L_d longer.
+            continued = rows[outside]
+            start_lam = lam[continued].copy()
+            boundary = start_lam.min(axis=1) + limit[outside]
+            longer_a = theta[outside] > 0
+            start_lam[longer_a, 0] = boundary[longer_a]
+            start_lam[~longer_a, 1] = boundary[~longer_a]
+            phi[continued], globals_[continued] = _constant_curvature(start_lam, geo[continued], grid)
+            solve_lam = lam.copy()
+            solve_lam[continued] = start_lam
+            checked[continued] = True
+    # Newton's method is vectorised over the poses; large batches go in chunks (newton_batch).
+    status[:], nit[:] = newton_batch(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents)
+    if continued is not None:
+        alive = continued[status[continued] == 0]
+        if alive.size:
+            sub_phi, sub_globals = phi[alive], globals_[alive]
+            code, iterations, steps[alive], sub_tangents = continue_lengths(
+                sub_phi, sub_globals, solve_lam[alive], lam[alive], geo[alive], grid, tol, max_iter)
+            phi[alive], globals_[alive] = sub_phi, sub_globals
+            status[alive] = code
+            nit[alive] += iterations
+            if path:
+                tangent_phi[alive], tangent_globals[alive] = sub_tangents
+    if check == "always" or not verified_nodes(grid.n_nodes):
+        checked[:] = True
+    residual = residuals(phi, globals_, lam, geo, grid)
+    status[(status == 0) & ~(residual <= residual_limit(grid))] = 3
+    converged = status == 0
+    failing = converged & checked
+    selfc, panels, platform, stable, index = physical_checks(
+        phi, globals_, lam, geo, geometry[:, 1:3] / L_d[:, None], grid, failing)
+    index[~converged] = -1
+    stable &= converged
+    if failing.any() or unverified.any():
+        status[converged & unverified] = 9
+        status[failing & ~stable] = 8
+        status[failing & platform] = 7
+        status[failing & panels] = 6
+        status[failing & selfc] = 5                            # the first failing check names the status
     changes = {}
     if jacobian:
         with np.errstate(all="ignore"):
             sens_phi, sens_globals = _sensitivities(phi, globals_, lam, geo, grid)
             sensitivity = _pose_sensitivity(phi, lam, sens_phi, sens_globals, grid)
             lengths, geometry_jacobian = _physical_jacobians(sensitivity, globals_[:, 0], L_d, geometry[:, 2])
-        ok = success[:, None, None]
+        ok = converged[:, None, None]
         changes["jacobian"] = shaped(np.where(ok, lengths, np.nan), shape)
         changes["geometry_jacobian"] = shaped(np.where(ok, geometry_jacobian, np.nan), shape)
         tangent_phi, tangent_globals = sens_phi[..., :2], sens_globals[..., :2]
     if path or jacobian:
-        changes["continuation"] = continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape)
-    return replace(result, **changes) if changes else result
+        changes["continuation"] = continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, converged, shape)
+    return forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
+                          checks=(selfc, panels, platform, stable, index, checked, steps), extra=changes)
+
+
+def verified_nodes(n_nodes):
+    """Whether the region rule was verified at this number of nodes (15 to 31; else every pose is checked)."""
+    return VERIFIED_NODES[0] <= n_nodes <= VERIFIED_NODES[1]
+
+
+def verified_limit(lam, geo, n_nodes):
+    """theta_v L_d per pose (units of L_d): the largest |l_a - l_b| / L_d verified for a cold solve.
+
+    The rule of :func:`flexpanel.equilibrium.reliability.verified_theta` in units of
+    U = min(w, L_d), for the shorter elastic length lambda_s / U, with the stiffness ratio
+    (geo = (omega, 1, kappa)); with a platform width other than L_d only for panels long
+    enough to bridge it (lambda_s >= MIN_BRIDGE sqrt(|omega - 1|)).
+    """
+    omega, kappa = geo[:, 0], geo[:, 2]
+    unit = np.minimum(omega, 1.0)
+    lam_short = np.minimum(lam[:, 0], lam[:, 1])
+    theta = verified_theta(lam_short / unit, omega, kappa) * unit
+    if np.any(omega != 1.0):
+        theta = np.where(lam_short >= MIN_BRIDGE * np.sqrt(np.abs(omega - 1.0)), theta, 0.0)
+    return theta
+
+
+def newton_batch(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None):
+    """:func:`newton` on a batch in chunks of 1024 poses (the stacked Jacobians of a chunk stay in cache,
+    about 1.5x faster for 10,000 poses); ``tangents`` = (d phi, d globals) arrays to fill, or None.
+    Returns status and iterations (M,)."""
+    n_poses = lam.shape[0]
+    if n_poses == 1:
+        return newton_one(phi, globals_, lam, geo, grid, tol, max_iter, tangents)
+    if n_poses <= _CHUNK:
+        out = newton(phi, globals_, lam, geo, grid, tol, max_iter, tangent=tangents is not None)
+        if tangents is not None:
+            tangents[0][...], tangents[1][...] = out[2:]
+        return out[:2]
+    status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
+    for start in range(0, n_poses, _CHUNK):
+        part = slice(start, start + _CHUNK)
+        sub_phi, sub_globals = phi[part], globals_[part]
+        out = newton(sub_phi, sub_globals, lam[part], geo[part], grid, tol, max_iter, tangent=tangents is not None)
+        status[part], nit[part] = out[:2]
+        if tangents is not None:
+            tangents[0][part], tangents[1][part] = out[2:]
+    return status, nit
+
+
+def residual_limit(grid):
+    """The largest equation residual of a converged state (see RESIDUAL_LIMIT and ROUNDOFF_FACTOR)."""
+    return max(RESIDUAL_LIMIT, ROUNDOFF_FACTOR * float(np.abs(grid.D2).max()))
+
+
+def residuals(phi, globals_, lam, geo, grid):
+    """Largest absolute equation residual per pose (M,), nan where not finite (dense for one pose)."""
+    with np.errstate(all="ignore"):
+        if lam.shape[0] == 1:
+            model = dense_model(grid)
+            value = model.residual(model.state(phi[0], *globals_[0].tolist()), float(lam[0, 0]), float(lam[0, 1]),
+                                   float(geo[0, 0]), float(geo[0, 2]))
+            residual = np.array([value])
+        else:
+            F, G = collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
+            residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
+    return np.where(np.isfinite(residual), residual, np.nan)
+
+
+def newton_one(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None):
+    """:func:`newton` for one pose on the dense single-pose model (:class:`DenseModel`): the same
+    iteration and convergence test, one LAPACK solve per iteration (numpy's cost per call,
+    not arithmetic, dominates a single pose). ``phi`` (1, 2, n) and ``globals_`` (1, 3) are
+    updated in place; ``tangents`` as in :func:`newton_batch`. Returns status and iterations (1,)."""
+    model = dense_model(grid)
+    m = model.m
+    u = model.state(phi[0], *globals_[0].tolist())
+    lam_a, lam_b = lam[0].tolist()
+    omega, kappa = float(geo[0, 0]), float(geo[0, 2])
+    previous = math.inf
+    floor = max(tol, 1e-14)
+    status = 1
+    for iteration in range(1, max_iter + 1):
+        step_u, tangent = model.newton_step(u, lam_a, lam_b, omega, kappa)
+        u = u + step_u
+        step = float(np.abs(step_u).max())
+        if not max(step, float(np.abs(u[2 * m:]).max())) < RUNAWAY:   # nan counts as runaway
+            status = 2
+            break
+        # Error left ~ C step^2 with C = max(1, step / previous^2) (1 at the first step).
+        left = max(step * step, step**3 / (previous * previous))
+        if (step <= 0.5 * previous and left <= tol) or step <= floor:
+            status = 0
+            break
+        previous = step
+    phi[0] = model.angles(u)
+    globals_[0] = u[2 * m:]
+    if tangents is not None:
+        tangents[0][0, :, 0] = 0.0
+        tangents[0][0, :, 1:-1] = tangent[:2 * m].reshape(2, m, 2)
+        tangents[0][0, :, -1] = -tangent[2 * m]
+        tangents[1][0] = tangent[2 * m:]
+    return np.array([status]), np.array([iteration])
+
+
+def continue_lengths(phi, globals_, lam_start, lam_end, geo, grid, tol, max_iter):
+    """Continuation of converged states from ``lam_start`` to ``lam_end`` (M, 2), all poses of the batch together.
+
+    Equal steps of at most CONTINUATION_STEP x min(w, L_d) in the changing length, each
+    a warm-started Newton solve from the previous state (with the first-order predictor
+    where the step is at most L_d / 4 and the derivative is known, as a warm start of
+    :func:`forward_kinematics` does). A pose whose step fails retries with half the step,
+    at most MAX_HALVINGS times, and then gets status 4. ``phi`` and ``globals_`` are updated
+    in place. Returns status (M,), Newton iterations (M,), solves spent (M,) and the
+    derivatives (d phi, d globals) of the last accepted step (nan where none).
+    """
+    n_poses = lam_start.shape[0]
+    span = lam_end - lam_start
+    unit = np.minimum(geo[:, 0], 1.0)
+    distance = np.abs(span).max(axis=1)
+    increment = 1.0 / np.maximum(np.ceil(distance / (CONTINUATION_STEP * unit) - 1e-9), 1.0)
+    done = np.zeros(n_poses)
+    halvings = np.zeros(n_poses, dtype=int)
+    alive = np.ones(n_poses, dtype=bool)
+    current = lam_start.copy()
+    steps, nit = np.zeros(n_poses, dtype=int), np.zeros(n_poses, dtype=int)
+    tangent_phi = np.full(phi.shape + (2,), np.nan)
+    tangent_globals = np.full((n_poses, 3, 2), np.nan)
+    limit = residual_limit(grid)
+    while True:
+        active = np.flatnonzero(alive & (done < 1 - 1e-12))
+        if active.size == 0:
+            break
+        target = np.minimum(done[active] + increment[active], 1.0)
+        lam = lam_start[active] + target[:, None] * span[active]
+        trial_phi, trial_globals = phi[active], globals_[active]
+        change = lam - current[active]
+        predict = (np.abs(change).max(axis=1) <= 0.25) & np.isfinite(tangent_globals[active]).all(axis=(1, 2))
+        if predict.any():
+            chosen = active[predict]
+            trial_phi[predict] += (tangent_phi[chosen] @ change[predict, None, :, None])[..., 0]
+            trial_globals[predict] += (tangent_globals[chosen] @ change[predict, :, None])[..., 0]
+            trial_phi[..., 0] = 0.0
+            trial_phi[..., -1] = -trial_globals[:, :1]
+        sub = (np.empty(trial_phi.shape + (2,)), np.empty((active.size, 3, 2)))
+        code, iterations = newton_batch(trial_phi, trial_globals, lam, geo[active], grid, tol, max_iter, sub)
+        ok = (code == 0) & (residuals(trial_phi, trial_globals, lam, geo[active], grid) <= limit)
+        steps[active] += 1
+        nit[active] += iterations
+        accepted = active[ok]
+        phi[accepted], globals_[accepted] = trial_phi[ok], trial_globals[ok]
+        tangent_phi[accepted], tangent_globals[accepted] = sub[0][ok], sub[1][ok]
+        current[accepted] = lam[ok]
+        done[accepted] = target[ok]
+        failed = active[~ok]
+        halvings[failed] += 1
+        increment[failed] /= 2
+        alive[failed[halvings[failed] > MAX_HALVINGS]] = False
+    return np.where(alive, 0, 4), nit, steps, (tangent_phi, tangent_globals)
+
+
+def physical_checks(phi, globals_, lam, geo, clamps, grid, rows):
+    """Contact and stability of the poses ``rows`` (M,) bool; the others pass by default.
+
+    Returns (self contact, panel contact, platform contact, stable, stability index),
+    (M,) arrays; the index is 0 for poses not checked (verified region) and -1 where the
+    iteration failed.
+    """
+    n_poses = lam.shape[0]
+    if n_poses == 1:
+        if not rows[0]:
+            false = np.zeros(1, dtype=bool)
+            return false, false.copy(), false.copy(), ~false, np.zeros(1, dtype=int)
+        selfc, panels, platform, _ = contact_flags(phi, lam, clamps, grid)
+        index = stability_index(phi, globals_, lam, geo, grid)[0]
+        return selfc, panels, platform, index == 0, index
+    selfc, panels, platform = (np.zeros(n_poses, dtype=bool) for _ in range(3))
+    index = np.zeros(n_poses, dtype=int)
+    where = np.flatnonzero(rows)
+    if where.size:
+        selfc[where], panels[where], platform[where], _ = contact_flags(phi[where], lam[where], clamps[where], grid)
+        index[where] = stability_index(phi[where], globals_[where], lam[where], geo[where], grid)[0]
+    return selfc, panels, platform, index == 0, index
 
 
 def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape):
@@ -978,11 +1306,18 @@ def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success,
     )
 
 
-def forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, residual, nit, shape, shapes):
-    """Turn the dimensionless solution into a ForwardResult in mm, nan where it failed."""
-    if not success.all():
-        phi = np.where(success[:, None, None], phi, np.nan)
-        globals_ = np.where(success[:, None], globals_, np.nan)
+def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
+                   checks=None, extra=None):
+    """Turn the dimensionless solution into a ForwardResult in mm, nan where it did not converge.
+
+    ``checks`` = (self contact, panel contact, platform contact, stable, stability index,
+    checked, continuation steps), (M,) arrays, or None (the fields are then None);
+    ``extra``: further fields (continuation, jacobian, ...) by name.
+    """
+    success = status == 0
+    if not converged.all():
+        phi = np.where(converged[:, None, None], phi, np.nan)
+        globals_ = np.where(converged[:, None], globals_, np.nan)
     base, tip = geometry[:, 1], geometry[:, 2]
     clamped = bool(np.any(base) or np.any(tip))
     length = lam * L_d[:, None]                               # elastic lengths (l_a, l_b) in mm
@@ -1026,7 +1361,15 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, res
         shape_A=shape_A,
         shape_B=shape_B,
         phi_nodes=shaped(phi, shape),
+        converged=shaped(converged, shape),
+        **({} if checks is None else dict(zip(_CHECK_FIELDS, (shaped(value, shape) for value in checks)))),
+        **({} if extra is None else extra),
     )
+
+
+#: The ForwardResult fields of :func:`forward_result`'s ``checks``, in order.
+_CHECK_FIELDS = ("self_contact", "panel_contact", "platform_contact", "stable", "stability_index", "checked",
+                 "continuation_steps")
 
 
 def _panel_shape(phi, elastic, base_z, base, tip, grid, n_points, shape, clamped):
