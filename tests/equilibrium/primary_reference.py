@@ -26,9 +26,10 @@ def fine_continuation(L_a, L_b, *, L_d, step=0.02, width_step=0.01, **geometry):
     options = dict(L_d=L_d, **geometry)
     result = forward_kinematics(short, short, **options)
     assert result.converged.all(), result.message
-    if width is not None and width != L_d:
-        n = int(np.ceil(abs(width / L_d - 1) / width_step))
-        for w in np.linspace(L_d, width, n + 1)[1:]:
+    if width is not None and np.any(np.asarray(width) != L_d):
+        n = int(np.ceil(np.max(np.abs(np.asarray(width) / L_d - 1)) / width_step))
+        for t in np.linspace(0.0, 1.0, n + 1)[1:]:
+            w = L_d + t * (np.asarray(width, dtype=float) - L_d)
             result = forward_kinematics(short, short, platform_width=w, initial=result, **options)
             assert result.converged.all(), result.message
     if width is not None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics_numerical, load_table1
+from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics, inverse_kinematics_numerical, load_table1
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
@@ -97,10 +97,12 @@ def test_failures_are_reported():
     assert not one_step.success and one_step.status == 1
     assert one_step.message == "not converged: maximum number of iterations reached"
     assert np.isfinite(one_step.L_a)  # the last iterate
-    # A start where the forward model itself diverges; the other pose of the batch is unaffected.
+    # A start where the forward model itself fails (L_b = 1 mm: its continuation from equal lengths
+    # does not converge; a start at (1500, 100), which this test used before, is now reached by
+    # continuation); the other pose of the batch is unaffected.
     batch = inverse_kinematics_numerical(
         np.full(2, pose.x_M), np.full(2, pose.z_M), np.full(2, pose.beta), L_d=L_D,
-        initial=(np.array([1500.0, 340.0]), np.array([100.0, 190.0])),
+        initial=(np.array([60.0, 340.0]), np.array([1.0, 190.0])),
     )
     assert batch.success.tolist() == [False, True] and batch.status.tolist() == [2, 0]
     assert math.isnan(batch.L_a[0]) and math.isnan(batch.x_M[0])
@@ -123,7 +125,6 @@ def test_failures_are_reported():
         ((200.0, -150.0, 0.2), {"initial": "start"}, "initial must be a pair"),
         ((200.0, -150.0, 0.2), {"initial": (200.0, -1.0)}, "initial L_b must be > 0"),
         ((200.0, -150.0, 0.2), {"initial": (np.ones(3), np.ones(3))}, "do not broadcast"),
-        ((50.0, -250.0, 0.2), {}, "outside Eq 15's range"),  # the closed-form start refuses it
         ((-5.0, -150.0, 0.2), {}, "x_M must be > 0"),
     ],
 )
@@ -131,6 +132,22 @@ def test_bad_input(args, kwargs, message):
     error, message = message if isinstance(message, tuple) else (ValueError, message)
     with pytest.raises(error, match=message):
         inverse_kinematics_numerical(*args, **{"L_d": L_D, **kwargs})
+
+
+def test_targets_the_closed_form_refuses_get_a_start():
+    """|z_M + L_d/2| > x_M is outside Eq 15's range, so the closed form refuses it (the IK raised
+    there before); the arc and its length exist beyond it, which gives the start. Such poses are
+    the model's (here L_a = 800, L_b = 120 mm, beta = 92 deg), and the IK reaches them."""
+    pose = forward_kinematics(800.0, 120.0, L_d=L_D)
+    assert abs(pose.z_M + L_D / 2) > pose.x_M
+    with pytest.raises(ValueError, match="outside Eq 15's range"):
+        inverse_kinematics(float(pose.x_M), float(pose.z_M), float(pose.beta), k=L_D, L_d=L_D)
+    for beta in (None, float(pose.beta)):
+        result = inverse_kinematics_numerical(float(pose.x_M), float(pose.z_M), beta, L_d=L_D)
+        assert result.success and result.reached and result.residual < 1e-6
+    # An unreachable one is not refused either: the least-squares fit converges, not reached.
+    far = inverse_kinematics_numerical(50.0, -250.0, 0.2, L_d=L_D)
+    assert far.success and not far.reached and far.residual > 100.0
 
 
 @pytest.mark.parametrize("row", [0, 4, 8, 14])

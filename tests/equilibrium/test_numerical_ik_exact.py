@@ -207,7 +207,7 @@ def test_large_batch_in_chunks():
 def test_failures_on_the_single_pose_path():
     pose = forward_kinematics(350.0, 180.0, L_d=L_D)
     target = (float(pose.x_M), float(pose.z_M), float(pose.beta))
-    diverged = inverse_kinematics_numerical(*target, L_d=L_D, initial=(1500.0, 100.0))
+    diverged = inverse_kinematics_numerical(*target, L_d=L_D, initial=(60.0, 1.0))   # the forward model fails there
     assert diverged.status == 2 and not diverged.success and math.isnan(diverged.L_a) and math.isnan(diverged.x_M)
     assert diverged.message == "failed: the forward model does not converge at the starting lengths"
     short = inverse_kinematics_numerical(*target, L_d=L_D, max_iter=1, xtol=1e-14)

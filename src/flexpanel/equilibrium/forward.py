@@ -62,7 +62,8 @@ from .._checks import (SCALE_RANGE, broadcast_shape, choice, count, flag, nonneg
                        positive_scalar, within_scale)
 from .collocation import chebyshev_grid
 from .elastica import elastica_rows
-from .reliability import CONTINUATION_STEP, MAX_HALVINGS, contact_flags, stability_index, verified_theta
+from .reliability import (CONTINUATION_STEP, MAX_HALVINGS, VERIFIED_STIFFNESS, VERIFIED_THETA, VERIFIED_THETA_STIFFNESS,
+                          VERIFIED_WIDTH, contact_flags, stability_index, verified_theta)
 
 __all__ = [
     "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "GEOMETRY_PARAMETERS",
@@ -92,8 +93,10 @@ CONVERGED_STATUS = (0, 5, 6, 7, 8, 9)
 #: Node counts at which the region of cold solves was verified (outside them every pose is checked).
 VERIFIED_NODES = (15, 31)
 #: With a platform width w != L_d, cold solves are verified only for panels long enough to bridge
-#: the difference: lambda_s >= MIN_BRIDGE sqrt(|w / L_d - 1|) (below, equal lengths fold in the width).
-MIN_BRIDGE = 0.8
+#: the difference: lambda_s >= max(a |w / L_d - 1|^(1/2), b |w / L_d - 1|^(1/3)) with (a, b) = MIN_BRIDGE
+#: (below, the pose of equal lengths folds in the width, at |w / L_d - 1| = 0.0085, 0.065, 0.2, 0.61
+#: for lambda_s = 0.1, 0.2, 0.3, 0.5).
+MIN_BRIDGE = (0.8, 0.6)
 
 #: Order of the geometry parameters in ``ForwardResult.geometry_jacobian`` (its last axis).
 GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
@@ -1052,7 +1055,11 @@ def forward_kinematics(
     solve_lam = lam
     if initial is None or cold.any():
         rows = np.flatnonzero(cold) if initial is not None else np.arange(n_poses)
-        limit = verified_limit(lam[rows], geo[rows], grid.n_nodes)
+        if n_poses == 1:
+            limit = np.array([verified_limit_one(float(lam[0, 0]), float(lam[0, 1]), float(geo[0, 0]),
+                                                 float(geo[0, 2]), grid.n_nodes)])
+        else:
+            limit = verified_limit(lam[rows], geo[rows], grid.n_nodes)
         theta = lam[rows, 0] - lam[rows, 1]
         outside = ~(np.abs(theta) <= limit * (1 + 1e-12))
         if branch == "nearest":
@@ -1126,15 +1133,38 @@ def verified_limit(lam, geo, n_nodes):
     The rule of :func:`flexpanel.equilibrium.reliability.verified_theta` in units of
     U = min(w, L_d), for the shorter elastic length lambda_s / U, with the stiffness ratio
     (geo = (omega, 1, kappa)); with a platform width other than L_d only for panels long
-    enough to bridge it (lambda_s >= MIN_BRIDGE sqrt(|omega - 1|)).
+    enough to bridge it (lambda_s >= :func:`min_bridge` (omega)).
     """
     omega, kappa = geo[:, 0], geo[:, 2]
     unit = np.minimum(omega, 1.0)
     lam_short = np.minimum(lam[:, 0], lam[:, 1])
     theta = verified_theta(lam_short / unit, omega, kappa) * unit
     if np.any(omega != 1.0):
-        theta = np.where(lam_short >= MIN_BRIDGE * np.sqrt(np.abs(omega - 1.0)), theta, 0.0)
+        theta = np.where(lam_short >= min_bridge(omega), theta, 0.0)
     return theta
+
+
+def min_bridge(omega):
+    """The shortest elastic length (units of L_d) for which cold solves are verified at platform width omega L_d."""
+    gap = np.abs(np.asarray(omega, dtype=float) - 1.0)
+    return np.where(gap > 0, np.maximum(MIN_BRIDGE[0] * np.sqrt(gap), MIN_BRIDGE[1] * np.cbrt(gap)), 0.0)
+
+
+def verified_limit_one(lam_a, lam_b, omega, kappa, n_nodes):
+    """:func:`verified_limit` for one pose, in Python floats (the same rule; theta_v in units of L_d)."""
+    if not (VERIFIED_WIDTH[0] <= omega <= VERIFIED_WIDTH[1] and VERIFIED_STIFFNESS[0] <= kappa <= VERIFIED_STIFFNESS[1]):
+        return 0.0
+    short = min(lam_a, lam_b)
+    if omega != 1.0:
+        gap = abs(omega - 1.0)
+        if not short >= max(MIN_BRIDGE[0] * math.sqrt(gap), MIN_BRIDGE[1] * gap ** (1.0 / 3.0)):
+            return 0.0
+    unit = min(omega, 1.0)
+    x = short / unit
+    for low, high, theta in (VERIFIED_THETA if kappa == 1.0 else VERIFIED_THETA_STIFFNESS):
+        if low <= x <= high:
+            return theta * unit
+    return 0.0
 
 
 def newton_batch(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None):

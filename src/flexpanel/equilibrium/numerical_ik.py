@@ -65,12 +65,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import forward as fk
-from .._checks import SCALE_RANGE, count, nonnegative_array, positive_array, positive_scalar, real_array, unwrap
+from .._checks import SCALE_RANGE, count, flag, nonnegative_array, positive_array, positive_scalar, real_array, unwrap
 from .._checks import within_scale
 from ..backbone.arc import backbone_arc
 from ..backbone.ik import inverse_kinematics
 from .collocation import chebyshev_grid
 from .forward import DEFAULT_NODES, ForwardResult, batch_message
+from .reliability import FOLD_TABLE, PARTNER_BAND, REACH_TOL, fold_partner_start
 
 __all__ = ["NumericalIKResult", "inverse_kinematics_numerical", "NUMERICAL_IK_STATUS"]
 
@@ -80,7 +81,15 @@ NUMERICAL_IK_STATUS = {
     1: "not converged: maximum number of iterations reached",
     2: "failed: the forward model does not converge at the starting lengths",
     3: "not converged: no step reduces the pose error (damping exhausted)",
+    4: "not reached: converged, but the pose misses the target by more than reach_tol (see residual)",
+    5: "not physical: the pose at the solution is in contact or unstable (see forward.status)",
+    6: "not on the primary branch: the solution is another equilibrium than forward_kinematics gives there",
 }
+#: Lengths closer than this (units of L_d) are the same solution, not a second one.
+_SAME_SOLUTION = 1e-3
+# The fold table's range of lambda_s and its smallest theta_f (theta_f rises with lambda_s):
+# below PARTNER_BAND times it, inside the range, with det > 0, no partner is possible.
+_FOLD_LOW, _FOLD_HIGH, _FOLD_MIN = float(FOLD_TABLE[0, 0]), float(FOLD_TABLE[-1, 0]), float(FOLD_TABLE[0, 1])
 
 # Levenberg-Marquardt damping: none while steps succeed (Gauss-Newton), raised
 # tenfold from this value after each rejected step, and a failure beyond the limit.
@@ -153,6 +162,30 @@ class NumericalIKResult:
         w, mm/rad (nan when fitting the position only).
     geometry : tuple
         (platform_width, base_clamp, platform_clamp, stiffness_ratio) used, mm and ratio.
+    reached : ndarray of bool
+        The pose residual is at most ``reach_tol`` (mm): the model reaches the target.
+        Separate from convergence: a full-pose target (three numbers for two lengths, a
+        measured pose) is generally not reached but its least-squares fit converges
+        (``success`` True); a position-only target that is not reached has status 4.
+    position_det : ndarray
+        det d(x_M, z_M)/d(L_a, L_b) at the solution (dimensionless, from ``jacobian``).
+        It changes sign on the fold of the position map |theta| = theta_f(lambda_s)
+        (:data:`flexpanel.equilibrium.reliability.FOLD_TABLE`); beyond the fold (det < 0)
+        the same pose is reached by a second length pair on the near side.
+    ambiguous : ndarray of bool
+        The length pair is not unique: a second solution was found (``partner``), or the
+        solution lies beyond the fold (det < 0, at a reached target).
+    partner : ndarray, shape (..., 2)
+        (L_a, L_b) of the second solution, mm, nan where none was found. Searched (one
+        more IK run from the solution reflected across the fold, see
+        :func:`flexpanel.equilibrium.reliability.fold_partner_start`) where one is
+        possible: det < 0, |theta| > 0.6 theta_f, or lambda_s outside the fold table;
+        never in the paper's range (|theta| <= 0.41 theta_f there, every two-solution
+        target of [50, 800]^2 mm had |theta| >= 0.71 theta_f on the near side). A
+        partner counts if it converges with a residual within ``reach_tol`` of the
+        solution's and lengths at least 1e-3 L_d away.
+    reach_tol : float
+        The tolerance of ``reached``, mm.
     """
 
     L_a: np.ndarray
@@ -171,6 +204,11 @@ class NumericalIKResult:
     forward: ForwardResult
     angle_weight: float = float("nan")
     geometry: tuple = (float("nan"), 0.0, 0.0, 1.0)
+    reached: np.ndarray | None = None
+    position_det: np.ndarray | None = None
+    ambiguous: np.ndarray | None = None
+    partner: np.ndarray | None = None
+    reach_tol: float = REACH_TOL
 
 
 def _nonnegative_scalar(name, value):
@@ -188,18 +226,48 @@ def _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
     :mod:`flexpanel.forward`): the closed form is applied to the target minus that
     shift, and the clamps added back to its lengths.
     """
-    if position_only:
-        beta = backbone_arc(x_M - base, z_M, L_d).theta
-    if base or tip:
-        x_M = x_M - base - tip * np.cos(beta)
-        z_M = z_M + tip * np.sin(beta)
-    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
+    try:
+        if position_only:
+            beta = backbone_arc(x_M - base, z_M, L_d).theta
+        if base or tip:
+            x_M = x_M - base - tip * np.cos(beta)
+            z_M = z_M + tip * np.sin(beta)
+        L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
+    except ValueError:
+        if np.any(np.asarray(x_M) - base <= 0):
+            raise                                               # x_M > 0 (Eq 15) is still required
+        return _extended_start(x_M, z_M, beta, position_only, k, L_d, base, tip)
     return L_a + (base + tip), L_b + (base + tip)
+
+
+def _extended_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
+    """Starting lengths where the closed form refuses the target: Eqs 18-22 beyond Eq 15's range.
+
+    The closed form's backbone arc from M' = (c_0, -L_d/2), tangent to X, through M turns
+    by 2 atan(q), q = |z_M + L_d/2| / x (x the midpoint's distance from the rollers beyond
+    the base clamp); Eq 15 restricts it to q <= 1 (a quarter turn), but the arc and its
+    length L_m = x (1 + q^2) atan(q) / q exist for every q, and the strongly bent targets
+    beyond (beta > 90 degrees) are poses of the model too. Eqs 20-22 then give the
+    lengths, with |k beta / 2| held below 0.9 L_m so that both stay positive. For a start only.
+    """
+    x_M, z_M, beta = np.broadcast_arrays(*(np.asarray(value, dtype=float) for value in (x_M, z_M, beta)))
+    x_arc = x_M - base
+    offset = z_M + L_d / 2
+    q = np.abs(offset) / x_arc
+    if position_only:
+        beta = -2.0 * np.arctan2(offset, x_arc)
+    with np.errstate(all="ignore"):
+        L_m = np.where(q > 0, x_arc * (1 + q * q) * np.arctan(q) / q, x_arc)
+    half = np.clip(k * beta / 2, -0.9 * L_m, 0.9 * L_m)
+    clamps = base + tip
+    L_a, L_b = L_m + half + clamps, L_m - half + clamps
+    return (L_a[()], L_b[()]) if L_a.ndim == 0 else (L_a, L_b)
 
 
 def inverse_kinematics_numerical(
     x_M, z_M, beta, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
     initial=None, k=None, angle_weight=None, xtol=1e-9, ftol=1e-14, max_iter=30, n_nodes=DEFAULT_NODES,
+    reach_tol=REACH_TOL, partner_search=True,
 ):
     """Panel lengths (L_a, L_b) whose forward-model pose best matches a target pose.
 
@@ -302,10 +370,23 @@ def inverse_kinematics_numerical(
     >>> print(f"L_a = {back.L_a:.6f} mm, L_b = {back.L_b:.6f} mm")
     L_a = 300.000000 mm, L_b = 200.000000 mm
     """
-    fast = _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
-                      angle_weight, xtol, ftol, max_iter, n_nodes)
-    if fast is not None:
-        return fast
+    if not (type(reach_tol) is float and 0.0 < reach_tol < math.inf):
+        reach_tol = positive_scalar("reach_tol", reach_tol, "mm")
+    if partner_search is not True:
+        flag("partner_search", partner_search)
+    options = dict(L_d=L_d, platform_width=platform_width, base_clamp=base_clamp, platform_clamp=platform_clamp,
+                   stiffness_ratio=stiffness_ratio, k=k, angle_weight=angle_weight, xtol=xtol, ftol=ftol,
+                   max_iter=max_iter, n_nodes=n_nodes)
+    result = _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
+                        angle_weight, xtol, ftol, max_iter, n_nodes)
+    if result is None:
+        result = _general(x_M, z_M, beta, initial=initial, **options)
+    return _assess(result, x_M, z_M, beta, options, reach_tol, partner_search)
+
+
+def _general(x_M, z_M, beta, *, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
+             angle_weight, xtol, ftol, max_iter, n_nodes):
+    """The general (batched) path of :func:`inverse_kinematics_numerical`, which also checks every input."""
     x_M = real_array("x_M", x_M)
     z_M = real_array("z_M", z_M)
     position_only = beta is None
@@ -384,10 +465,12 @@ def inverse_kinematics_numerical(
     else:
         forward_start = None if previous is None else previous.forward
         try:
-            phi, globals_ = fk.initial_state(lam, L_d_batch, geo, geometry_batch, grid, forward_start, shape)
+            phi, globals_, cold = fk.initial_state(lam, L_d_batch, geo, geometry_batch, grid, forward_start, shape,
+                                                   with_unusable=True)
         except ValueError:
             raise ValueError(f"initial of shape {np.shape(previous.L_a)} does not broadcast to the target shape "
                              f"{shape}") from None
+        _primary_start(phi, globals_, cold, lam, start_a, start_b, L_d, geometry, geo, grid)
         base_point = None
 
     out = _Solution(n_poses, grid.n_nodes)
@@ -405,6 +488,147 @@ def inverse_kinematics_numerical(
         )
     return _result(out, L_d_batch, geo, geometry_batch, offsets, target, scale, grid, shape, nfev,
                    weight if not position_only else float("nan"), geometry)
+
+
+def _primary_start(phi, globals_, cold, lam, start_a, start_b, L_d, geometry, geo, grid):
+    """Cold starts beyond the verified region start from the primary branch (forward_kinematics there).
+
+    A constant-curvature start there may lead the forward model to another equilibrium (or
+    to none). ``phi`` and ``globals_`` are replaced in place where the forward model converges.
+    """
+    if not cold.any():
+        return
+    rows = np.flatnonzero(cold)
+    limit = fk.verified_limit(lam[rows], geo[rows], grid.n_nodes)
+    rows = rows[~(np.abs(lam[rows, 0] - lam[rows, 1]) <= limit)]
+    if rows.size == 0:
+        return
+    width, base, tip, ratio = geometry
+    primary = fk.forward_kinematics(start_a[rows], start_b[rows], L_d=L_d, platform_width=width, base_clamp=base,
+                                    platform_clamp=tip, stiffness_ratio=ratio, n_nodes=grid.n_nodes)
+    ok = np.asarray(primary.converged)
+    rows = rows[ok]
+    phi[rows] = np.asarray(primary.phi_nodes)[ok]
+    globals_[rows, 0] = -phi[rows, 0, -1]
+    globals_[rows, 1:] = np.asarray(primary.force)[ok] * L_d**2
+
+
+def _assess(result, x_M, z_M, beta, options, reach_tol, partner_search):
+    """``reached``, the branch and physics of solutions beyond the verified region, and uniqueness.
+
+    Inside the verified region of :func:`flexpanel.forward_kinematics` (the paper's range) a
+    converged solution is on the primary branch, contact-free and stable by the
+    verification; beyond it the forward model is solved at the solution's lengths and
+    must give the same state (else status 6) and a physical pose (else status 5). A
+    position-only target that is not reached gets status 4. Then the partner search
+    (see :class:`NumericalIKResult`).
+    """
+    position_only = beta is None
+    width, base, tip, ratio = result.geometry
+    L_d = float(options["L_d"])
+    clamps = base + tip
+    n_nodes = options["n_nodes"]
+    if np.ndim(result.L_a) == 0:
+        # One pose: the common case decided in floats (inside the region, no partner possible).
+        status, residual = int(result.status), float(result.residual)
+        reached = residual <= reach_tol
+        J = result.jacobian
+        det = float(J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
+        if status == 0:
+            lam_a, lam_b = (float(result.L_a) - clamps) / L_d, (float(result.L_b) - clamps) / L_d
+            theta, short = abs(lam_a - lam_b), min(lam_a, lam_b)
+            inside = theta <= fk.verified_limit_one(lam_a, lam_b, width / L_d, ratio, n_nodes)
+            no_partner = det > 0 and _FOLD_LOW <= short <= _FOLD_HIGH and theta <= PARTNER_BAND * _FOLD_MIN
+            if not inside or not (no_partner or not partner_search or (position_only and not reached)):
+                return _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search)
+            if position_only and not reached:
+                status = 4
+        return replace(result, status=np.int64(status), success=np.bool_(status == 0),
+                       message=NUMERICAL_IK_STATUS[status], reached=np.bool_(reached), position_det=np.float64(det),
+                       ambiguous=np.bool_(status == 0 and reached and det < 0), partner=np.full(2, np.nan),
+                       reach_tol=reach_tol)
+    return _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search)
+
+
+def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
+    """:func:`_assess` for any shape (flattened)."""
+    position_only = beta is None
+    width, base, tip, ratio = result.geometry
+    L_d = float(options["L_d"])
+    clamps = base + tip
+    shape = np.shape(result.L_a)
+    n_poses = int(np.prod(shape, dtype=int))
+    lengths = np.stack([np.reshape(result.L_a, n_poses), np.reshape(result.L_b, n_poses)], axis=1)
+    status = np.array(np.reshape(result.status, n_poses))
+    residual = np.reshape(result.residual, n_poses)
+    J = np.reshape(result.jacobian, (n_poses, 3, 2))
+    with np.errstate(invalid="ignore"):
+        reached = residual <= reach_tol
+    det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
+    lam = (lengths - clamps) / L_d
+    geo = np.empty((n_poses, 3))
+    geo[:] = (width / L_d, 1.0, ratio)
+    converged = status == 0
+    forward = result.forward
+    with np.errstate(invalid="ignore"):
+        outside = converged & ~(np.abs(lam[:, 0] - lam[:, 1]) <= fk.verified_limit(lam, geo, options["n_nodes"]))
+    if outside.any():
+        rows = np.flatnonzero(outside)
+        geometry = dict(platform_width=width, base_clamp=base, platform_clamp=tip, stiffness_ratio=ratio)
+        primary = fk.forward_kinematics(lengths[rows, 0], lengths[rows, 1], L_d=L_d, n_nodes=options["n_nodes"],
+                                        **geometry)
+        phi = np.reshape(forward.phi_nodes, (n_poses, 2, -1))[rows]
+        with np.errstate(invalid="ignore"):
+            same = primary.converged & (np.abs(primary.phi_nodes - phi).max(axis=(1, 2)) < 1e-6)
+        status[rows[~same]] = 6
+        status[rows[same & (primary.status != 0)]] = 5
+        forward = _with_checks(forward, rows, primary, same, n_poses)
+    if position_only:
+        status[(status == 0) & ~reached] = 4
+    partner = np.full((n_poses, 2), np.nan)
+    if partner_search:
+        search, start = fold_partner_start(lam, det)
+        rows = np.flatnonzero((status == 0) & search)
+        if rows.size:
+            targets = [np.reshape(np.broadcast_to(np.asarray(value, dtype=float), shape), n_poses)[rows]
+                       for value in ((x_M, z_M) if position_only else (x_M, z_M, beta))]
+            if shape == ():
+                targets = [float(value[0]) for value in targets]
+                starts = (float(start[rows[0], 0] * L_d + clamps), float(start[rows[0], 1] * L_d + clamps))
+            else:
+                starts = (start[rows, 0] * L_d + clamps, start[rows, 1] * L_d + clamps)
+            other = inverse_kinematics_numerical(targets[0], targets[1], None if position_only else targets[2],
+                                                 initial=starts, reach_tol=reach_tol, partner_search=False, **options)
+            found = np.stack([np.ravel(other.L_a), np.ravel(other.L_b)], axis=1)
+            with np.errstate(invalid="ignore"):
+                good = ((np.ravel(other.status) == 0) & (np.abs(found - lengths[rows]).max(axis=1) > _SAME_SOLUTION * L_d)
+                        & (np.ravel(other.residual) <= residual[rows] + reach_tol))
+            partner[rows[good]] = found[good]
+    success = status == 0
+    ambiguous = success & (np.isfinite(partner).all(axis=1) | (reached & (det < 0)))
+
+    def shaped(value):
+        return unwrap(value.reshape(shape + value.shape[1:]))
+
+    return replace(result, status=shaped(status), success=shaped(success), message=batch_message(status, NUMERICAL_IK_STATUS),
+                   reached=shaped(reached), position_det=shaped(det), ambiguous=shaped(ambiguous), partner=shaped(partner),
+                   forward=forward, reach_tol=reach_tol)
+
+
+def _with_checks(forward, rows, primary, same, n_poses):
+    """The IK's ForwardResult with the checks of ``primary`` (forward_kinematics at the solution) at ``rows``."""
+    shape = np.shape(forward.x_M)
+    changes = {}
+    for name in ("status", "success", "self_contact", "panel_contact", "platform_contact", "stable", "stability_index",
+                 "checked", "continuation_steps"):
+        values = np.array(np.reshape(getattr(forward, name), n_poses))
+        values[rows] = np.asarray(getattr(primary, name))
+        changes[name] = values
+    changes["status"][rows[~same]] = 9                          # another equilibrium than the primary branch's
+    changes["success"][rows[~same]] = False
+    changes["message"] = batch_message(changes["status"], fk.STATUS_MESSAGES)
+    return replace(forward, **{key: (value if key == "message" else unwrap(value.reshape(shape)))
+                               for key, value in changes.items()})
 
 
 def _is_number(value):
@@ -876,12 +1100,23 @@ def _single(x_M, z_M, beta, position_only, L_d, geometry, weight, k, initial, xt
             start = initial
         lam_a, lam_b = (start[0] - clamps) / L_d, (start[1] - clamps) / L_d
         theta = lam_a - lam_b
-        couple = -theta * (1.0 / lam_a + ratio / lam_b) / omega
-        m = model.m
-        u = np.empty(model.size)
-        u[:m] = -theta * grid.nodes[1:-1]
-        u[m:2 * m] = u[:m]
-        u[2 * m:] = (theta, couple * math.cos(theta), -couple * math.sin(theta))
+        u = None
+        if abs(theta) > fk.verified_limit_one(lam_a, lam_b, omega, ratio, grid.n_nodes):
+            # Beyond the verified region a cold start may lead to another equilibrium (or none):
+            # start from the primary branch there.
+            primary = fk.forward_kinematics(float(start[0]), float(start[1]), L_d=L_d, platform_width=width,
+                                            base_clamp=base, platform_clamp=tip, stiffness_ratio=ratio,
+                                            n_nodes=grid.n_nodes)
+            if primary.converged:
+                phi = np.asarray(primary.phi_nodes)
+                u = model.state(phi, -float(phi[0, -1]), *(np.asarray(primary.force) * L_d**2).tolist())
+        if u is None:
+            couple = -theta * (1.0 / lam_a + ratio / lam_b) / omega
+            m = model.m
+            u = np.empty(model.size)
+            u[:m] = -theta * grid.nodes[1:-1]
+            u[m:2 * m] = u[:m]
+            u[2 * m:] = (theta, couple * math.cos(theta), -couple * math.sin(theta))
     status, nit, u, lam_a, lam_b, jacobian, tangent = _solve_one(
         model, target, scale, lam_a, lam_b, omega, ratio, base / L_d, tip / L_d, warm, u, xtol / L_d, ftol, max_iter
     )
@@ -962,7 +1197,9 @@ def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geo
         shape_A=None, shape_B=None, phi_nodes=phi if forward_ok else np.full((2, model.n), nan),
         continuation=(np.array(L_d), lam, tangent_phi, tangent[2 * model.m:] if forward_ok else np.full((3, 2), nan),
                       np.array(geometry, dtype=float)),
-        jacobian=jacobian_mm,
+        jacobian=jacobian_mm, converged=np.bool_(forward_ok), self_contact=np.False_, panel_contact=np.False_,
+        platform_contact=np.False_, stable=np.bool_(forward_ok), stability_index=np.int64(0 if forward_ok else -1),
+        checked=np.False_, continuation_steps=np.int64(0),
     )
     lengths = (nan, nan) if status == 2 else (L_d * lam_a + base + tip, L_d * lam_b + base + tip)
     error = np.array([reached_x - x_M, reached_z - z_M, nan if position_only else reached_beta - beta])
@@ -993,8 +1230,10 @@ def _result(out, L_d, geo, geometry, offsets, target, scale, grid, shape, nfev, 
     forward_ok = started & (residual <= limit)
     forward_status = np.where(forward_ok, 0, np.where(started, 3, 2))
     residual = np.where(np.isfinite(residual), residual, np.nan)
+    false = np.zeros(lam.shape[0], dtype=bool)
+    checks = (false, false, false, forward_ok, np.where(forward_ok, 0, -1), false, np.zeros(lam.shape[0], dtype=int))
     forward = fk.forward_result(phi, globals_, lam, L_d, geometry, grid, forward_ok, forward_status, residual, out.nit,
-                          shape, False)
+                                shape, False, checks=checks)
     jacobian = out.jacobian.copy()
     jacobian[:, 2] /= L_d[:, None]                             # d beta / d L (rad/mm)
     jacobian[~forward_ok] = np.nan
