@@ -226,6 +226,7 @@ def _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
     :mod:`flexpanel.forward`): the closed form is applied to the target minus that
     shift, and the clamps added back to its lengths.
     """
+    target = (x_M, z_M, beta)
     try:
         if position_only:
             beta = backbone_arc(x_M - base, z_M, L_d).theta
@@ -234,8 +235,10 @@ def _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
             z_M = z_M + tip * np.sin(beta)
         L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
     except ValueError:
-        if np.any(np.asarray(x_M) - base <= 0):
-            raise                                               # x_M > 0 (Eq 15) is still required
+        x_M, z_M, beta = target
+        # x_M beyond the base clamp (Eq 15's x_M > 0) is still required, and a tip angle within a turn.
+        if np.any(np.asarray(x_M) - base <= 0) or not (position_only or np.all(np.abs(beta) <= 2 * np.pi)):
+            raise
         return _extended_start(x_M, z_M, beta, position_only, k, L_d, base, tip)
     return L_a + (base + tip), L_b + (base + tip)
 
