@@ -42,6 +42,28 @@ equations R(u, theta) = 0 (u the nodal angles, beta and p; theta the elastic len
 w / L_d and kappa): du/dtheta = -(dR/du)^-1 dR/dtheta, with the same block elimination as
 Newton's method, and the pose's derivatives by the chain rule (see :func:`_pose_sensitivity`).
 
+Which equilibrium (``branch``, ``check``; :mod:`flexpanel.equilibrium.reliability`): the
+equations have more than one solution once the panels differ much in length, and Newton's
+method from the constant-curvature start converges to whichever attracts it. ``success``
+means the physical pose:
+
+- the **primary branch**, the equilibrium connected to the pose of equal (elastic)
+  lengths by continuous changes of the lengths (for a platform width w != L_d: to the
+  straight pose through the width at equal lengths first). A cold solve lands on it
+  inside the verified region |theta| <= theta_v(lambda_s) (the docstring of
+  :func:`forward_kinematics`); beyond it the primary branch is reached by continuation
+  from the region's boundary, all poses of a batch together;
+- **contact-free**: no panel crosses itself, the other panel or the platform AB other
+  than at its own end (the model has no contact: such a pose is kept, flagged, and not a
+  success);
+- **stable**: the second variation of the bending energy under the closure is positive
+  definite (the index from the KKT matrix's inertia; ``stability_index``).
+
+Inside the verified region the primary branch was found contact-free and stable at every
+verification point, so cold solves there (the paper's range) are not checked again; every
+other pose is (warm starts, continued poses, ``branch="nearest"`` beyond the region, node
+counts outside those verified, or ``check="always"``).
+
 Discretisation: Chebyshev–Lobatto collocation of each panel (:mod:`flexpanel.collocation`),
 tip positions by Clenshaw–Curtis quadrature; Newton's method with the analytic
 Jacobian, each panel's block eliminated so that only a 3 x 3 system in (beta, p_x, p_z)
@@ -138,8 +160,11 @@ class PanelShape:
 class ForwardResult:
     """The equilibrium pose for each pair of panel lengths (see :func:`forward_kinematics`).
 
-    Pose quantities are nan where ``success`` is False. Arrays have the broadcast shape
-    of the inputs (numpy scalars for scalar inputs), with trailing axes where noted.
+    ``success`` is True only for the physical pose: converged, on the primary branch,
+    contact-free and stable. Pose quantities are nan where the iteration did not converge
+    (status 1-4); a converged pose that fails a check (status 5-9) keeps its values, so
+    that it can be inspected. Arrays have the broadcast shape of the inputs (numpy
+    scalars for scalar inputs), with trailing axes where noted.
 
     Attributes
     ----------
@@ -185,6 +210,26 @@ class ForwardResult:
     geometry_parameters : tuple of str
         :data:`GEOMETRY_PARAMETERS`: ("platform_width", "base_clamp", "platform_clamp",
         "stiffness_ratio").
+    converged : ndarray of bool
+        Newton's method converged to a solution of the equations (status 0 or 5-9).
+    self_contact, panel_contact, platform_contact : ndarray of bool
+        A panel crosses itself; the panels cross each other; a panel crosses the
+        platform segment AB other than at its own end
+        (:func:`flexpanel.equilibrium.reliability.contact`).
+    stable : ndarray of bool
+        The second variation of the energy is positive definite on the constraints
+        (:func:`flexpanel.equilibrium.reliability.stability`).
+    stability_index : ndarray of int
+        Its number of unstable directions (0 stable; -1 where not converged).
+    checked : ndarray of bool
+        Whether contact and stability were computed for the pose; where False (cold
+        solves inside the verified region) they are the verification's result: no
+        contact, stable.
+    continuation_steps : ndarray of int
+        Warm-started solves spent beyond the cold one (0 inside the verified region).
+
+    For results made by :func:`flexpanel.inverse_kinematics_numerical` (its ``forward``)
+    the check fields are filled in the same way (computed beyond the verified region).
 
     With the clamps of :func:`forward_kinematics`, ``A`` and ``B`` are the panels' ends on
     the platform (the ends of the platform clamps), ``phi_nodes`` the angles on the
@@ -958,6 +1003,17 @@ def forward_kinematics(
         shape (..., 3, 4) (order in ``geometry_parameters``), by the implicit-function
         theorem on the converged equations (one more evaluation of their Jacobian,
         about a Newton iteration's cost; no finite differences).
+    branch : {"primary", "nearest"}
+        For cold solves (no ``initial``, or its failed poses): "primary" (default) solves
+        inside the verified region cold and beyond it by continuation from the region's
+        boundary (Notes); "nearest" is the plain Newton iteration from the
+        constant-curvature start, whatever equilibrium it converges to (beyond the
+        verified region it is reported as status 9, never as a success). A warm start
+        follows the caller's path: its branch is the previous solution's.
+    check : {"auto", "always"}
+        "auto" (default) computes contact and stability for every pose except cold
+        solves inside the verified region (where the verification found the primary
+        branch contact-free and stable); "always" for every pose.
 
     Returns
     -------
@@ -965,8 +1021,10 @@ def forward_kinematics(
         ``x_M``, ``z_M`` (mm, Eq 9), ``beta`` (rad, Eq 10), ``success``, ``status``,
         ``message``, ``residual``, ``nit``, ``force`` (1/mm^2 per unit EI_A),
         ``moment_A``, ``moment_B`` (1/mm per unit EI), tip points ``A``, ``B`` (mm),
-        ``shape_A``, ``shape_B``, ``phi_nodes`` and, with ``jacobian``, ``jacobian``
-        and ``geometry_jacobian``.
+        ``shape_A``, ``shape_B``, ``phi_nodes``, the checks (``converged``,
+        ``self_contact``, ``panel_contact``, ``platform_contact``, ``stable``,
+        ``stability_index``, ``checked``, ``continuation_steps``) and, with
+        ``jacobian``, ``jacobian`` and ``geometry_jacobian``.
 
     Raises
     ------
@@ -978,9 +1036,41 @@ def forward_kinematics(
 
     Notes
     -----
-    A pose that does not converge (or whose iteration runs away, e.g. far outside the
-    paper's range) has ``success`` False, a nonzero ``status`` and nan pose values; the
-    other poses of the batch are unaffected.
+    ``success`` is True only for a converged, contact-free, stable pose on the primary
+    branch (:data:`STATUS_MESSAGES`: 1-4 did not converge and have nan pose values; 5-9
+    converged to a pose that is not physical or not verified, whose values are kept);
+    the other poses of a batch are unaffected.
+
+    **The verified region.** In units of U = min(w, L_d) (w the platform width; U = L_d
+    for the paper's robot), with theta = (l_a - l_b) / U and lambda_s = min(l_a, l_b) / U on
+    the elastic lengths l = L - base_clamp - platform_clamp (the clamps cancel in the
+    equations), a cold solve lands on the primary branch for |theta| <= theta_v(lambda_s):
+
+    - theta_v = 2 for 0.1 <= lambda_s <= 10, and 0.9 for 0.02 <= lambda_s <= 20
+      (stiffness_ratio 1); with a stiffness ratio in [0.5, 2] other than 1, 1.8 for
+      0.2 <= lambda_s <= 5 and 0.8 for 0.05 <= lambda_s <= 20;
+    - with w != L_d, for w / L_d in [0.5, 2] and panels long enough to bridge the
+      difference, min(l) / L_d >= max(0.8 g^(1/2), 0.6 g^(1/3)), g = |w / L_d - 1| (below,
+      the pose of equal lengths folds in the width);
+    - elsewhere theta_v = 0 (continuation from equal lengths).
+
+    For the paper's robot (L_d = 210 mm): |L_a - L_b| <= 420 mm for min(L) >= 21 mm; the
+    paper's range (|L_a - L_b| <= 250 mm, 150 <= L <= 400 mm) is always cold. The rule
+    was verified against continuation from equal lengths in steps of 0.02 L_d, with this
+    model: VERIFICATION_SUMMARY. Units: the rule in units of L_d fails for w = L_d / 2
+    (theta* = 1.96 at lambda_s = 10, 0.78 at 20) and in units of w for w = 2 L_d
+    (theta* = 1.96 L_d at l_s = 20 L_d), while min(w, L_d) holds for both.
+
+    **Beyond it** the primary branch is reached by continuation: a cold solve at the
+    region's boundary (the shorter panel as given, the longer one theta_v U longer),
+    then the longer panel grown to its length in equal steps of at most 0.5 U, each a
+    warm start of the previous one (all poses of a batch together); a step that fails is
+    retried with half the step, up to 3 times (then status 4). This costs
+    ceil((|theta| - theta_v) / 0.5) more solves (2.4x a cold solve at theta = 3, about 16x
+    at theta = 12). Continuation fails for panels shorter than about 0.01 L_d.
+
+    A warm start (``initial``) is the caller's path and is not moved to the primary
+    branch; its result is checked for contact and stability (``checked`` True).
 
     Examples
     --------

@@ -319,28 +319,58 @@ def inverse_kinematics_numerical(
         equations and their Jacobian for every pose still iterating).
     n_nodes : int
         Collocation nodes per panel of the forward model.
+    reach_tol : float
+        ``reached`` is residual <= reach_tol (mm), default 1e-6 mm: the forward model is
+        accurate to ~1e-10 mm in the paper's range and xtol is 1e-9 mm, so a target the
+        model reaches is met to < 1e-8 mm.
+    partner_search : bool
+        Look for a second length pair where one is possible (beyond or near the fold of
+        the position map; never in the paper's range): ``ambiguous`` and ``partner``.
 
     Returns
     -------
     NumericalIKResult
         ``L_a``, ``L_b`` (mm), ``success``, ``status``, ``message``, the reached pose
         ``x_M``, ``z_M``, ``beta``, ``pose_error``, ``residual`` (mm), ``nit``,
-        ``nfev``, ``jacobian`` and ``forward``.
+        ``nfev``, ``jacobian``, ``forward``, ``reached``, ``position_det``,
+        ``ambiguous`` and ``partner``.
 
     Raises
     ------
     ValueError
         Naming the input: non-finite targets; L_d, k, angle_weight, xtol, ftol,
-        platform_width or stiffness_ratio not a positive number, a clamp negative;
-        max_iter not a positive integer, starting lengths <= 0 (or not longer than the
-        clamps), or a target the closed-form start refuses (see
-        :func:`flexpanel.inverse_kinematics`).
+        platform_width, stiffness_ratio or reach_tol not a positive number, a clamp
+        negative; max_iter not a positive integer, starting lengths <= 0 (or not longer
+        than the clamps), or, for the closed-form start, x_M not beyond the base clamp
+        or a target tip angle of more than a turn (see :func:`flexpanel.inverse_kinematics`).
 
     Notes
     -----
-    A pose whose iteration fails has ``success`` False and a nonzero ``status``; the
-    other poses of a batch are unaffected. The lengths are exact for the model to the
-    forward model's own accuracy (about 1e-10 mm) plus ``xtol``.
+    ``success`` (status 0) means: converged, the target reached for a position-only
+    target (for a full pose, the least-squares fit converged: see ``reached``), and the
+    solution's pose on the primary branch and physical (:func:`flexpanel.forward_kinematics`).
+    Inside the forward model's verified region (the paper's range) that is established by
+    its verification; beyond it the forward model is solved at the solution's lengths,
+    and the solution must be its pose (else status 6) and contact-free and stable (else
+    status 5; ``forward`` then carries that pose's checks). A pose whose iteration fails
+    has ``success`` False and a nonzero ``status``; the other poses of a batch are
+    unaffected. The lengths are exact for the model to the forward model's own accuracy
+    (about 1e-10 mm) plus ``xtol``.
+
+    Starts: a cold start beyond the verified region (|theta| > theta_v, e.g. starting
+    lengths with |L_a - L_b| > 2 L_d) starts from the forward model's primary branch
+    there, which it reaches by continuation (a constant-curvature start fails or lands on
+    another equilibrium there). Where the closed form refuses a target because it is beyond
+    the arc's reach, |z_M + L_d/2| > x_M (Eq 15's range; tip angles beyond a quarter
+    turn), or because a length comes out <= 0, the start is Eqs 18-22 on the arc beyond
+    that range, with |k beta / 2| held below 0.9 L_m.
+
+    Uniqueness: the position map (L_a, L_b) -> (x_M, z_M) folds on |theta| =
+    theta_f(lambda_s) (det d(x_M, z_M)/dL = 0; rank 1 even for the full pose, so the
+    tip angle does not resolve it). Beyond the fold a second length pair reaches the same
+    pose; ``position_det`` gives the side, ``partner`` the other pair where found. For a
+    whole range of lengths, :func:`flexpanel.equilibrium.reliability.range_is_unique`
+    tells whether it is free of the fold (the paper's box [150, 400]^2 mm is).
 
     Examples
     --------
