@@ -165,7 +165,8 @@ def test_warm_starts_along_a_path_predict_to_first_order():
     first = forward_kinematics(300.0, 200.0, L_d=L_D)
     second = forward_kinematics(301.5, 200.5, L_d=L_D, initial=first)       # plain warm start
     third = forward_kinematics(303.0, 201.0, L_d=L_D, initial=second)       # with the predictor
-    assert first.continuation is None and second.continuation is not None
+    # A cold result records its lengths but no derivative (nan): the first warm start has no predictor.
+    assert np.isnan(first.continuation[2]).all() and np.isfinite(second.continuation[2]).all()
     assert third.nit < second.nit
     cold = forward_kinematics(303.0, 201.0, L_d=L_D)
     assert abs(third.x_M - cold.x_M) < 1e-10 and abs(third.z_M - cold.z_M) < 1e-10

@@ -194,11 +194,11 @@ class ForwardResult:
     phi_nodes : ndarray, shape (..., 2, n_nodes)
         Tangent angles of panels A and B at the collocation nodes (for warm starts).
     continuation : tuple or None
-        For a warm-started solve (or one with ``jacobian=True``): L_d, the elastic lengths
-        solved for and the derivatives of the solution with respect to them
-        (dimensionless, internal), and the geometry (platform_width, base_clamp,
-        platform_clamp, stiffness_ratio), with which the next warm start predicts its
-        starting state to first order.
+        L_d, the elastic lengths solved for and, for a warm-started solve (or one with
+        ``jacobian=True``), the derivatives of the solution with respect to them
+        (dimensionless, internal; nan for a cold solve), and the geometry
+        (platform_width, base_clamp, platform_clamp, stiffness_ratio), with which the next
+        warm start predicts its starting state to first order.
     jacobian : ndarray, shape (..., 3, 2), or None
         With ``jacobian=True``: d(x_M, z_M, beta)/d(L_a, L_b), mm/mm and rad/mm, exact
         (implicit-function theorem on the converged equations); nan where ``success``
@@ -227,6 +227,12 @@ class ForwardResult:
         contact, stable.
     continuation_steps : ndarray of int
         Warm-started solves spent beyond the cold one (0 inside the verified region).
+    primary : ndarray of bool
+        The pose is known to be on the primary branch: a cold solve inside the verified
+        region or continued from it, or a warm start that follows such a pose (lengths
+        within L_d / 4 of it, the same L_d and geometry). A warm start from anything else
+        may be on another branch (its checks still run); ``branch="nearest"`` beyond the
+        region is not.
 
     For results made by :func:`flexpanel.inverse_kinematics_numerical` (its ``forward``)
     the check fields are filled in the same way (computed beyond the verified region).
@@ -265,6 +271,7 @@ class ForwardResult:
     stability_index: np.ndarray | None = field(default=None, repr=False)
     checked: np.ndarray | None = field(default=None, repr=False)
     continuation_steps: np.ndarray | None = field(default=None, repr=False)
+    primary: np.ndarray | None = field(default=None, repr=False)
 
 
 def _positive_lengths(name, value):
@@ -777,13 +784,17 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=F
     """Constant-curvature guess, or the state of a previous result (warm start).
 
     Poses of ``initial`` that failed (nan) start from the constant-curvature guess; with
-    ``with_unusable`` their mask (M,) bool is returned too (all True without ``initial``).
+    ``with_unusable`` their mask (M,) bool is returned too (all True without ``initial``), and
+    the mask of poses that follow a primary-branch pose of ``initial`` (``primary``) by at most
+    a quarter of L_d in the lengths, with the same L_d and geometry.
     The tip angle of a previous state is its own (unwrapped, -phi at the tips), not the
     result's ``beta`` (wrapped by arctan2).
     """
     if initial is None:
         phi, globals_ = _constant_curvature(lam, geo, grid)
-        return (phi, globals_, np.ones(lam.shape[0], dtype=bool)) if with_unusable else (phi, globals_)
+        if with_unusable:
+            return phi, globals_, np.ones(lam.shape[0], dtype=bool), np.zeros(lam.shape[0], dtype=bool)
+        return phi, globals_
     if not isinstance(initial, ForwardResult):
         raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
     n_poses = lam.shape[0]
@@ -792,7 +803,11 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=F
     if shape == () and previous.shape == (2, grid.n_nodes):
         state = _one_previous_state(previous, initial, lam, L_d, geometry)
         if state is not None:
-            return state + (np.zeros(1, dtype=bool),) if with_unusable else state
+            phi, globals_, near = state
+            if not with_unusable:
+                return phi, globals_
+            tracked = near and initial.primary is not None and bool(initial.primary)
+            return phi, globals_, np.zeros(1, dtype=bool), np.array([tracked])
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
@@ -806,8 +821,9 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=F
             f"input shape {shape}"
         ) from None
     globals_[:, 1:] *= L_d[:, None] ** 2                      # to units of EI_A / L_d^2
+    near = np.zeros(n_poses, dtype=bool)
     if initial.continuation is not None and n_previous == grid.n_nodes:
-        _predict(phi, globals_, lam, L_d, geometry, initial.continuation, shape)
+        near = _predict(phi, globals_, lam, L_d, geometry, initial.continuation, shape)
     unusable = ~(np.isfinite(phi).all(axis=(1, 2)) & np.isfinite(globals_).all(axis=1))
     if unusable.any():
         cold_phi, cold_globals = _constant_curvature(lam[unusable], geo[unusable], grid)
@@ -815,7 +831,14 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=F
     # The boundary conditions hold exactly in every iterate.
     phi[..., 0] = 0.0
     phi[..., -1] = -globals_[:, :1]
-    return (phi, globals_, unusable) if with_unusable else (phi, globals_)
+    if not with_unusable:
+        return phi, globals_
+    tracked = near & ~unusable
+    if initial.primary is None:
+        tracked[:] = False
+    else:
+        tracked &= as_batch(np.asarray(initial.primary, dtype=bool), shape, 0)
+    return phi, globals_, unusable, tracked
 
 
 def _one_previous_state(previous, initial, lam, L_d, geometry):
@@ -826,18 +849,20 @@ def _one_previous_state(previous, initial, lam, L_d, geometry):
     scale = float(L_d[0]) ** 2
     globals_ = np.array([[-phi[0, 0, -1], force[0] * scale, force[1] * scale]])
     continuation = initial.continuation
+    near = False
     if continuation is not None and len(continuation) == 5 and np.ndim(continuation[0]) == 0:
         previous_L_d, previous_lam, d_phi, d_globals, previous_geometry = continuation
         change = lam[0] - previous_lam
-        if (float(previous_L_d) == float(L_d[0]) and float(np.abs(change).max()) <= 0.25
-                and (previous_geometry == geometry[0]).all()):
+        near = (float(previous_L_d) == float(L_d[0]) and float(np.abs(change).max()) <= 0.25
+                and bool((previous_geometry == geometry[0]).all()))
+        if near and np.isfinite(d_phi).all() and np.isfinite(d_globals).all():
             phi[0] += d_phi @ change
             globals_[0] += d_globals @ change
     if not (np.isfinite(phi).all() and np.isfinite(globals_).all()):
         return None
     phi[0, :, 0] = 0.0
     phi[0, :, -1] = -globals_[0, 0]
-    return phi, globals_
+    return phi, globals_, near
 
 
 def as_batch(values, shape, trailing):
@@ -854,21 +879,26 @@ def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
 
     Applied only where the previous solve used the same L_d and geometry and the lengths
     moved by less than a quarter of L_d (beyond that the plain previous state is the safer start).
+    Returns that mask (M,) bool (where the derivative is known, it is applied there).
     """
+    near = np.zeros(lam.shape[0], dtype=bool)
     if len(continuation) != 5:
-        return
+        return near
     try:
         previous_L_d, previous_lam, d_phi, d_globals, previous_geometry = (
             as_batch(a, shape, trailing) for a, trailing in zip(continuation, (0, 1, 3, 2, 1))
         )
     except ValueError:
-        return
+        return near
     change = lam - previous_lam
-    usable = (previous_L_d == L_d) & (np.abs(change).max(axis=1) <= 0.25) & (previous_geometry == geometry).all(axis=1)
-    usable &= np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        near = ((previous_L_d == L_d) & (np.abs(change).max(axis=1) <= 0.25)
+                & (previous_geometry == geometry).all(axis=1))
+    usable = near & np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
     if usable.any():
         phi[usable] += (d_phi[usable] @ change[usable, None, :, None])[..., 0]
         globals_[usable] += (d_globals[usable] @ change[usable, :, None])[..., 0]
+    return near
 
 
 def _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
@@ -1131,30 +1161,33 @@ def forward_kinematics(
     # solution's derivative with respect to the lengths, for the next step's predictor
     # (with ``jacobian`` the exact one at the solution replaces it below).
     path = initial is not None and not jacobian
-    phi, globals_, cold = initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=True)
+    phi, globals_, cold, tracked = initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=True)
     status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
     steps = np.zeros(n_poses, dtype=int)
     if path:
         tangent_phi = np.full(phi.shape + (2,), np.nan)
         tangent_globals = np.full((n_poses, 3, 2), np.nan)
     tangents = (tangent_phi, tangent_globals) if path else None
-    # Cold poses: the region rule, and continuation beyond it (branch="primary").
-    checked = np.zeros(n_poses, dtype=bool) if initial is None else ~cold
+    # Cold poses: the region rule, and continuation beyond it (branch="primary"). Warm poses that
+    # follow a primary-branch pose (tracked) stay on it; inside the region they are not checked.
+    if n_poses == 1:
+        limit = np.array([verified_limit_one(float(lam[0, 0]), float(lam[0, 1]), float(geo[0, 0]),
+                                             float(geo[0, 2]), grid.n_nodes)])
+    else:
+        limit = verified_limit(lam, geo, grid.n_nodes)
+    inside = np.abs(lam[:, 0] - lam[:, 1]) <= limit * (1 + 1e-12)
+    primary = (cold & (inside | (branch == "primary"))) | tracked
+    checked = ~(primary & inside)
     unverified = np.zeros(n_poses, dtype=bool)
-    continued = outside = None
+    continued = None
     solve_lam = lam
     if initial is None or cold.any():
         rows = np.flatnonzero(cold) if initial is not None else np.arange(n_poses)
-        if n_poses == 1:
-            limit = np.array([verified_limit_one(float(lam[0, 0]), float(lam[0, 1]), float(geo[0, 0]),
-                                                 float(geo[0, 2]), grid.n_nodes)])
-        else:
-            limit = verified_limit(lam[rows], geo[rows], grid.n_nodes)
         theta = lam[rows, 0] - lam[rows, 1]
-        outside = ~(np.abs(theta) <= limit * (1 + 1e-12))
+        outside = ~inside[rows]
+        limit = limit[rows]
         if branch == "nearest":
             unverified[rows[outside]] = True
-            checked[rows[outside]] = True
         elif outside.any():
             # Cold at the region's boundary: the shorter panel as given, the longer theta_v L_d longer.
             continued = rows[outside]
@@ -1166,7 +1199,6 @@ def forward_kinematics(
             phi[continued], globals_[continued] = _constant_curvature(start_lam, geo[continued], grid)
             solve_lam = lam.copy()
             solve_lam[continued] = start_lam
-            checked[continued] = True
     # Newton's method is vectorised over the poses; large batches go in chunks (newton_batch).
     status[:], nit[:] = newton_batch(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents)
     if continued is not None:
@@ -1185,6 +1217,7 @@ def forward_kinematics(
     residual = residuals(phi, globals_, lam, geo, grid)
     status[(status == 0) & ~(residual <= residual_limit(grid))] = 3
     converged = status == 0
+    primary &= converged
     failing = converged & checked
     selfc, panels, platform, stable, index = physical_checks(
         phi, globals_, lam, geo, geometry[:, 1:3] / L_d[:, None], grid, failing)
@@ -1208,8 +1241,14 @@ def forward_kinematics(
         tangent_phi, tangent_globals = sens_phi[..., :2], sens_globals[..., :2]
     if path or jacobian:
         changes["continuation"] = continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, converged, shape)
+    else:
+        # A cold solve's result records the lengths it solved for (so that a warm start from it
+        # knows how far it moves), without the derivative (nan: no predictor from it).
+        changes["continuation"] = (L_d.reshape(shape), lam.reshape(shape + (2,)),
+                                   np.full(shape + phi.shape[1:] + (2,), np.nan), np.full(shape + (3, 2), np.nan),
+                                   geometry.reshape(shape + (4,)))
     return forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
-                          checks=(selfc, panels, platform, stable, index, checked, steps), extra=changes)
+                          checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=changes)
 
 
 def verified_nodes(n_nodes):
@@ -1431,7 +1470,7 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, r
     """Turn the dimensionless solution into a ForwardResult in mm, nan where it did not converge.
 
     ``checks`` = (self contact, panel contact, platform contact, stable, stability index,
-    checked, continuation steps), (M,) arrays, or None (the fields are then None);
+    checked, continuation steps, primary), (M,) arrays, or None (the fields are then None);
     ``extra``: further fields (continuation, jacobian, ...) by name.
     """
     success = status == 0
@@ -1489,7 +1528,7 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, r
 
 #: The ForwardResult fields of :func:`forward_result`'s ``checks``, in order.
 _CHECK_FIELDS = ("self_contact", "panel_contact", "platform_contact", "stable", "stability_index", "checked",
-                 "continuation_steps")
+                 "continuation_steps", "primary")
 
 
 def _panel_shape(phi, elastic, base_z, base, tip, grid, n_points, shape, clamped):

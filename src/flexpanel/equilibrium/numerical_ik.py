@@ -90,6 +90,7 @@ _SAME_SOLUTION = 1e-3
 # The fold table's range of lambda_s and its smallest theta_f (theta_f rises with lambda_s):
 # below PARTNER_BAND times it, inside the range, with det > 0, no partner is possible.
 _FOLD_LOW, _FOLD_HIGH, _FOLD_MIN = float(FOLD_TABLE[0, 0]), float(FOLD_TABLE[-1, 0]), float(FOLD_TABLE[0, 1])
+_FOLD_ROWS = [(math.log(row[0]), row[1]) for row in FOLD_TABLE.tolist()]
 
 # Levenberg-Marquardt damping: none while steps succeed (Gauss-Newton), raised
 # tenfold from this value after each rejected step, and a failure beyond the limit.
@@ -498,8 +499,8 @@ def _general(x_M, z_M, beta, *, L_d, platform_width, base_clamp, platform_clamp,
     else:
         forward_start = None if previous is None else previous.forward
         try:
-            phi, globals_, cold = fk.initial_state(lam, L_d_batch, geo, geometry_batch, grid, forward_start, shape,
-                                                   with_unusable=True)
+            phi, globals_, cold, _ = fk.initial_state(lam, L_d_batch, geo, geometry_batch, grid, forward_start, shape,
+                                                      with_unusable=True)
         except ValueError:
             raise ValueError(f"initial of shape {np.shape(previous.L_a)} does not broadcast to the target shape "
                              f"{shape}") from None
@@ -519,6 +520,10 @@ def _general(x_M, z_M, beta, *, L_d, platform_width, base_clamp, platform_clamp,
             out, part, lam[part], geo[part], offsets, target[part], scale, grid, chunk_base, chunk_phi,
             chunk_globals, xtol / L_d, ftol, max_iter,
         )
+    if previous is None:
+        out.primary[:] = True
+    elif previous.forward.primary is not None:
+        out.primary[:] = fk.as_batch(np.asarray(previous.forward.primary, dtype=bool), shape, 0)
     return _result(out, L_d_batch, geo, geometry_batch, offsets, target, scale, grid, shape, nfev,
                    weight if not position_only else float("nan"), geometry)
 
@@ -571,7 +576,8 @@ def _assess(result, x_M, z_M, beta, options, reach_tol, partner_search):
             lam_a, lam_b = (float(result.L_a) - clamps) / L_d, (float(result.L_b) - clamps) / L_d
             theta, short = abs(lam_a - lam_b), min(lam_a, lam_b)
             inside = theta <= fk.verified_limit_one(lam_a, lam_b, width / L_d, ratio, n_nodes)
-            no_partner = det > 0 and _FOLD_LOW <= short <= _FOLD_HIGH and theta <= PARTNER_BAND * _FOLD_MIN
+            no_partner = det > 0 and _FOLD_LOW <= short <= _FOLD_HIGH and (
+                theta <= PARTNER_BAND * _FOLD_MIN or theta <= PARTNER_BAND * _fold_theta_one(short))
             if not inside or not (no_partner or not partner_search or (position_only and not reached)):
                 return _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search)
             if position_only and not reached:
@@ -581,6 +587,15 @@ def _assess(result, x_M, z_M, beta, options, reach_tol, partner_search):
                        ambiguous=np.bool_(status == 0 and reached and det < 0), partner=np.full(2, np.nan),
                        reach_tol=reach_tol)
     return _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search)
+
+
+def _fold_theta_one(lam_short):
+    """:func:`flexpanel.equilibrium.reliability.position_fold_theta` for one lambda_s in the table's range (floats)."""
+    log_short = math.log(lam_short)
+    for (x0, y0), (x1, y1) in zip(_FOLD_ROWS, _FOLD_ROWS[1:]):
+        if log_short <= x1:
+            return y0 + (y1 - y0) * (log_short - x0) / (x1 - x0)
+    return _FOLD_ROWS[-1][1]
 
 
 def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
@@ -653,12 +668,13 @@ def _with_checks(forward, rows, primary, same, n_poses):
     shape = np.shape(forward.x_M)
     changes = {}
     for name in ("status", "success", "self_contact", "panel_contact", "platform_contact", "stable", "stability_index",
-                 "checked", "continuation_steps"):
+                 "checked", "continuation_steps", "primary"):
         values = np.array(np.reshape(getattr(forward, name), n_poses))
         values[rows] = np.asarray(getattr(primary, name))
         changes[name] = values
     changes["status"][rows[~same]] = 9                          # another equilibrium than the primary branch's
     changes["success"][rows[~same]] = False
+    changes["primary"][rows[~same]] = False
     changes["message"] = batch_message(changes["status"], fk.STATUS_MESSAGES)
     return replace(forward, **{key: (value if key == "message" else unwrap(value.reshape(shape)))
                                for key, value in changes.items()})
@@ -720,7 +736,9 @@ def _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, 
                                 max_iter, grid)
     except ValueError:
         return None                                             # the closed form refuses: raise the general way
-    return _single_result(solution, nit, fk.dense_model(grid), x_M, z_M, beta, position_only, L_d, geometry, weight)
+    started = not isinstance(initial, NumericalIKResult) or bool(initial.forward.primary)
+    return _single_result(solution, nit, fk.dense_model(grid), x_M, z_M, beta, position_only, L_d, geometry, weight,
+                          started)
 
 
 def _same_model(previous, geometry, L_d, grid):
@@ -778,6 +796,7 @@ class _Solution:
         self.status = np.ones(n_poses, dtype=int)
         self.nit = np.zeros(n_poses, dtype=int)
         self.settle = np.zeros(n_poses, dtype=bool)            # state left at a non-converged iterate
+        self.primary = np.zeros(n_poses, dtype=bool)           # the iteration started on the primary branch
 
 
 def _linearise(phi, globals_, lam, geo, offsets, grid):
@@ -1179,7 +1198,7 @@ def _closed_form_start_scalar(x_M, z_M, beta, position_only, k, L_d, base, tip):
     return float(L_a) + base + tip, float(L_b) + base + tip
 
 
-def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geometry, weight):
+def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geometry, weight, started_primary=True):
     """The NumericalIKResult (and its ForwardResult) of :func:`_single`, built from floats."""
     width, base, tip, ratio = geometry
     grid = model.grid
@@ -1232,7 +1251,7 @@ def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geo
                       np.array(geometry, dtype=float)),
         jacobian=jacobian_mm, converged=np.bool_(forward_ok), self_contact=np.False_, panel_contact=np.False_,
         platform_contact=np.False_, stable=np.bool_(forward_ok), stability_index=np.int64(0 if forward_ok else -1),
-        checked=np.False_, continuation_steps=np.int64(0),
+        checked=np.False_, continuation_steps=np.int64(0), primary=np.bool_(forward_ok and started_primary),
     )
     lengths = (nan, nan) if status == 2 else (L_d * lam_a + base + tip, L_d * lam_b + base + tip)
     error = np.array([reached_x - x_M, reached_z - z_M, nan if position_only else reached_beta - beta])
@@ -1264,7 +1283,8 @@ def _result(out, L_d, geo, geometry, offsets, target, scale, grid, shape, nfev, 
     forward_status = np.where(forward_ok, 0, np.where(started, 3, 2))
     residual = np.where(np.isfinite(residual), residual, np.nan)
     false = np.zeros(lam.shape[0], dtype=bool)
-    checks = (false, false, false, forward_ok, np.where(forward_ok, 0, -1), false, np.zeros(lam.shape[0], dtype=int))
+    checks = (false, false, false, forward_ok, np.where(forward_ok, 0, -1), false, np.zeros(lam.shape[0], dtype=int),
+              forward_ok & out.primary)
     forward = fk.forward_result(phi, globals_, lam, L_d, geometry, grid, forward_ok, forward_status, residual, out.nit,
                                 shape, False, checks=checks)
     jacobian = out.jacobian.copy()
