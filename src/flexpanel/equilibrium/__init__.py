@@ -4,7 +4,9 @@
 - :mod:`.elastica`: one panel's collocation equations (Eq 1 with a general end force)
   and the exact solutions that test them (Bisshopp-Drucker, the pure-moment arc);
 - :mod:`.forward`: the forward kinematics (Eqs 1-10 as one boundary-value problem);
-- :mod:`.numerical_ik`: the forward model inverted by least squares.
+- :mod:`.numerical_ik`: the forward model inverted by least squares;
+- :mod:`.reliability`: which equilibrium is the physical pose (the primary branch's
+  verified region, contact, stability) and where the inverse kinematics is not unique.
 
 May import: :mod:`flexpanel._checks`, :mod:`flexpanel.backbone` (the closed-form start of the numerical IK).
 """

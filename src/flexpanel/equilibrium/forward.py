@@ -74,7 +74,7 @@ lengths are in units of L_d (forces in units of EI / L_d^2).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial import chebyshev
@@ -1281,7 +1281,8 @@ def min_bridge(omega):
 
 def verified_limit_one(lam_a, lam_b, omega, kappa, n_nodes):
     """:func:`verified_limit` for one pose, in Python floats (the same rule; theta_v in units of L_d)."""
-    if not (VERIFIED_WIDTH[0] <= omega <= VERIFIED_WIDTH[1] and VERIFIED_STIFFNESS[0] <= kappa <= VERIFIED_STIFFNESS[1]):
+    if not (VERIFIED_WIDTH[0] <= omega <= VERIFIED_WIDTH[1]
+            and VERIFIED_STIFFNESS[0] <= kappa <= VERIFIED_STIFFNESS[1]):
         return 0.0
     short = min(lam_a, lam_b)
     if omega != 1.0:

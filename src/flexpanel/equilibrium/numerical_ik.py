@@ -576,6 +576,8 @@ def _assess(result, x_M, z_M, beta, options, reach_tol, partner_search):
             lam_a, lam_b = (float(result.L_a) - clamps) / L_d, (float(result.L_b) - clamps) / L_d
             theta, short = abs(lam_a - lam_b), min(lam_a, lam_b)
             inside = theta <= fk.verified_limit_one(lam_a, lam_b, width / L_d, ratio, n_nodes)
+            unit = min(width / L_d, 1.0)                        # the fold table in units of min(w, L_d)
+            theta, short = theta / unit, short / unit
             no_partner = det > 0 and _FOLD_LOW <= short <= _FOLD_HIGH and (
                 theta <= PARTNER_BAND * _FOLD_MIN or theta <= PARTNER_BAND * _fold_theta_one(short))
             if not inside or not (no_partner or not partner_search or (position_only and not reached)):
@@ -635,7 +637,9 @@ def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
         status[(status == 0) & ~reached] = 4
     partner = np.full((n_poses, 2), np.nan)
     if partner_search:
-        search, start = fold_partner_start(lam, det)
+        unit = min(width / L_d, 1.0)                            # the fold table in units of min(w, L_d)
+        search, start = fold_partner_start(lam / unit, det)
+        start = start * unit
         rows = np.flatnonzero((status == 0) & search)
         if rows.size:
             targets = [np.reshape(np.broadcast_to(np.asarray(value, dtype=float), shape), n_poses)[rows]
@@ -649,7 +653,8 @@ def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
                                                  initial=starts, reach_tol=reach_tol, partner_search=False, **options)
             found = np.stack([np.ravel(other.L_a), np.ravel(other.L_b)], axis=1)
             with np.errstate(invalid="ignore"):
-                good = ((np.ravel(other.status) == 0) & (np.abs(found - lengths[rows]).max(axis=1) > _SAME_SOLUTION * L_d)
+                good = ((np.ravel(other.status) == 0)
+                        & (np.abs(found - lengths[rows]).max(axis=1) > _SAME_SOLUTION * L_d)
                         & (np.ravel(other.residual) <= residual[rows] + reach_tol))
             partner[rows[good]] = found[good]
     success = status == 0
@@ -658,9 +663,10 @@ def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
     def shaped(value):
         return unwrap(value.reshape(shape + value.shape[1:]))
 
-    return replace(result, status=shaped(status), success=shaped(success), message=batch_message(status, NUMERICAL_IK_STATUS),
-                   reached=shaped(reached), position_det=shaped(det), ambiguous=shaped(ambiguous), partner=shaped(partner),
-                   forward=forward, reach_tol=reach_tol)
+    return replace(result, status=shaped(status), success=shaped(success),
+                   message=batch_message(status, NUMERICAL_IK_STATUS), reached=shaped(reached),
+                   position_det=shaped(det), ambiguous=shaped(ambiguous), partner=shaped(partner), forward=forward,
+                   reach_tol=reach_tol)
 
 
 def _with_checks(forward, rows, primary, same, n_poses):

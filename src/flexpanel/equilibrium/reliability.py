@@ -8,9 +8,9 @@ use to return only the physical pose:
 - **The primary branch** (:func:`verified_theta`): the equilibrium connected to the
   pose of equal elastic lengths by continuous changes of the lengths. A cold solve (the
   constant-curvature start) lands on it where |theta| <= theta_v(lambda_s), with
-  theta = (l_a - l_b) / L_d and lambda_s = min(l_a, l_b) / L_d on the elastic lengths;
-  beyond, the forward model reaches it by continuation in the longer length from the
-  boundary of that region (:data:`CONTINUATION_STEP`, :data:`MAX_HALVINGS`).
+  theta = (l_a - l_b) / U and lambda_s = min(l_a, l_b) / U on the elastic lengths,
+  U = min(w, L_d); beyond, the forward model reaches it by continuation in the longer
+  length from the boundary of that region (:data:`CONTINUATION_STEP`, :data:`MAX_HALVINGS`).
 - **Contact** (:func:`contact`): the model has no contact, so a solution whose panels
   cross themselves, each other or the platform segment AB is not physical.
 - **Stability** (:func:`stability`): the second variation of the bending energy under the
@@ -21,6 +21,9 @@ use to return only the physical pose:
   :func:`range_is_unique`): the position map (L_a, L_b) -> (x_M, z_M) on the primary
   branch folds at |theta| = theta_f(lambda_s), where det d(x_M, z_M)/d(L_a, L_b) changes
   sign; beyond it, a second length pair reaches the same pose (the same tip angle too).
+  The table was computed for w = L_d and equal stiffnesses (clamps cancel); the numerical
+  IK applies it in units of min(w, L_d) for other widths, unverified (det < 0 at a
+  solution is exact for every geometry).
 
 Model recap (units of L_d; lambda_p = l_p / L_d the elastic lengths, P = p L_d^2 the force
 per unit EI_A, omega = w / L_d the platform width, k = (1, kappa) the bending stiffnesses
@@ -50,9 +53,10 @@ from .._checks import nonnegative_array, positive_array, positive_scalar
 from .collocation import chebyshev_grid
 
 __all__ = [
-    "VERIFIED_THETA", "VERIFIED_THETA_STIFFNESS", "VERIFIED_WIDTH", "VERIFIED_STIFFNESS", "CONTINUATION_STEP", "MAX_HALVINGS", "FOLD_TABLE", "PARTNER_BAND",
+    "VERIFIED_THETA", "VERIFIED_THETA_STIFFNESS", "VERIFIED_WIDTH", "VERIFIED_STIFFNESS", "CONTINUATION_STEP",
+    "MAX_HALVINGS", "FOLD_TABLE", "PARTNER_BAND",
     "REACH_TOL", "CONTACT_POINTS", "verified_theta", "stability", "contact", "bending_energy", "panel_polylines",
-    "position_fold_theta", "fold_partner_start", "range_is_unique",
+    "segments_cross", "spectral_tail", "position_fold_theta", "fold_partner_start", "range_is_unique",
 ]
 
 #: Where a cold solve (constant-curvature start) is verified to land on the primary branch:
@@ -121,7 +125,9 @@ def verified_theta(lam_short, omega=1.0, kappa=1.0):
 # --------------------------------------------------------------------------------------
 @lru_cache(maxsize=16)
 def _gauss_matrices(n_nodes):
-    """Exact Gram matrices of the degree-(n-1) interpolant on [0, 1]: K (stiffness), Mass, Q with |Q phi|^2 = int phi'^2."""
+    """Exact Gram matrices of the degree-(n-1) interpolant on [0, 1] (Gauss-Legendre).
+
+    K (stiffness), Mass, and Q with |Q phi|^2 = int phi'^2."""
     grid = chebyshev_grid(n_nodes)
     x, w = np.polynomial.legendre.leggauss(n_nodes)
     sigma, w = (x + 1) / 2, w / 2
@@ -513,7 +519,9 @@ def _graphs_apart(A_pts, B_pts, lo, hi, margin=0.05):
 
 
 def _interp_rows(xs, ys, q):
-    """Linear interpolation per row: xs (M, N) non-decreasing, ys (M, N), queries q (M, K), clipped to each row's range."""
+    """Linear interpolation per row: xs (M, N) non-decreasing, ys (M, N), queries q (M, K).
+
+    The queries are clipped to each row's range."""
     M, N = xs.shape
     lo, hi = xs[:, :1], xs[:, -1:]
     span = float(np.max(hi - lo)) + 1.0
@@ -815,7 +823,9 @@ def bending_energy(phi_nodes, L_a, L_b, *, L_d, base_clamp=0.0, platform_clamp=0
 
 
 def spectral_tail(phi, grid):
-    """Relative size of the last three Chebyshev coefficients of the nodal angles, (M,): above ~1e-3 the grid does not resolve the shape."""
+    """Relative size of the last three Chebyshev coefficients of the nodal angles, (M,).
+
+    Above ~1e-3 the grid does not resolve the shape (the solution may be an artefact)."""
     c = phi @ _coefficient_matrix(grid.n_nodes).T
     scale = np.maximum(np.abs(c).max(axis=-1), 1e-300)
     return (np.abs(c[..., -3:]).max(axis=-1) / scale).max(axis=-1)
