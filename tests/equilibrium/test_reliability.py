@@ -122,6 +122,18 @@ def test_continuation_reaches_the_primary_branch_where_cold_fails(L_a, L_b):
     np.testing.assert_allclose(primary.phi_nodes, fine_continuation([L_a], [L_b], L_d=L_D).phi_nodes[0], atol=1e-8)
 
 
+def test_a_continued_pose_that_comes_out_unstable_is_continued_again_in_finer_steps():
+    """At (4.31, 1860.33) mm (L_short = 0.02 L_d, theta = 8.8, deep in self-contact) steps of 0.5 L_d
+    jump to an equilibrium with one unstable direction; the primary branch was stable wherever it
+    was explored, so the pose is continued again in steps of 0.125 L_d, which land on it (one of
+    4,000 random targets beyond the region needed that)."""
+    L_a, L_b = 4.310123278200971, 1860.3317286803283
+    r = forward_kinematics(L_a, L_b, L_d=L_D)
+    assert r.stability_index == 0 and r.continuation_steps == 16 + 64
+    assert r.status == 5 and r.self_contact                                   # the figure-8: converged, not physical
+    np.testing.assert_allclose(r.phi_nodes, fine_continuation([L_a], [L_b], L_d=L_D).phi_nodes[0], atol=1e-8)
+
+
 def test_batched_continuation_equals_single_poses():
     L_a = np.array([1500.0, 250.0, 700.0, 200.0, 3000.0])
     L_b = np.array([200.0, 200.0, 20.0, 1500.0, 600.0])

@@ -1095,7 +1095,10 @@ def forward_kinematics(
     region's boundary (the shorter panel as given, the longer one theta_v U longer),
     then the longer panel grown to its length in equal steps of at most 0.5 U, each a
     warm start of the previous one (all poses of a batch together); a step that fails is
-    retried with half the step, up to 3 times (then status 4). This costs
+    retried with half the step, up to 3 times (then status 4). A continued pose that comes
+    out unstable is continued again from the boundary in steps of 0.125 U (the primary
+    branch was stable wherever it was explored; one of 4,000 random targets beyond the
+    region needed it, deep in self-contact). This costs
     ceil((|theta| - theta_v) / 0.5) more solves (2.4x a cold solve at theta = 3, about 16x
     at theta = 12). Continuation fails for panels shorter than about 0.01 L_d.
 
@@ -1201,9 +1204,11 @@ def forward_kinematics(
             solve_lam[continued] = start_lam
     # Newton's method is vectorised over the poses; large batches go in chunks (newton_batch).
     status[:], nit[:] = newton_batch(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents)
+    alive = np.zeros(0, dtype=int)
     if continued is not None:
         alive = continued[status[continued] == 0]
         if alive.size:
+            boundary = phi[alive], globals_[alive]             # copies: the start of a refined retry
             sub_phi, sub_globals = phi[alive], globals_[alive]
             code, iterations, steps[alive], sub_tangents = continue_lengths(
                 sub_phi, sub_globals, solve_lam[alive], lam[alive], geo[alive], grid, tol, max_iter)
@@ -1219,8 +1224,29 @@ def forward_kinematics(
     converged = status == 0
     primary &= converged
     failing = converged & checked
-    selfc, panels, platform, stable, index = physical_checks(
-        phi, globals_, lam, geo, geometry[:, 1:3] / L_d[:, None], grid, failing)
+    clamps = geometry[:, 1:3] / L_d[:, None]
+    selfc, panels, platform, stable, index = physical_checks(phi, globals_, lam, geo, clamps, grid, failing)
+    if alive.size and not stable[alive].all():
+        # The primary branch was stable wherever it was explored: a continued pose that is not
+        # has jumped to another equilibrium on the way. Continue it again in steps 4x smaller.
+        retry = np.flatnonzero(~stable[alive])
+        rows = alive[retry]
+        sub_phi, sub_globals = boundary[0][retry], boundary[1][retry]
+        code, iterations, more, sub_tangents = continue_lengths(
+            sub_phi, sub_globals, solve_lam[rows], lam[rows], geo[rows], grid, tol, max_iter,
+            step=CONTINUATION_STEP / 4)
+        redone = rows[code == 0]
+        ok = code == 0
+        phi[redone], globals_[redone] = sub_phi[ok], sub_globals[ok]
+        steps[rows] += more
+        nit[rows] += iterations
+        if path:
+            tangent_phi[redone], tangent_globals[redone] = sub_tangents[0][ok], sub_tangents[1][ok]
+        residual[redone] = residuals(phi[redone], globals_[redone], lam[redone], geo[redone], grid)
+        again = physical_checks(phi[redone], globals_[redone], lam[redone], geo[redone], clamps[redone], grid,
+                                np.ones(redone.size, dtype=bool))
+        for target, value in zip((selfc, panels, platform, stable, index), again):
+            target[redone] = value
     index[~converged] = -1
     stable &= converged
     if failing.any() or unverified.any():
@@ -1375,10 +1401,10 @@ def newton_one(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None):
     return np.array([status]), np.array([iteration])
 
 
-def continue_lengths(phi, globals_, lam_start, lam_end, geo, grid, tol, max_iter):
+def continue_lengths(phi, globals_, lam_start, lam_end, geo, grid, tol, max_iter, step=CONTINUATION_STEP):
     """Continuation of converged states from ``lam_start`` to ``lam_end`` (M, 2), all poses of the batch together.
 
-    Equal steps of at most CONTINUATION_STEP x min(w, L_d) in the changing length, each
+    Equal steps of at most ``step`` x min(w, L_d) in the changing length, each
     a warm-started Newton solve from the previous state (with the first-order predictor
     where the step is at most L_d / 4 and the derivative is known, as a warm start of
     :func:`forward_kinematics` does). A pose whose step fails retries with half the step,
@@ -1390,7 +1416,7 @@ def continue_lengths(phi, globals_, lam_start, lam_end, geo, grid, tol, max_iter
     span = lam_end - lam_start
     unit = np.minimum(geo[:, 0], 1.0)
     distance = np.abs(span).max(axis=1)
-    increment = 1.0 / np.maximum(np.ceil(distance / (CONTINUATION_STEP * unit) - 1e-9), 1.0)
+    increment = 1.0 / np.maximum(np.ceil(distance / (step * unit) - 1e-9), 1.0)
     done = np.zeros(n_poses)
     halvings = np.zeros(n_poses, dtype=int)
     alive = np.ones(n_poses, dtype=bool)
