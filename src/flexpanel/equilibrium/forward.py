@@ -1086,10 +1086,19 @@ def forward_kinematics(
 
     For the paper's robot (L_d = 210 mm): |L_a - L_b| <= 420 mm for min(L) >= 21 mm; the
     paper's range (|L_a - L_b| <= 250 mm, 150 <= L <= 400 mm) is always cold. The rule
-    was verified against continuation from equal lengths in steps of 0.02 L_d, with this
-    model: VERIFICATION_SUMMARY. Units: the rule in units of L_d fails for w = L_d / 2
-    (theta* = 1.96 at lambda_s = 10, 0.78 at 20) and in units of w for w = 2 L_d
-    (theta* = 1.96 L_d at l_s = 20 L_d), while min(w, L_d) holds for both.
+    was verified against continuation from equal lengths in steps of 0.02 L_d (nodal
+    angles within 1e-6 rad), with this model, on random points inside the region
+    (lambda_s log-uniform over its range, theta uniform): 26,200 with w = L_d and equal
+    stiffnesses (20,200 at 21 nodes, 3,000 each at 15 and 31), and 16,000 with w / L_d
+    log-uniform in [0.5, 2], a stiffness ratio log-uniform in [0.5, 2] for half of them and
+    clamps up to 0.3 L_d each (12,000 at 21 nodes, 2,000 each at 15 and 31): no cold solve
+    disagreed or failed, and every one was contact-free and stable (so inside the region
+    the checks are not run again). Earlier sweeps (48,861 grid and 66,000 random points at
+    15, 21 and 31 nodes, w = L_d) set the thresholds. Units: the rule in units of L_d fails
+    for w = L_d / 2 (the first disagreement along the longer panel's growth, theta*, is
+    1.96 at lambda_s = 10 and 0.78 at 20) and in units of w for w = 2 L_d (theta* = 1.96 L_d
+    at l_s = 20 L_d), while min(w, L_d) holds for both. At other node counts the rule is
+    applied as it is and every pose is checked.
 
     **Beyond it** the primary branch is reached by continuation: a cold solve at the
     region's boundary (the shorter panel as given, the longer one theta_v U longer),
@@ -1098,12 +1107,21 @@ def forward_kinematics(
     retried with half the step, up to 3 times (then status 4). A continued pose that comes
     out unstable is continued again from the boundary in steps of 0.125 U (the primary
     branch was stable wherever it was explored; one of 4,000 random targets beyond the
-    region needed it, deep in self-contact). This costs
-    ceil((|theta| - theta_v) / 0.5) more solves (2.4x a cold solve at theta = 3, about 16x
-    at theta = 12). Continuation fails for panels shorter than about 0.01 L_d.
+    region needed it, deep in self-contact). This costs ceil((|theta| - theta_v) / 0.5)
+    more solves and the checks (CPU time per pose against a cold solve at theta = 1: 3.2x
+    at theta = 3 and 13x at theta = 12 for one pose, 4.8x and 27x in a batch of 1,000).
+    Against fine continuation on 15,000 random targets beyond the region (theta up to
+    theta_v + 8; 9,500 with w = L_d, 1,500 of them with lambda_s in [0.02, 0.1], and 5,500
+    with the geometries above), every continued pose agreed with the reference where the
+    reference converged (all but 6), one of them only after the unstable retry was added.
+    Continuation fails (status 4) for panels shorter than about 0.01 L_d.
 
     A warm start (``initial``) is the caller's path and is not moved to the primary
-    branch; its result is checked for contact and stability (``checked`` True).
+    branch; its result is checked for contact and stability (``checked`` True), except
+    where it follows a primary-branch pose of ``initial`` by at most L_d / 4 in the lengths
+    and stays inside the verified region (``primary`` True, ``checked`` False): 37,339 such
+    random steps, both lengths moving, all landed on the cold solve's pose (0.6 % did not
+    converge at lambda_s near 0.02 and were reported so).
 
     Examples
     --------
