@@ -1120,8 +1120,8 @@ def forward_kinematics(
     branch; its result is checked for contact and stability (``checked`` True), except
     where it follows a primary-branch pose of ``initial`` by at most L_d / 4 in the lengths
     and stays inside the verified region (``primary`` True, ``checked`` False): 37,339 such
-    random steps, both lengths moving, all landed on the cold solve's pose (0.6 % did not
-    converge at lambda_s near 0.02 and were reported so).
+    random steps, both lengths moving, all landed on the cold solve's pose (0.6 %, all with
+    lambda_s <= 0.16, diverged and were reported so).
 
     Examples
     --------
