@@ -5,6 +5,8 @@
   and the exact solutions that test them (Bisshopp-Drucker, the pure-moment arc);
 - :mod:`.forward`: the forward kinematics (Eqs 1-10 as one boundary-value problem);
 - :mod:`.numerical_ik`: the forward model inverted by least squares;
+- :mod:`.reliability`: which equilibrium is the physical pose (the primary branch's
+  verified region, contact, stability) and where the inverse kinematics is not unique;
 - :mod:`.calibration`: the robot's geometry fitted to measured poses.
 
 May import: :mod:`flexpanel._checks`, :mod:`flexpanel.data` (the measured poses' columns, for the calibration),

@@ -42,6 +42,28 @@ equations R(u, theta) = 0 (u the nodal angles, beta and p; theta the elastic len
 w / L_d and kappa): du/dtheta = -(dR/du)^-1 dR/dtheta, with the same block elimination as
 Newton's method, and the pose's derivatives by the chain rule (see :func:`_pose_sensitivity`).
 
+Which equilibrium (``branch``, ``check``; :mod:`flexpanel.equilibrium.reliability`): the
+equations have more than one solution once the panels differ much in length, and Newton's
+method from the constant-curvature start converges to whichever attracts it. ``success``
+means the physical pose:
+
+- the **primary branch**, the equilibrium connected to the pose of equal (elastic)
+  lengths by continuous changes of the lengths (for a platform width w != L_d: to the
+  straight pose through the width at equal lengths first). A cold solve lands on it
+  inside the verified region |theta| <= theta_v(lambda_s) (the docstring of
+  :func:`forward_kinematics`); beyond it the primary branch is reached by continuation
+  from the region's boundary, all poses of a batch together;
+- **contact-free**: no panel crosses itself, the other panel or the platform AB other
+  than at its own end (the model has no contact: such a pose is kept, flagged, and not a
+  success);
+- **stable**: the second variation of the bending energy under the closure is positive
+  definite (the index from the KKT matrix's inertia; ``stability_index``).
+
+Inside the verified region the primary branch was found contact-free and stable at every
+verification point, so cold solves there (the paper's range) are not checked again; every
+other pose is (warm starts, continued poses, ``branch="nearest"`` beyond the region, node
+counts outside those verified, or ``check="always"``).
+
 Discretisation: Chebyshev–Lobatto collocation of each panel (:mod:`flexpanel.collocation`),
 tip positions by Clenshaw–Curtis quadrature; Newton's method with the analytic
 Jacobian, each panel's block eliminated so that only a 3 x 3 system in (beta, p_x, p_z)
@@ -52,18 +74,22 @@ lengths are in units of L_d (forces in units of EI / L_d^2).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.polynomial import chebyshev
 from scipy.linalg.lapack import dgesv as _dgesv
 
-from .._checks import broadcast_shape, count, flag, nonnegative_array, positive_array, positive_scalar, within_scale
+from .._checks import (SCALE_RANGE, broadcast_shape, choice, count, flag, nonnegative_array, positive_array,
+                       positive_scalar, within_scale)
 from .collocation import chebyshev_grid
 from .elastica import elastica_rows
+from .reliability import (CONTINUATION_STEP, MAX_HALVINGS, VERIFIED_STIFFNESS, VERIFIED_THETA, VERIFIED_THETA_STIFFNESS,
+                          VERIFIED_WIDTH, contact_flags, stability_index, verified_theta)
 
 __all__ = [
     "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "GEOMETRY_PARAMETERS",
+    "CONVERGED_STATUS",
 ]
 
 #: Collocation nodes per panel. The convergence study (tests/test_forward.py and
@@ -77,7 +103,22 @@ STATUS_MESSAGES = {
     1: "not converged: maximum number of Newton iterations reached",
     2: "diverged: the Newton iteration produced a non-finite or runaway state",
     3: "not converged: the Newton step vanished but the equations are not satisfied",
+    4: "continuation failed: a step from the verified region did not converge after halving it 3 times",
+    5: "self-contact: a panel crosses itself (the model has no contact; the solution is kept)",
+    6: "panel contact: the panels cross each other (the model has no contact; the solution is kept)",
+    7: "platform contact: a panel crosses the platform AB (the model has no contact; the solution is kept)",
+    8: "unstable: the second variation of the energy is not positive definite (see stability_index)",
+    9: "unverified branch: a cold solve outside the verified region may be another equilibrium (branch='nearest')",
 }
+#: Status codes of poses whose Newton iteration converged (the solution is returned, not nan).
+CONVERGED_STATUS = (0, 5, 6, 7, 8, 9)
+#: Node counts at which the region of cold solves was verified (outside them every pose is checked).
+VERIFIED_NODES = (15, 31)
+#: With a platform width w != L_d, cold solves are verified only for panels long enough to bridge
+#: the difference: lambda_s >= max(a |w / L_d - 1|^(1/2), b |w / L_d - 1|^(1/3)) with (a, b) = MIN_BRIDGE
+#: (below, the pose of equal lengths folds in the width, at |w / L_d - 1| = 0.0085, 0.065, 0.2, 0.61
+#: for lambda_s = 0.1, 0.2, 0.3, 0.5).
+MIN_BRIDGE = (0.8, 0.6)
 
 #: Order of the geometry parameters in ``ForwardResult.geometry_jacobian`` (its last axis).
 GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
@@ -119,8 +160,11 @@ class PanelShape:
 class ForwardResult:
     """The equilibrium pose for each pair of panel lengths (see :func:`forward_kinematics`).
 
-    Pose quantities are nan where ``success`` is False. Arrays have the broadcast shape
-    of the inputs (numpy scalars for scalar inputs), with trailing axes where noted.
+    ``success`` is True only for the physical pose: converged, on the primary branch,
+    contact-free and stable. Pose quantities are nan where the iteration did not converge
+    (status 1-4); a converged pose that fails a check (status 5-9) keeps its values, so
+    that it can be inspected. Arrays have the broadcast shape of the inputs (numpy
+    scalars for scalar inputs), with trailing axes where noted.
 
     Attributes
     ----------
@@ -150,11 +194,11 @@ class ForwardResult:
     phi_nodes : ndarray, shape (..., 2, n_nodes)
         Tangent angles of panels A and B at the collocation nodes (for warm starts).
     continuation : tuple or None
-        For a warm-started solve (or one with ``jacobian=True``): L_d, the elastic lengths
-        solved for and the derivatives of the solution with respect to them
-        (dimensionless, internal), and the geometry (platform_width, base_clamp,
-        platform_clamp, stiffness_ratio), with which the next warm start predicts its
-        starting state to first order.
+        L_d, the elastic lengths solved for and, for a warm-started solve (or one with
+        ``jacobian=True``), the derivatives of the solution with respect to them
+        (dimensionless, internal; nan for a cold solve), and the geometry
+        (platform_width, base_clamp, platform_clamp, stiffness_ratio), with which the next
+        warm start predicts its starting state to first order.
     jacobian : ndarray, shape (..., 3, 2), or None
         With ``jacobian=True``: d(x_M, z_M, beta)/d(L_a, L_b), mm/mm and rad/mm, exact
         (implicit-function theorem on the converged equations); nan where ``success``
@@ -166,6 +210,32 @@ class ForwardResult:
     geometry_parameters : tuple of str
         :data:`GEOMETRY_PARAMETERS`: ("platform_width", "base_clamp", "platform_clamp",
         "stiffness_ratio").
+    converged : ndarray of bool
+        Newton's method converged to a solution of the equations (status 0 or 5-9).
+    self_contact, panel_contact, platform_contact : ndarray of bool
+        A panel crosses itself; the panels cross each other; a panel crosses the
+        platform segment AB other than at its own end
+        (:func:`flexpanel.equilibrium.reliability.contact`).
+    stable : ndarray of bool
+        The second variation of the energy is positive definite on the constraints
+        (:func:`flexpanel.equilibrium.reliability.stability`).
+    stability_index : ndarray of int
+        Its number of unstable directions (0 stable; -1 where not converged).
+    checked : ndarray of bool
+        Whether contact and stability were computed for the pose; where False (cold
+        solves inside the verified region) they are the verification's result: no
+        contact, stable.
+    continuation_steps : ndarray of int
+        Warm-started solves spent beyond the cold one (0 inside the verified region).
+    primary : ndarray of bool
+        The pose is known to be on the primary branch: a cold solve inside the verified
+        region or continued from it, or a warm start that follows such a pose (lengths
+        within L_d / 4 of it, the same L_d and geometry). A warm start from anything else
+        may be on another branch (its checks still run); ``branch="nearest"`` beyond the
+        region is not.
+
+    For results made by :func:`flexpanel.inverse_kinematics_numerical` (its ``forward``)
+    the check fields are filled in the same way (computed beyond the verified region).
 
     With the clamps of :func:`forward_kinematics`, ``A`` and ``B`` are the panels' ends on
     the platform (the ends of the platform clamps), ``phi_nodes`` the angles on the
@@ -193,6 +263,15 @@ class ForwardResult:
     jacobian: np.ndarray | None = field(default=None, repr=False)
     geometry_jacobian: np.ndarray | None = field(default=None, repr=False)
     geometry_parameters: tuple = GEOMETRY_PARAMETERS
+    converged: np.ndarray | None = field(default=None, repr=False)
+    self_contact: np.ndarray | None = field(default=None, repr=False)
+    panel_contact: np.ndarray | None = field(default=None, repr=False)
+    platform_contact: np.ndarray | None = field(default=None, repr=False)
+    stable: np.ndarray | None = field(default=None, repr=False)
+    stability_index: np.ndarray | None = field(default=None, repr=False)
+    checked: np.ndarray | None = field(default=None, repr=False)
+    continuation_steps: np.ndarray | None = field(default=None, repr=False)
+    primary: np.ndarray | None = field(default=None, repr=False)
 
 
 def _positive_lengths(name, value):
@@ -448,16 +527,8 @@ class DenseModel:
             return residual, phi, (cos_a, cos_b), (sin_a, sin_b), (slope_a, slope_b)
         return residual
 
-    def linearise(self, u, lam_a, lam_b, omega, kappa, base, tip):
-        """One evaluation at the state u and the elastic lengths (units of L_d).
-
-        Returns the Newton step du_0 = -R_u^-1 R (size,), du/dlam = -R_u^-1 R_lam (size, 2),
-        the pose h = (x_M / L_d, z_M / L_d, beta) corrected by the Newton step,
-        h + h_u du_0 (a list of 3 floats), and the pose Jacobian J = h_lam + h_u du/dlam
-        (3 x 2 nested list). ``base`` and ``tip`` are the clamps in units of L_d (they
-        shift the pose, see the module docstring). At a solution (du_0 = 0), du/dlam and
-        J are the implicit-function theorem's exact derivatives.
-        """
+    def _solved(self, u, lam_a, lam_b, omega, kappa):
+        """The dense system at u, solved: R_u^-1 [R, R_lam] (size, 3), and the sums the pose needs."""
         m, size = self.m, self.size
         phi = self.angles(u)
         beta, force_x, force_z = u[2 * m:].tolist()
@@ -499,6 +570,28 @@ class DenseModel:
         _, _, solved, info = _dgesv(jacobian, right, overwrite_a=True, overwrite_b=True)
         if info != 0:                                              # singular: a non-finite step, no exception
             solved = np.full((size, 3), np.nan)
+        return solved, (w_sin, w_cos, sin_beta, cos_beta, beta, cos_a, cos_b, sin_a, sin_b, tip_sin_a, tip_sin_b,
+                        tip_cos_a, tip_cos_b)
+
+    def newton_step(self, u, lam_a, lam_b, omega, kappa):
+        """The Newton step du_0 = -R_u^-1 R (size,) and du/dlam = -R_u^-1 R_lam (size, 2) at u (one dgesv)."""
+        solved = self._solved(u, lam_a, lam_b, omega, kappa)[0]
+        return -solved[:, 0], -solved[:, 1:]
+
+    def linearise(self, u, lam_a, lam_b, omega, kappa, base, tip):
+        """One evaluation at the state u and the elastic lengths (units of L_d).
+
+        Returns the Newton step du_0 = -R_u^-1 R (size,), du/dlam = -R_u^-1 R_lam (size, 2),
+        the pose h = (x_M / L_d, z_M / L_d, beta) corrected by the Newton step,
+        h + h_u du_0 (a list of 3 floats), and the pose Jacobian J = h_lam + h_u du/dlam
+        (3 x 2 nested list). ``base`` and ``tip`` are the clamps in units of L_d (they
+        shift the pose, see the module docstring). At a solution (du_0 = 0), du/dlam and
+        J are the implicit-function theorem's exact derivatives.
+        """
+        m, size = self.m, self.size
+        solved, (w_sin, w_cos, sin_beta, cos_beta, beta, cos_a, cos_b, sin_a, sin_b, tip_sin_a, tip_sin_b, tip_cos_a,
+                 tip_cos_b) = self._solved(u, lam_a, lam_b, omega, kappa)
+        w_tip = self.weight_tip
         # The pose and its derivatives with respect to u (through phi(L) = -beta for the tips).
         pose_rows = np.zeros((3, size))
         pose_rows[0, :2 * m] = (w_sin * ((-0.5 * lam_a,), (-0.5 * lam_b,))).ravel()
@@ -687,24 +780,40 @@ def _constant_curvature(lam, geo, grid):
     return phi, np.stack([theta, couple * np.cos(theta), -couple * np.sin(theta)], axis=1)
 
 
-def initial_state(lam, L_d, geo, geometry, grid, initial, shape):
+def initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=False):
     """Constant-curvature guess, or the state of a previous result (warm start).
 
-    Poses of ``initial`` that failed (nan) start from the constant-curvature guess.
+    Poses of ``initial`` that failed (nan) start from the constant-curvature guess; with
+    ``with_unusable`` their mask (M,) bool is returned too (all True without ``initial``), and
+    the mask of poses that follow a primary-branch pose of ``initial`` (``primary``) by at most
+    a quarter of L_d in the lengths, with the same L_d and geometry.
+    The tip angle of a previous state is its own (unwrapped, -phi at the tips), not the
+    result's ``beta`` (wrapped by arctan2).
     """
     if initial is None:
-        return _constant_curvature(lam, geo, grid)
+        phi, globals_ = _constant_curvature(lam, geo, grid)
+        if with_unusable:
+            return phi, globals_, np.ones(lam.shape[0], dtype=bool), np.zeros(lam.shape[0], dtype=bool)
+        return phi, globals_
     if not isinstance(initial, ForwardResult):
         raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
     n_poses = lam.shape[0]
     previous = np.asarray(initial.phi_nodes, dtype=float)
     n_previous = previous.shape[-1]
+    if shape == () and previous.shape == (2, grid.n_nodes):
+        state = _one_previous_state(previous, initial, lam, L_d, geometry)
+        if state is not None:
+            phi, globals_, near = state
+            if not with_unusable:
+                return phi, globals_
+            tracked = near and initial.primary is not None and bool(initial.primary)
+            return phi, globals_, np.zeros(1, dtype=bool), np.array([tracked])
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
         phi = as_batch(previous, shape, 2).copy()
         globals_ = np.empty((n_poses, 3))
-        globals_[:, 0] = as_batch(initial.beta, shape, 0)
+        globals_[:, 0] = -phi[:, 0, -1]
         globals_[:, 1:] = as_batch(initial.force, shape, 1)
     except ValueError:
         raise ValueError(
@@ -712,8 +821,9 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape):
             f"input shape {shape}"
         ) from None
     globals_[:, 1:] *= L_d[:, None] ** 2                      # to units of EI_A / L_d^2
+    near = np.zeros(n_poses, dtype=bool)
     if initial.continuation is not None and n_previous == grid.n_nodes:
-        _predict(phi, globals_, lam, L_d, geometry, initial.continuation, shape)
+        near = _predict(phi, globals_, lam, L_d, geometry, initial.continuation, shape)
     unusable = ~(np.isfinite(phi).all(axis=(1, 2)) & np.isfinite(globals_).all(axis=1))
     if unusable.any():
         cold_phi, cold_globals = _constant_curvature(lam[unusable], geo[unusable], grid)
@@ -721,7 +831,38 @@ def initial_state(lam, L_d, geo, geometry, grid, initial, shape):
     # The boundary conditions hold exactly in every iterate.
     phi[..., 0] = 0.0
     phi[..., -1] = -globals_[:, :1]
-    return phi, globals_
+    if not with_unusable:
+        return phi, globals_
+    tracked = near & ~unusable
+    if initial.primary is None:
+        tracked[:] = False
+    else:
+        tracked &= as_batch(np.asarray(initial.primary, dtype=bool), shape, 0)
+    return phi, globals_, unusable, tracked
+
+
+def _one_previous_state(previous, initial, lam, L_d, geometry):
+    """:func:`initial_state` for one pose from one previous pose, with the same predictor rule as
+    :func:`_predict`, in few array operations; None if the state is not finite (the general path)."""
+    phi = previous.reshape(1, 2, -1).copy()
+    force = np.asarray(initial.force, dtype=float)
+    scale = float(L_d[0]) ** 2
+    globals_ = np.array([[-phi[0, 0, -1], force[0] * scale, force[1] * scale]])
+    continuation = initial.continuation
+    near = False
+    if continuation is not None and len(continuation) == 5 and np.ndim(continuation[0]) == 0:
+        previous_L_d, previous_lam, d_phi, d_globals, previous_geometry = continuation
+        change = lam[0] - previous_lam
+        near = (float(previous_L_d) == float(L_d[0]) and float(np.abs(change).max()) <= 0.25
+                and bool((previous_geometry == geometry[0]).all()))
+        if near and np.isfinite(d_phi).all() and np.isfinite(d_globals).all():
+            phi[0] += d_phi @ change
+            globals_[0] += d_globals @ change
+    if not (np.isfinite(phi).all() and np.isfinite(globals_).all()):
+        return None
+    phi[0, :, 0] = 0.0
+    phi[0, :, -1] = -globals_[0, 0]
+    return phi, globals_, near
 
 
 def as_batch(values, shape, trailing):
@@ -738,21 +879,51 @@ def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
 
     Applied only where the previous solve used the same L_d and geometry and the lengths
     moved by less than a quarter of L_d (beyond that the plain previous state is the safer start).
+    Returns that mask (M,) bool (where the derivative is known, it is applied there).
     """
+    near = np.zeros(lam.shape[0], dtype=bool)
     if len(continuation) != 5:
-        return
+        return near
     try:
         previous_L_d, previous_lam, d_phi, d_globals, previous_geometry = (
             as_batch(a, shape, trailing) for a, trailing in zip(continuation, (0, 1, 3, 2, 1))
         )
     except ValueError:
-        return
+        return near
     change = lam - previous_lam
-    usable = (previous_L_d == L_d) & (np.abs(change).max(axis=1) <= 0.25) & (previous_geometry == geometry).all(axis=1)
-    usable &= np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        near = ((previous_L_d == L_d) & (np.abs(change).max(axis=1) <= 0.25)
+                & (previous_geometry == geometry).all(axis=1))
+    usable = near & np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
     if usable.any():
         phi[usable] += (d_phi[usable] @ change[usable, None, :, None])[..., 0]
         globals_[usable] += (d_globals[usable] @ change[usable, :, None])[..., 0]
+    return near
+
+
+def _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
+    """:func:`_prepare` for one pose given as Python (or numpy) floats that pass every check; else None.
+
+    The same checks as the general path, on floats (the common single call along a path);
+    anything else, or any value that fails, goes the general way, which names the failure.
+    """
+    values = (L_a, L_b, L_d, base_clamp, platform_clamp, stiffness_ratio) + (
+        () if platform_width is None else (platform_width,))
+    if not all(isinstance(value, float) for value in values):
+        return None
+    L_a, L_b, L_d, base, tip, ratio = (float(value) for value in values[:6])
+    width = L_d if platform_width is None else float(platform_width)
+    low, high = SCALE_RANGE
+    elastic_a, elastic_b = L_a - (base + tip), L_b - (base + tip)
+    if not (0.0 < L_d < math.inf and low * L_d <= L_a <= high * L_d and low * L_d <= L_b <= high * L_d
+            and low * L_d <= width <= high * L_d and 0.0 <= base <= high * L_d and 0.0 <= tip <= high * L_d
+            and 1e-6 <= ratio <= 1e6 and elastic_a > 0.0 and elastic_b > 0.0):
+        return None
+    L_d_batch = np.array([L_d])
+    geometry = np.array([[width, base, tip, ratio]])
+    lam = np.array([[elastic_a, elastic_b]]) / L_d_batch
+    geo = np.array([[width / L_d, 1.0, ratio]])
+    return (), L_d_batch, lam, geo, geometry
 
 
 def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
@@ -762,6 +933,9 @@ def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffnes
     of L_d, geo (M, 3) = (w / L_d, 1, kappa) for :func:`collocation_equations` and geometry (M, 4) =
     (w, c_0, c_1, kappa) in mm (and the ratio).
     """
+    scalars = _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio)
+    if scalars is not None:
+        return scalars
     L_a = _positive_lengths("L_a", L_a)
     L_b = _positive_lengths("L_b", L_b)
     L_d = _positive_lengths("L_d", L_d)
@@ -804,7 +978,8 @@ def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffnes
 
 def forward_kinematics(
     L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
-    n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False,
+    n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False, branch="primary",
+    check="auto",
 ):
     """The platform pose (x_M, z_M, beta) for given panel lengths: Eqs 1–10 as equilibrium.
 
@@ -858,6 +1033,17 @@ def forward_kinematics(
         shape (..., 3, 4) (order in ``geometry_parameters``), by the implicit-function
         theorem on the converged equations (one more evaluation of their Jacobian,
         about a Newton iteration's cost; no finite differences).
+    branch : {"primary", "nearest"}
+        For cold solves (no ``initial``, or its failed poses): "primary" (default) solves
+        inside the verified region cold and beyond it by continuation from the region's
+        boundary (Notes); "nearest" is the plain Newton iteration from the
+        constant-curvature start, whatever equilibrium it converges to (beyond the
+        verified region it is reported as status 9, never as a success). A warm start
+        follows the caller's path: its branch is the previous solution's.
+    check : {"auto", "always"}
+        "auto" (default) computes contact and stability for every pose except cold
+        solves inside the verified region (where the verification found the primary
+        branch contact-free and stable); "always" for every pose.
 
     Returns
     -------
@@ -865,8 +1051,10 @@ def forward_kinematics(
         ``x_M``, ``z_M`` (mm, Eq 9), ``beta`` (rad, Eq 10), ``success``, ``status``,
         ``message``, ``residual``, ``nit``, ``force`` (1/mm^2 per unit EI_A),
         ``moment_A``, ``moment_B`` (1/mm per unit EI), tip points ``A``, ``B`` (mm),
-        ``shape_A``, ``shape_B``, ``phi_nodes`` and, with ``jacobian``, ``jacobian``
-        and ``geometry_jacobian``.
+        ``shape_A``, ``shape_B``, ``phi_nodes``, the checks (``converged``,
+        ``self_contact``, ``panel_contact``, ``platform_contact``, ``stable``,
+        ``stability_index``, ``checked``, ``continuation_steps``) and, with
+        ``jacobian``, ``jacobian`` and ``geometry_jacobian``.
 
     Raises
     ------
@@ -878,9 +1066,62 @@ def forward_kinematics(
 
     Notes
     -----
-    A pose that does not converge (or whose iteration runs away, e.g. far outside the
-    paper's range) has ``success`` False, a nonzero ``status`` and nan pose values; the
-    other poses of the batch are unaffected.
+    ``success`` is True only for a converged, contact-free, stable pose on the primary
+    branch (:data:`STATUS_MESSAGES`: 1-4 did not converge and have nan pose values; 5-9
+    converged to a pose that is not physical or not verified, whose values are kept);
+    the other poses of a batch are unaffected.
+
+    **The verified region.** In units of U = min(w, L_d) (w the platform width; U = L_d
+    for the paper's robot), with theta = (l_a - l_b) / U and lambda_s = min(l_a, l_b) / U on
+    the elastic lengths l = L - base_clamp - platform_clamp (the clamps cancel in the
+    equations), a cold solve lands on the primary branch for |theta| <= theta_v(lambda_s):
+
+    - theta_v = 2 for 0.1 <= lambda_s <= 10, and 0.9 for 0.02 <= lambda_s <= 20
+      (stiffness_ratio 1); with a stiffness ratio in [0.5, 2] other than 1, 1.8 for
+      0.2 <= lambda_s <= 5 and 0.8 for 0.05 <= lambda_s <= 20;
+    - with w != L_d, for w / L_d in [0.5, 2] and panels long enough to bridge the
+      difference, min(l) / L_d >= max(0.8 g^(1/2), 0.6 g^(1/3)), g = |w / L_d - 1| (below,
+      the pose of equal lengths folds in the width);
+    - elsewhere theta_v = 0 (continuation from equal lengths).
+
+    For the paper's robot (L_d = 210 mm): |L_a - L_b| <= 420 mm for min(L) >= 21 mm; the
+    paper's range (|L_a - L_b| <= 250 mm, 150 <= L <= 400 mm) is always cold. The rule
+    was verified against continuation from equal lengths in steps of 0.02 L_d (nodal
+    angles within 1e-6 rad), with this model, on random points inside the region
+    (lambda_s log-uniform over its range, theta uniform): 26,200 with w = L_d and equal
+    stiffnesses (20,200 at 21 nodes, 3,000 each at 15 and 31), and 16,000 with w / L_d
+    log-uniform in [0.5, 2], a stiffness ratio log-uniform in [0.5, 2] for half of them and
+    clamps up to 0.3 L_d each (12,000 at 21 nodes, 2,000 each at 15 and 31): no cold solve
+    disagreed or failed, and every one was contact-free and stable (so inside the region
+    the checks are not run again). Earlier sweeps (48,861 grid and 66,000 random points at
+    15, 21 and 31 nodes, w = L_d) set the thresholds. Units: the rule in units of L_d fails
+    for w = L_d / 2 (the first disagreement along the longer panel's growth, theta*, is
+    1.96 at lambda_s = 10 and 0.78 at 20) and in units of w for w = 2 L_d (theta* = 1.96 L_d
+    at l_s = 20 L_d), while min(w, L_d) holds for both. At other node counts the rule is
+    applied as it is and every pose is checked.
+
+    **Beyond it** the primary branch is reached by continuation: a cold solve at the
+    region's boundary (the shorter panel as given, the longer one theta_v U longer),
+    then the longer panel grown to its length in equal steps of at most 0.5 U, each a
+    warm start of the previous one (all poses of a batch together); a step that fails is
+    retried with half the step, up to 3 times (then status 4). A continued pose that comes
+    out unstable is continued again from the boundary in steps of 0.125 U (the primary
+    branch was stable wherever it was explored; one of 4,000 random targets beyond the
+    region needed it, deep in self-contact). This costs ceil((|theta| - theta_v) / 0.5)
+    more solves and the checks (CPU time per pose against a cold solve at theta = 1: 3.2x
+    at theta = 3 and 13x at theta = 12 for one pose, 4.8x and 27x in a batch of 1,000).
+    Against fine continuation on 15,000 random targets beyond the region (theta up to
+    theta_v + 8; 9,500 with w = L_d, 1,500 of them with lambda_s in [0.02, 0.1], and 5,500
+    with the geometries above), every continued pose agreed with the reference where the
+    reference converged (all but 6), one of them only after the unstable retry was added.
+    Continuation fails (status 4) for panels shorter than about 0.01 L_d.
+
+    A warm start (``initial``) is the caller's path and is not moved to the primary
+    branch; its result is checked for contact and stability (``checked`` True), except
+    where it follows a primary-branch pose of ``initial`` by at most L_d / 4 in the lengths
+    and stays inside the verified region (``primary`` True, ``checked`` False): 37,339 such
+    random steps, both lengths moving, all landed on the cold solve's pose (0.6 %, all with
+    lambda_s <= 0.16, diverged and were reported so).
 
     Examples
     --------
@@ -890,8 +1131,16 @@ def forward_kinematics(
     >>> batch = forward_kinematics([200.0, 250.0, 300.0], 200.0, L_d=210.0)
     >>> print(" ".join(f"{b:.4f}" for b in np.degrees(batch.beta)), batch.success.all())
     0.0000 13.6366 27.2243 True
+
+    Far outside the paper's range the constant-curvature start leads Newton's method astray
+    (here it diverges; elsewhere it may converge to another equilibrium); the default
+    continues from the verified region instead:
+
     >>> far = forward_kinematics(1500.0, 100.0, L_d=210.0)
-    >>> print(far.success, far.x_M, far.message)
+    >>> print(far.success, f"{np.degrees(far.beta):.2f} deg", far.continuation_steps, far.message)
+    True 64.38 deg 10 converged
+    >>> raw = forward_kinematics(1500.0, 100.0, L_d=210.0, branch="nearest")
+    >>> print(raw.success, raw.x_M, raw.message)
     False nan diverged: the Newton iteration produced a non-finite or runaway state
 
     Exact sensitivities: rows x_M, z_M, beta; columns L_a, L_b (mm/mm, rad/mm), then the
@@ -919,6 +1168,8 @@ def forward_kinematics(
     positive_scalar("tol", tol)
     count("max_iter", max_iter, 1)
     flag("jacobian", jacobian)
+    branch = choice("branch", branch, ("primary", "nearest"))
+    check = choice("check", check, ("auto", "always"))
     if not isinstance(shapes, (bool, np.bool_)):
         count("shapes", shapes, 2)
     grid = chebyshev_grid(n_nodes)
@@ -926,45 +1177,326 @@ def forward_kinematics(
         L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio
     )
 
-    phi, globals_ = initial_state(lam, L_d, geo, geometry, grid, initial, shape)
-    # Newton's method is vectorised over the poses; large batches go in chunks, so that
-    # the stacked Jacobians of a chunk stay in cache (about 1.5x faster for 10,000 poses).
     n_poses = lam.shape[0]
-    status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
     # A warm-started solve is taken to be a step along a path: it also returns the
     # solution's derivative with respect to the lengths, for the next step's predictor
     # (with ``jacobian`` the exact one at the solution replaces it below).
     path = initial is not None and not jacobian
+    phi, globals_, cold, tracked = initial_state(lam, L_d, geo, geometry, grid, initial, shape, with_unusable=True)
+    status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
+    steps = np.zeros(n_poses, dtype=int)
     if path:
-        tangent_phi = np.empty(phi.shape + (2,))
-        tangent_globals = np.empty((n_poses, 3, 2))
-    for start in range(0, n_poses, _CHUNK):
-        part = slice(start, start + _CHUNK)
-        out = newton(phi[part], globals_[part], lam[part], geo[part], grid, tol, max_iter, tangent=path)
-        status[part], nit[part] = out[:2]
+        tangent_phi = np.full(phi.shape + (2,), np.nan)
+        tangent_globals = np.full((n_poses, 3, 2), np.nan)
+    tangents = (tangent_phi, tangent_globals) if path else None
+    # Cold poses: the region rule, and continuation beyond it (branch="primary"). Warm poses that
+    # follow a primary-branch pose (tracked) stay on it; inside the region they are not checked.
+    if n_poses == 1:
+        limit = np.array([verified_limit_one(float(lam[0, 0]), float(lam[0, 1]), float(geo[0, 0]),
+                                             float(geo[0, 2]), grid.n_nodes)])
+    else:
+        limit = verified_limit(lam, geo, grid.n_nodes)
+    inside = np.abs(lam[:, 0] - lam[:, 1]) <= limit * (1 + 1e-12)
+    primary = (cold & (inside | (branch == "primary"))) | tracked
+    checked = ~(primary & inside)
+    unverified = np.zeros(n_poses, dtype=bool)
+    continued = None
+    solve_lam = lam
+    if initial is None or cold.any():
+        rows = np.flatnonzero(cold) if initial is not None else np.arange(n_poses)
+        theta = lam[rows, 0] - lam[rows, 1]
+        outside = ~inside[rows]
+        limit = limit[rows]
+        if branch == "nearest":
+            unverified[rows[outside]] = True
+        elif outside.any():
+            # Cold at the region's boundary: the shorter panel as given, the longer theta_v L_d longer.
+            continued = rows[outside]
+            start_lam = lam[continued].copy()
+            boundary = start_lam.min(axis=1) + limit[outside]
+            longer_a = theta[outside] > 0
+            start_lam[longer_a, 0] = boundary[longer_a]
+            start_lam[~longer_a, 1] = boundary[~longer_a]
+            phi[continued], globals_[continued] = _constant_curvature(start_lam, geo[continued], grid)
+            solve_lam = lam.copy()
+            solve_lam[continued] = start_lam
+    # Newton's method is vectorised over the poses; large batches go in chunks (newton_batch).
+    status[:], nit[:] = newton_batch(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents)
+    alive = np.zeros(0, dtype=int)
+    if continued is not None:
+        alive = continued[status[continued] == 0]
+        if alive.size:
+            boundary = phi[alive], globals_[alive]             # copies: the start of a refined retry
+            sub_phi, sub_globals = phi[alive], globals_[alive]
+            code, iterations, steps[alive], sub_tangents = continue_lengths(
+                sub_phi, sub_globals, solve_lam[alive], lam[alive], geo[alive], grid, tol, max_iter)
+            phi[alive], globals_[alive] = sub_phi, sub_globals
+            status[alive] = code
+            nit[alive] += iterations
+            if path:
+                tangent_phi[alive], tangent_globals[alive] = sub_tangents
+    if check == "always" or not verified_nodes(grid.n_nodes):
+        checked[:] = True
+    residual = residuals(phi, globals_, lam, geo, grid)
+    status[(status == 0) & ~(residual <= residual_limit(grid))] = 3
+    converged = status == 0
+    primary &= converged
+    failing = converged & checked
+    clamps = geometry[:, 1:3] / L_d[:, None]
+    selfc, panels, platform, stable, index = physical_checks(phi, globals_, lam, geo, clamps, grid, failing)
+    if alive.size and not stable[alive].all():
+        # The primary branch was stable wherever it was explored: a continued pose that is not
+        # has jumped to another equilibrium on the way. Continue it again in steps 4x smaller.
+        retry = np.flatnonzero(~stable[alive])
+        rows = alive[retry]
+        sub_phi, sub_globals = boundary[0][retry], boundary[1][retry]
+        code, iterations, more, sub_tangents = continue_lengths(
+            sub_phi, sub_globals, solve_lam[rows], lam[rows], geo[rows], grid, tol, max_iter,
+            step=CONTINUATION_STEP / 4)
+        redone = rows[code == 0]
+        ok = code == 0
+        phi[redone], globals_[redone] = sub_phi[ok], sub_globals[ok]
+        steps[rows] += more
+        nit[rows] += iterations
         if path:
-            tangent_phi[part], tangent_globals[part] = out[2:]
-    with np.errstate(all="ignore"):
-        F, G = collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
-        residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
-    residual = np.where(np.isfinite(residual), residual, np.nan)
-    limit = max(RESIDUAL_LIMIT, ROUNDOFF_FACTOR * np.abs(grid.D2).max())
-    status[(status == 0) & ~(residual <= limit)] = 3
-    success = status == 0
-    result = forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, residual, nit, shape, shapes)
+            tangent_phi[redone], tangent_globals[redone] = sub_tangents[0][ok], sub_tangents[1][ok]
+        residual[redone] = residuals(phi[redone], globals_[redone], lam[redone], geo[redone], grid)
+        again = physical_checks(phi[redone], globals_[redone], lam[redone], geo[redone], clamps[redone], grid,
+                                np.ones(redone.size, dtype=bool))
+        for target, value in zip((selfc, panels, platform, stable, index), again):
+            target[redone] = value
+    index[~converged] = -1
+    stable &= converged
+    if failing.any() or unverified.any():
+        status[converged & unverified] = 9
+        status[failing & ~stable] = 8
+        status[failing & platform] = 7
+        status[failing & panels] = 6
+        status[failing & selfc] = 5                            # the first failing check names the status
     changes = {}
     if jacobian:
         with np.errstate(all="ignore"):
             sens_phi, sens_globals = _sensitivities(phi, globals_, lam, geo, grid)
             sensitivity = _pose_sensitivity(phi, lam, sens_phi, sens_globals, grid)
             lengths, geometry_jacobian = _physical_jacobians(sensitivity, globals_[:, 0], L_d, geometry[:, 2])
-        ok = success[:, None, None]
+        ok = converged[:, None, None]
         changes["jacobian"] = shaped(np.where(ok, lengths, np.nan), shape)
         changes["geometry_jacobian"] = shaped(np.where(ok, geometry_jacobian, np.nan), shape)
         tangent_phi, tangent_globals = sens_phi[..., :2], sens_globals[..., :2]
     if path or jacobian:
-        changes["continuation"] = continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape)
-    return replace(result, **changes) if changes else result
+        changes["continuation"] = continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, converged, shape)
+    else:
+        # A cold solve's result records the lengths it solved for (so that a warm start from it
+        # knows how far it moves), without the derivative (nan: no predictor from it).
+        changes["continuation"] = (L_d.reshape(shape), lam.reshape(shape + (2,)),
+                                   np.full(shape + phi.shape[1:] + (2,), np.nan), np.full(shape + (3, 2), np.nan),
+                                   geometry.reshape(shape + (4,)))
+    return forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
+                          checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=changes)
+
+
+def verified_nodes(n_nodes):
+    """Whether the region rule was verified at this number of nodes (15 to 31; else every pose is checked)."""
+    return VERIFIED_NODES[0] <= n_nodes <= VERIFIED_NODES[1]
+
+
+def verified_limit(lam, geo, n_nodes):
+    """theta_v L_d per pose (units of L_d): the largest |l_a - l_b| / L_d verified for a cold solve.
+
+    The rule of :func:`flexpanel.equilibrium.reliability.verified_theta` in units of
+    U = min(w, L_d), for the shorter elastic length lambda_s / U, with the stiffness ratio
+    (geo = (omega, 1, kappa)); with a platform width other than L_d only for panels long
+    enough to bridge it (lambda_s >= :func:`min_bridge` (omega)).
+    """
+    omega, kappa = geo[:, 0], geo[:, 2]
+    unit = np.minimum(omega, 1.0)
+    lam_short = np.minimum(lam[:, 0], lam[:, 1])
+    theta = verified_theta(lam_short / unit, omega, kappa) * unit
+    if np.any(omega != 1.0):
+        theta = np.where(lam_short >= min_bridge(omega), theta, 0.0)
+    return theta
+
+
+def min_bridge(omega):
+    """The shortest elastic length (units of L_d) for which cold solves are verified at platform width omega L_d."""
+    gap = np.abs(np.asarray(omega, dtype=float) - 1.0)
+    return np.where(gap > 0, np.maximum(MIN_BRIDGE[0] * np.sqrt(gap), MIN_BRIDGE[1] * np.cbrt(gap)), 0.0)
+
+
+def verified_limit_one(lam_a, lam_b, omega, kappa, n_nodes):
+    """:func:`verified_limit` for one pose, in Python floats (the same rule; theta_v in units of L_d)."""
+    if not (VERIFIED_WIDTH[0] <= omega <= VERIFIED_WIDTH[1]
+            and VERIFIED_STIFFNESS[0] <= kappa <= VERIFIED_STIFFNESS[1]):
+        return 0.0
+    short = min(lam_a, lam_b)
+    if omega != 1.0:
+        gap = abs(omega - 1.0)
+        if not short >= max(MIN_BRIDGE[0] * math.sqrt(gap), MIN_BRIDGE[1] * gap ** (1.0 / 3.0)):
+            return 0.0
+    unit = min(omega, 1.0)
+    x = short / unit
+    for low, high, theta in (VERIFIED_THETA if kappa == 1.0 else VERIFIED_THETA_STIFFNESS):
+        if low <= x <= high:
+            return theta * unit
+    return 0.0
+
+
+def newton_batch(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None):
+    """:func:`newton` on a batch in chunks of 1024 poses (the stacked Jacobians of a chunk stay in cache,
+    about 1.5x faster for 10,000 poses); ``tangents`` = (d phi, d globals) arrays to fill, or None.
+    Returns status and iterations (M,)."""
+    n_poses = lam.shape[0]
+    if n_poses == 1:
+        return newton_one(phi, globals_, lam, geo, grid, tol, max_iter, tangents)
+    if n_poses <= _CHUNK:
+        out = newton(phi, globals_, lam, geo, grid, tol, max_iter, tangent=tangents is not None)
+        if tangents is not None:
+            tangents[0][...], tangents[1][...] = out[2:]
+        return out[:2]
+    status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
+    for start in range(0, n_poses, _CHUNK):
+        part = slice(start, start + _CHUNK)
+        sub_phi, sub_globals = phi[part], globals_[part]
+        out = newton(sub_phi, sub_globals, lam[part], geo[part], grid, tol, max_iter, tangent=tangents is not None)
+        status[part], nit[part] = out[:2]
+        if tangents is not None:
+            tangents[0][part], tangents[1][part] = out[2:]
+    return status, nit
+
+
+def residual_limit(grid):
+    """The largest equation residual of a converged state (see RESIDUAL_LIMIT and ROUNDOFF_FACTOR)."""
+    return max(RESIDUAL_LIMIT, ROUNDOFF_FACTOR * float(np.abs(grid.D2).max()))
+
+
+def residuals(phi, globals_, lam, geo, grid):
+    """Largest absolute equation residual per pose (M,), nan where not finite (dense for one pose)."""
+    with np.errstate(all="ignore"):
+        if lam.shape[0] == 1:
+            model = dense_model(grid)
+            value = model.residual(model.state(phi[0], *globals_[0].tolist()), float(lam[0, 0]), float(lam[0, 1]),
+                                   float(geo[0, 0]), float(geo[0, 2]))
+            residual = np.array([value])
+        else:
+            F, G = collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
+            residual = np.maximum(np.abs(F).max(axis=(1, 2)), np.abs(G).max(axis=1))
+    return np.where(np.isfinite(residual), residual, np.nan)
+
+
+def newton_one(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None):
+    """:func:`newton` for one pose on the dense single-pose model (:class:`DenseModel`): the same
+    iteration and convergence test, one LAPACK solve per iteration (numpy's cost per call,
+    not arithmetic, dominates a single pose). ``phi`` (1, 2, n) and ``globals_`` (1, 3) are
+    updated in place; ``tangents`` as in :func:`newton_batch`. Returns status and iterations (1,)."""
+    model = dense_model(grid)
+    m = model.m
+    u = model.state(phi[0], *globals_[0].tolist())
+    lam_a, lam_b = lam[0].tolist()
+    omega, kappa = float(geo[0, 0]), float(geo[0, 2])
+    previous = math.inf
+    floor = max(tol, 1e-14)
+    status = 1
+    for iteration in range(1, max_iter + 1):
+        step_u, tangent = model.newton_step(u, lam_a, lam_b, omega, kappa)
+        u = u + step_u
+        step = float(np.abs(step_u).max())
+        if not max(step, float(np.abs(u[2 * m:]).max())) < RUNAWAY:   # nan counts as runaway
+            status = 2
+            break
+        # Error left ~ C step^2 with C = max(1, step / previous^2) (1 at the first step).
+        left = max(step * step, step**3 / (previous * previous))
+        if (step <= 0.5 * previous and left <= tol) or step <= floor:
+            status = 0
+            break
+        previous = step
+    phi[0] = model.angles(u)
+    globals_[0] = u[2 * m:]
+    if tangents is not None:
+        tangents[0][0, :, 0] = 0.0
+        tangents[0][0, :, 1:-1] = tangent[:2 * m].reshape(2, m, 2)
+        tangents[0][0, :, -1] = -tangent[2 * m]
+        tangents[1][0] = tangent[2 * m:]
+    return np.array([status]), np.array([iteration])
+
+
+def continue_lengths(phi, globals_, lam_start, lam_end, geo, grid, tol, max_iter, step=CONTINUATION_STEP):
+    """Continuation of converged states from ``lam_start`` to ``lam_end`` (M, 2), all poses of the batch together.
+
+    Equal steps of at most ``step`` x min(w, L_d) in the changing length, each
+    a warm-started Newton solve from the previous state (with the first-order predictor
+    where the step is at most L_d / 4 and the derivative is known, as a warm start of
+    :func:`forward_kinematics` does). A pose whose step fails retries with half the step,
+    at most MAX_HALVINGS times, and then gets status 4. ``phi`` and ``globals_`` are updated
+    in place. Returns status (M,), Newton iterations (M,), solves spent (M,) and the
+    derivatives (d phi, d globals) of the last accepted step (nan where none).
+    """
+    n_poses = lam_start.shape[0]
+    span = lam_end - lam_start
+    unit = np.minimum(geo[:, 0], 1.0)
+    distance = np.abs(span).max(axis=1)
+    increment = 1.0 / np.maximum(np.ceil(distance / (step * unit) - 1e-9), 1.0)
+    done = np.zeros(n_poses)
+    halvings = np.zeros(n_poses, dtype=int)
+    alive = np.ones(n_poses, dtype=bool)
+    current = lam_start.copy()
+    steps, nit = np.zeros(n_poses, dtype=int), np.zeros(n_poses, dtype=int)
+    tangent_phi = np.full(phi.shape + (2,), np.nan)
+    tangent_globals = np.full((n_poses, 3, 2), np.nan)
+    limit = residual_limit(grid)
+    while True:
+        active = np.flatnonzero(alive & (done < 1 - 1e-12))
+        if active.size == 0:
+            break
+        target = np.minimum(done[active] + increment[active], 1.0)
+        lam = lam_start[active] + target[:, None] * span[active]
+        trial_phi, trial_globals = phi[active], globals_[active]
+        change = lam - current[active]
+        predict = (np.abs(change).max(axis=1) <= 0.25) & np.isfinite(tangent_globals[active]).all(axis=(1, 2))
+        if predict.any():
+            chosen = active[predict]
+            trial_phi[predict] += (tangent_phi[chosen] @ change[predict, None, :, None])[..., 0]
+            trial_globals[predict] += (tangent_globals[chosen] @ change[predict, :, None])[..., 0]
+            trial_phi[..., 0] = 0.0
+            trial_phi[..., -1] = -trial_globals[:, :1]
+        sub = (np.empty(trial_phi.shape + (2,)), np.empty((active.size, 3, 2)))
+        code, iterations = newton_batch(trial_phi, trial_globals, lam, geo[active], grid, tol, max_iter, sub)
+        ok = (code == 0) & (residuals(trial_phi, trial_globals, lam, geo[active], grid) <= limit)
+        steps[active] += 1
+        nit[active] += iterations
+        accepted = active[ok]
+        phi[accepted], globals_[accepted] = trial_phi[ok], trial_globals[ok]
+        tangent_phi[accepted], tangent_globals[accepted] = sub[0][ok], sub[1][ok]
+        current[accepted] = lam[ok]
+        done[accepted] = target[ok]
+        failed = active[~ok]
+        halvings[failed] += 1
+        increment[failed] /= 2
+        alive[failed[halvings[failed] > MAX_HALVINGS]] = False
+    return np.where(alive, 0, 4), nit, steps, (tangent_phi, tangent_globals)
+
+
+def physical_checks(phi, globals_, lam, geo, clamps, grid, rows):
+    """Contact and stability of the poses ``rows`` (M,) bool; the others pass by default.
+
+    Returns (self contact, panel contact, platform contact, stable, stability index),
+    (M,) arrays; the index is 0 for poses not checked (verified region) and -1 where the
+    iteration failed.
+    """
+    n_poses = lam.shape[0]
+    if n_poses == 1:
+        if not rows[0]:
+            false = np.zeros(1, dtype=bool)
+            return false, false.copy(), false.copy(), ~false, np.zeros(1, dtype=int)
+        selfc, panels, platform, _ = contact_flags(phi, lam, clamps, grid)
+        index = stability_index(phi, globals_, lam, geo, grid)[0]
+        return selfc, panels, platform, index == 0, index
+    selfc, panels, platform = (np.zeros(n_poses, dtype=bool) for _ in range(3))
+    index = np.zeros(n_poses, dtype=int)
+    where = np.flatnonzero(rows)
+    if where.size:
+        selfc[where], panels[where], platform[where], _ = contact_flags(phi[where], lam[where], clamps[where], grid)
+        index[where] = stability_index(phi[where], globals_[where], lam[where], geo[where], grid)[0]
+    return selfc, panels, platform, index == 0, index
 
 
 def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape):
@@ -978,11 +1510,18 @@ def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success,
     )
 
 
-def forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, residual, nit, shape, shapes):
-    """Turn the dimensionless solution into a ForwardResult in mm, nan where it failed."""
-    if not success.all():
-        phi = np.where(success[:, None, None], phi, np.nan)
-        globals_ = np.where(success[:, None], globals_, np.nan)
+def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
+                   checks=None, extra=None):
+    """Turn the dimensionless solution into a ForwardResult in mm, nan where it did not converge.
+
+    ``checks`` = (self contact, panel contact, platform contact, stable, stability index,
+    checked, continuation steps, primary), (M,) arrays, or None (the fields are then None);
+    ``extra``: further fields (continuation, jacobian, ...) by name.
+    """
+    success = status == 0
+    if not converged.all():
+        phi = np.where(converged[:, None, None], phi, np.nan)
+        globals_ = np.where(converged[:, None], globals_, np.nan)
     base, tip = geometry[:, 1], geometry[:, 2]
     clamped = bool(np.any(base) or np.any(tip))
     length = lam * L_d[:, None]                               # elastic lengths (l_a, l_b) in mm
@@ -1026,7 +1565,15 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, success, status, res
         shape_A=shape_A,
         shape_B=shape_B,
         phi_nodes=shaped(phi, shape),
+        converged=shaped(converged, shape),
+        **({} if checks is None else dict(zip(_CHECK_FIELDS, (shaped(value, shape) for value in checks)))),
+        **({} if extra is None else extra),
     )
+
+
+#: The ForwardResult fields of :func:`forward_result`'s ``checks``, in order.
+_CHECK_FIELDS = ("self_contact", "panel_contact", "platform_contact", "stable", "stability_index", "checked",
+                 "continuation_steps", "primary")
 
 
 def _panel_shape(phi, elastic, base_z, base, tip, grid, n_points, shape, clamped):
