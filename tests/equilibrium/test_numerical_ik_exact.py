@@ -252,3 +252,23 @@ def test_bad_geometry_is_refused_by_name(kwargs, message):
     error, message = message if isinstance(message, tuple) else (ValueError, message)
     with pytest.raises(error, match=message):
         inverse_kinematics_numerical(250.0, -150.0, 0.2, L_d=L_D, **kwargs)
+
+
+def test_a_start_at_the_solution_converges_at_once():
+    # Started at its own answer (a calibration re-solving with a slightly changed geometry does this), the IK
+    # once rejected every trial against the base's predicted merit and ran out of damping (status 3).
+    from flexpanel import PAPER_L_D, inverse_kinematics_numerical, load_table1
+    from flexpanel.data import pose_arrays
+
+    p = pose_arrays(load_table1())
+    for geometry in ({}, {"platform_width": 219.27934608549128}):
+        first = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=PAPER_L_D, **geometry)
+        again = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=PAPER_L_D, initial=(first.L_a, first.L_b),
+                                             **geometry)
+        assert again.success.all(), again.status
+        assert np.abs(again.L_a - first.L_a).max() < 1e-6 and np.abs(again.L_b - first.L_b).max() < 1e-6
+        assert again.nit.max() <= first.nit.max()
+        for i in (0, 1, 5):
+            one = inverse_kinematics_numerical(float(p.x_M[i]), float(p.z_M[i]), float(p.beta[i]), L_d=PAPER_L_D,
+                                               initial=(float(first.L_a[i]), float(first.L_b[i])), **geometry)
+            assert one.success

@@ -163,8 +163,8 @@ def test_bad_inputs_are_refused_by_name():
         model_k(200.0, 150.0, L_d=L_D, platform_widht=200.0)
     with pytest.raises(ValueError, match="stiffness_ratio"):
         model_k(200.0, 150.0, L_d=L_D, stiffness_ratio=-1.0)
-    with pytest.raises(ValueError, match="did not converge for L_a = 1500.0, L_b = 100.0"):
-        model_k(1500.0, 100.0, L_d=L_D)
+    with pytest.raises(ValueError, match=r"no physical pose .* for L_a = 3000.0, L_b = 100.0"):
+        model_k(3000.0, 100.0, L_d=L_D)  # the panel would cross itself
     with pytest.raises(ValueError, match="tilted"):
         model_k(250.0, 250.0, L_d=L_D, stiffness_ratio=2.0, platform_width=200.0)
     with pytest.raises(ValueError, match="L_short must be < L_max for L_short = 400.0"):

@@ -55,7 +55,7 @@ def test_scalar_and_bad_input():
         ik_on_model(300.0, 200.0, k=0.0, L_d=PAPER_L_D)
     with pytest.raises(ValueError, match="L_a_values"):
         ik_error_grid([[200.0]], [200.0], k=K, L_d=PAPER_L_D)
-    failed = ik_on_model([300.0, 1500.0], [200.0, 100.0], k=K, L_d=PAPER_L_D)  # second one diverges
+    failed = ik_on_model([300.0, 3000.0], [200.0, 100.0], k=K, L_d=PAPER_L_D)  # the second panel crosses itself
     assert failed.success.tolist() == [True, False] and np.isnan(failed.error_a[1])
     with pytest.raises(ValueError, match="failed"):
         ik_workspace_summary(failed, TABLE1, limit=2.0)

@@ -111,6 +111,15 @@ _START_ITERATIONS = 30
 _REFRESH = 3e-9
 # Steps at round-off level end the iteration whatever the estimates say.
 _FLOOR = 1e-14
+# A trial no worse than its base within round-off (relative, and absolute for a target the model reaches)
+# is accepted. So is a trial whose equilibrium is far more converged than its base's (a Newton step below
+# _RELAX times the base's) and whose merit exceeds the base's by less than the base's Newton step (relative):
+# the base's merit is the linear prediction h + h_u du_0, exact only to O(|du_0|^2) in the pose, and near the
+# minimum no trial beats a prediction from a state still a Newton step away. Rejecting those kept the base, and
+# its Newton step, until the damping ran out (a start at the solution itself then failed with status 3).
+_TIE = 1e-12
+_TIE_FLOOR = 1e-24
+_RELAX = 0.1
 # A length step is limited to this (units of L_d), and no step shortens an elastic
 # part by more than half: a crude trust region for far starts.
 _MAX_LENGTH_STEP = 0.25
@@ -953,7 +962,10 @@ def _solve_chunk(out, part, lam, geo, offsets, target, scale, grid, base_point, 
             switch = starting & finite & (newton_step <= _SWITCH)
             failed = starting & ~switch & (~finite | (nit[index] >= _START_ITERATIONS))
             # Phase 2: accept a better trial; a phase-1 pose always moves to its new point.
-            better = (free & finite & (t_merit < merit)) | starting
+            base_newton = np.maximum(np.abs(state["d_phi"]).max(axis=(1, 2)), np.abs(state["d_globals"]).max(axis=1))
+            closer = (t_merit <= merit * (1 + _TIE) + _TIE_FLOOR) | (
+                (newton_step < _RELAX * base_newton) & (t_merit <= merit * (1 + base_newton)))
+            better = (free & finite & closer) | starting
             if better.all():
                 state = new
             elif better.any():
@@ -1075,7 +1087,9 @@ def _solve_one(model, target, scale, lam_a, lam_b, omega, kappa, base, tip, warm
                     continue
             else:
                 trials += 1
-                if finite and t_merit < merit:
+                base_newton = 0.0 if d_state is None else float(np.abs(d_state).max())
+                if finite and (t_merit <= merit * (1 + _TIE) + _TIE_FLOOR
+                               or (newton_step < _RELAX * base_newton and t_merit <= merit * (1 + base_newton))):
                     u, lam_a, lam_b, d_state, tangent, pose, jacobian = (t_u, t_a, t_b, t_step, t_tangent, t_pose,
                                                                           t_jacobian)
                     merit = t_merit

@@ -83,9 +83,10 @@ def _geometry(geometry, *, varied=()):
 
 
 def _solve(L_a, L_b, L_d, geometry, *, jacobian=False):
-    """The forward model at (L_a, L_b); ValueError naming the first pose that did not converge."""
+    """The forward model at (L_a, L_b); ValueError naming the first pose that is not a physical one (status != 0)."""
     pose = forward_kinematics(L_a, L_b, L_d=L_d, jacobian=jacobian, **geometry)
-    refuse_where("the forward model did not converge", ~np.asarray(pose.success), L_a=L_a, L_b=L_b)
+    refuse_where("the forward model has no physical pose (see forward_kinematics' status)", ~np.asarray(pose.success),
+                 L_a=L_a, L_b=L_b)
     return pose
 
 
