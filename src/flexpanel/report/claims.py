@@ -278,12 +278,14 @@ def _real_time(results, criterion):
     margin = REAL_TIME_BUDGETS[label] / single.seconds_per_pose
     holds, fails = margin >= criterion.threshold, margin < 1
     status = "reproduced" if holds else ("contradicted" if fails else "not checkable")
+    yardstick = _timing(results, "shooting_reference").seconds_per_pose
     return Verdict(
         f"closed form {single.seconds_per_pose * 1e6:.2g} µs per call, {1 / batch.seconds_per_pose / 1e6:.0f} million "
         f"poses/s in batch ({_machine(single)})",
         status,
         f"one call fits a cycle of a {label} {margin:,.0f} times over (criterion: at least "
-        f"{criterion.threshold:.0f} times, so that a machine that much slower still keeps it)"
+        f"{criterion.threshold:.0f} times): a machine up to {margin:,.0f} times slower (a scipy-shooting yardstick "
+        f"up to {margin * yardstick:.3g} s, against {yardstick:.2g} s on the recording machine) still keeps it"
         + ("" if holds or fails else "; below the criterion, the verdict depends on the machine"),
         f"{margin:,.0f}x within a 1 kHz cycle",
         "07")
@@ -293,8 +295,11 @@ def _numerical_not_real_time(results, criterion):
     cold, warm = _timing(results, "numerical_single"), _timing(results, "numerical_warm")
     label = "100 Hz control loop"
     margin = REAL_TIME_BUDGETS[label] / cold.seconds_per_pose
+    yardstick = _timing(results, "shooting_reference").seconds_per_pose
     if margin >= criterion.threshold:
-        status, verdict = "contradicted", "so a machine that much slower would still run it at that rate"
+        status, verdict = "contradicted", (f"a machine up to {margin:.0f} times slower (a scipy-shooting yardstick "
+                                           f"up to {margin * yardstick:.2g} s, against {yardstick:.2g} s on the "
+                                           "recording machine) still runs it at that rate")
     elif margin < 1:
         status, verdict = "reproduced", "it exceeds the budget"
     else:
