@@ -11,11 +11,11 @@ READING   := $(OVERVIEW) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
 # Notebooks run JOBS at a time (make reproduce, and strict nbval in make test). Besides the
 # overview, one notebook reads others' result files: 06 reads figures/ik_errors.csv (04) and
 # figures/fk_vs_table1.csv (05), so it starts after them (pairs NB=DEP, of the notebooks that
-# exist). The longest notebook starts first, so that the workers finish together.
+# exist). The longest notebook (09, its calibrations) starts first, so that the workers finish together.
 JOBS    ?= 2
 AFTER   := $(foreach dep,$(wildcard notebooks/04_*.ipynb notebooks/05_*.ipynb),\
              $(addsuffix =$(dep),$(wildcard notebooks/06_*.ipynb)))
-LONGEST := $(wildcard notebooks/05b_*.ipynb)
+LONGEST := $(wildcard notebooks/09_*.ipynb)
 NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
 
 .PHONY: reproduce test lab html bench bench-record venv times

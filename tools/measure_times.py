@@ -186,7 +186,7 @@ def render(rows: dict[str, dict]) -> str:
     reference = rows["shooting_wall"]
     text = (
         f"Measured by `tools/measure_times.py` on a fresh clone (wall time, {some['date'][:10]}, commit "
-        f"{some['commit']}; {some['machine']}, {some['cpus']} cores, shared with other work: load average "
+        f"{some['commit']}; {some['machine']}, {some['cpus']} cores; load average "
         f"{load_span(some['load'])}; medians of {runs} runs): "
         f"the first `make test` takes about {duration(s['first_make_test'])}, of which about "
         f"{duration(s['venv_build'])} build `.venv` (pip downloads the pinned packages from PyPI, so the first run "
