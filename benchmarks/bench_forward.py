@@ -23,6 +23,7 @@ import sys
 import numpy as np
 
 from flexpanel import PAPER_L_D, forward_kinematics
+from flexpanel.studies.realtime import line_in_lengths
 from timing import BENCHMARKS_DIR, machine, median_time, result_row, shooting, with_forward_solves, write_results
 
 RESULTS_FILE = BENCHMARKS_DIR / "results_forward.csv"
@@ -40,7 +41,7 @@ def cold_solve():
 def path(step):
     """A straight path in (L_a, L_b) from (250, 200) to (400, 250) mm, ``step`` mm of L_a apart."""
     L_a = np.arange(250.0, 400.0 + step / 2, step)
-    return L_a, 200.0 + (L_a - 250.0) / 3
+    return L_a, line_in_lengths(L_a)
 
 
 def warm_path(L_a, L_b):
@@ -69,7 +70,7 @@ def measure(quick=False):
     cold, cold_cpu = median_time(cold_solve, repeats)
     nit = int(forward_kinematics(300.0, 200.0, L_d=L_D).nit)
     rows.append(result_row("forward_cold", "one cold solve (constant-curvature start)", cold, cold_cpu, "ms", 1e3,
-                           cold, target="<= 2 ms", met=cold <= TARGETS["forward_cold"], repeats=repeats,
+                           cold, target=f"<= {TARGETS['forward_cold'] * 1e3:g} ms", met=cold <= TARGETS["forward_cold"], repeats=repeats,
                            evaluations=nit))
     for quantity, step, label in (("forward_warm_fine", 0.1, "0.1 mm"), ("forward_warm_coarse", 1.5, "1.5 mm")):
         L_a, L_b = path(step)
@@ -77,7 +78,7 @@ def measure(quick=False):
         repeats = 3 if quick else 7
         per_pose, per_pose_cpu = (t / (len(L_a) - 1) for t in median_time(lambda: warm_path(L_a, L_b), repeats))
         rows.append(result_row(quantity, f"warm starts along a path sampled every {label} of L_a, per pose",
-                               per_pose, per_pose_cpu, "ms", 1e3, per_pose, target="<= 0.5 ms",
+                               per_pose, per_pose_cpu, "ms", 1e3, per_pose, target=f"<= {TARGETS[quantity] * 1e3:g} ms",
                                met=per_pose <= TARGETS[quantity], repeats=repeats, evaluations=iterations))
     L_a, L_b = batch_poses()
     result = forward_kinematics(L_a, L_b, L_d=L_D)
@@ -85,7 +86,7 @@ def measure(quick=False):
     batch, batch_cpu = median_time(lambda: forward_kinematics(L_a, L_b, L_d=L_D), repeats)
     rows.append(result_row("forward_batch", f"a batch of {len(L_a):,} random poses in the paper's range, one call "
                            f"({int(result.success.sum()):,} converged)", len(L_a) / batch, len(L_a) / batch_cpu,
-                           "poses/s", 1.0, batch / len(L_a), target=">= 20,000 poses/s",
+                           "poses/s", 1.0, batch / len(L_a), target=f">= {1 / TARGETS['forward_batch']:,.0f} poses/s",
                            met=batch / len(L_a) <= TARGETS["forward_batch"], repeats=repeats,
                            evaluations=result.nit.mean()))
     reference = forward_kinematics(300.0, 200.0, L_d=L_D)

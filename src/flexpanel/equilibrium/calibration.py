@@ -120,7 +120,7 @@ def pose_errors(poses, geometry, *, L_d, jacobian=False):
     return errors, forward
 
 
-def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, initial=None):
+def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
     """The model's numerical IK of each measured pose (full pose), minus the commanded lengths, in percent.
 
     Returns
@@ -133,14 +133,11 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, init
         sensitivities at the IK's solution: the lengths minimise |W (pose(L, g) - target)|^2,
         so dL/dg = -(J_L^T W^2 J_L)^-1 J_L^T W^2 J_g (Gauss-Newton: exact when the model
         reaches the pose, first order in its residual otherwise).
-
-    ``initial`` (the IK's start, as in :func:`flexpanel.inverse_kinematics_numerical`)
-    changes only the iterations, not the lengths found.
     """
     p = _arrays(poses)
     weights = _weights(weights, L_d)
     ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
-                                      initial=initial, **geometry)
+                                      **geometry)
     if not np.all(ik.success):
         raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}: {ik.message}")
     commanded = np.stack([p.L_a, p.L_b], axis=-1)

@@ -319,7 +319,7 @@ def _numerical_not_real_time(results, criterion):
 
 def _forward_model(results, criterion):
     forms = results["paper_printed_forms"]
-    inside = forms[forms["in printed domain"].astype(bool)] if "in printed domain" in forms else forms
+    inside = forms[forms["in printed domain"].astype(bool)]
     wrong = inside[~inside["printed = quadrature"].astype(bool)]
     paper = results["paper_model_vs_equilibrium"]
     solved = paper["dpos_paper_meas_mm"].notna()

@@ -294,8 +294,8 @@ def candidate_table(candidates):
     frames = []
     for objective, frame in candidates.items():
         chosen = "+".join(select_fit(frame))
-        frames.append(frame.assign(chosen=frame["parameters"] == chosen)
-                      .pipe(lambda f: f.insert(0, "objective", OBJECTIVE_LABELS[objective]) or f))
+        frames.append(pd.concat([pd.DataFrame({"objective": OBJECTIVE_LABELS[objective]}, index=frame.index),
+                                 frame.assign(chosen=frame["parameters"] == chosen)], axis=1))
     return pd.concat(frames, ignore_index=True)
 
 

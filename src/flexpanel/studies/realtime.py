@@ -29,6 +29,7 @@ __all__ = [
     "sample_poses",
     "model_grid",
     "model_path",
+    "line_in_lengths",
     "solve_path",
     "closed_form_vs_numerical",
     "tip_angle_identity",
@@ -103,6 +104,15 @@ def model_grid(*, L_d, step=10.0, **geometry):
     return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
 
 
+def line_in_lengths(L_a):
+    """L_b on the benchmarks' straight line in lengths, through (250, 200) and (400, 250) mm.
+
+    >>> float(line_in_lengths(310.0))
+    220.0
+    """
+    return 200.0 + (np.asarray(L_a, dtype=float) - 250.0) / 3
+
+
 def model_path(*, L_d, step=0.1, **geometry):
     """Model poses along a straight path in (L_a, L_b), from (250, 200) to (300, 216.7) mm, ``step`` mm of L_a apart.
 
@@ -123,7 +133,7 @@ def model_path(*, L_d, step=0.1, **geometry):
         The model's poses there (targets for :func:`solve_path`).
     """
     L_a = np.arange(250.0, 300.0, positive_scalar("step", step, "mm"))
-    L_b = 200.0 + (L_a - 250.0) / 3
+    L_b = line_in_lengths(L_a)
     return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
 
 
@@ -150,7 +160,7 @@ def model_trajectory(*, L_d, step=1.0, **geometry):
     """
     step = positive_scalar("step", step, "mm")
     L_a = np.linspace(250.0, 350.0, 2001)
-    L_b = 200.0 + (L_a - 250.0) / 3
+    L_b = line_in_lengths(L_a)
     fine = forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
     travelled = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fine.x_M), np.diff(fine.z_M)))])
     at = np.arange(0.0, travelled[-1], step)
