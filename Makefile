@@ -8,17 +8,15 @@ OVERVIEW  := $(wildcard notebooks/00_*.ipynb)
 NOTEBOOKS := $(filter-out $(OVERVIEW),$(sort $(wildcard notebooks/[0-9]*.ipynb))) $(OVERVIEW)
 # Reading order (make html): the overview first.
 READING   := $(OVERVIEW) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
-# Notebooks run JOBS at a time (make reproduce, and strict nbval in make test). Besides the
-# overview, one notebook reads others' result files: 06 reads figures/ik_errors.csv (04) and
-# figures/fk_vs_table1.csv (05), so it starts after them (pairs NB=DEP, of the notebooks that
-# exist). The longest notebook (09, its calibrations) starts first, so that the workers finish together.
+# Notebooks run JOBS at a time (make reproduce, and strict nbval in make test); the longest one (09,
+# its calibrations) starts first, so that the workers finish together.
 JOBS    ?= 2
-AFTER   := $(foreach dep,$(wildcard notebooks/04_*.ipynb notebooks/05_*.ipynb),\
-             $(addsuffix =$(dep),$(wildcard notebooks/06_*.ipynb)))
 LONGEST := $(wildcard notebooks/09_*.ipynb)
-NBVAL := --nbval --nbval-current-env --nbval-sanitize-with tools/nbval_sanitize.cfg
+# The numerical settings of make test-machines: each changes the last bits as another machine would
+# (one OpenBLAS thread; glibc's libm without FMA; the data moved by up to 4 ulps, FLEXPANEL_ULPS).
+MACHINES := OPENBLAS_NUM_THREADS=1 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA FLEXPANEL_ULPS=4
 
-.PHONY: reproduce test lab html bench bench-record venv times
+.PHONY: reproduce test test-machines lab html bench bench-record venv times
 
 venv: $(STAMP)
 
@@ -34,17 +32,28 @@ $(STAMP): environment.txt pyproject.toml
 
 reproduce: $(STAMP)
 	$(BIN)/python tools/run_notebooks.py --jobs $(JOBS) $(addprefix --first ,$(LONGEST)) \
-	    $(addprefix --after ,$(AFTER)) $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS)
+	    $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS)
 
 # Unit tests and doctests (src/ and this README) on JOBS workers, a file per worker; then strict
-# nbval, each notebook on one worker and those that read others' results after them on the same
-# worker (tools/nbval_xdist.py); the overview, which reads every notebook's results, alone at the end.
+# nbval of every notebook, run in a temporary folder (the overview, which reads the others' result
+# tables, alone at the end), and every figure file they wrote compared with figures/, byte for byte
+# (tools/test_notebooks.py). Nothing in the work tree is written. Every step runs; any failure fails.
 test: $(STAMP)
-	$(BIN)/python -m pytest -n $(JOBS) --dist loadfile tests \
-	    --doctest-modules src/flexpanel --doctest-glob=README.md README.md
-	$(BIN)/python -m pytest -p tools.nbval_xdist -n $(JOBS) --dist loadgroup \
-	    $(addprefix --nbval-after ,$(AFTER)) $(NBVAL) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
-	$(if $(OVERVIEW),$(BIN)/python -m pytest $(NBVAL) $(OVERVIEW))
+	@status=0; \
+	$(BIN)/python -m pytest -p no:cacheprovider -n $(JOBS) --dist loadfile tests \
+	    --doctest-modules src/flexpanel --doctest-glob=README.md README.md || status=1; \
+	$(BIN)/python tools/test_notebooks.py --jobs $(JOBS) $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS) || status=1; \
+	exit $$status
+
+# The notebooks' test as other machines would run it: strict nbval and the figure comparison again,
+# once under each setting of MACHINES, all against the same stored outputs (.ci/run runs it).
+test-machines: $(STAMP)
+	@status=0; \
+	for setting in $(MACHINES); do \
+	    $(BIN)/python tools/test_notebooks.py --env $$setting --jobs $(JOBS) $(addprefix --last ,$(OVERVIEW)) \
+	        $(NOTEBOOKS) || status=1; \
+	done; \
+	exit $$status
 
 # JupyterLab on notebooks/; as root it needs --allow-root. Options pass through LAB_ARGS, e.g.
 #   make lab LAB_ARGS="--no-browser --ip=0.0.0.0 --port=8890"

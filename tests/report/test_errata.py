@@ -8,6 +8,7 @@ import pytest
 
 from flexpanel.backbone.tables import SOURCE_MISPRINT, SOURCE_TABLE1, table1_ratio_check
 from flexpanel.data import DATA_DIR, load_table1, load_tables2_6
+from flexpanel.formatting import power
 from flexpanel.paper_fk.printed import EQ5, SAMPLE_LAMBDA_1
 from flexpanel.report import errata as errata_module
 from flexpanel.report.errata import AMBIGUOUS, DECIDABLE_YES, ERRATA_COLUMNS, NOT_DECIDABLE, derived_evidence, \
@@ -165,7 +166,10 @@ def test_every_number_comes_from_data_or_results(fresh, errata):
     pool = numbers_of(data + list(fresh.values()) + list(derived_evidence(Results(frames=fresh)).values()))
     text = " ".join(errata[["where", "printed", "consistent", "evidence"]].to_numpy().ravel()).replace("−", "-")
     unexplained = []
+    stated = {power(errata_module.RESIDUAL_TOL)}  # a tolerance checked against ("below 1e-9"), not a result
     for token in NUMBER.findall(text):
+        if token in stated and f"below {token}" in text:
+            continue
         if "e" in token:  # a residual in scientific notation
             ok = any(f"{v:.0e}" == token.lstrip("+-") for v in pool[pool > 0])
         elif "." not in token and abs(int(token)) < 100:

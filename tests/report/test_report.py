@@ -6,7 +6,7 @@ import pytest
 from flexpanel.backbone.k import K_THROUGH_ORIGIN
 from flexpanel.data import claims
 from flexpanel.report import STATUSES, claims_table, errata_table
-from flexpanel.report.results import RESULTS, Results, ResultMissing, read_result, save_result
+from flexpanel.report.results import RESULTS, Results, ResultMissing, read_result, save_result, stated_precision
 from flexpanel.studies.noise import RUN_K_REFITTED
 from flexpanel.studies.workspace import REGION_WHOLE
 
@@ -55,8 +55,9 @@ def test_a_renamed_label_fails_loudly(fresh):
 
 def test_results_round_trip_and_a_missing_one_names_its_notebook(tmp_path, fresh):
     path = save_result(fresh["k_estimates"], "k_estimates", tmp_path)
-    pd.testing.assert_frame_equal(read_result("k_estimates", tmp_path), fresh["k_estimates"], check_exact=False,
-                                  rtol=1e-9)
+    # The file holds the table at the precision RESULTS states for it, exactly.
+    pd.testing.assert_frame_equal(read_result("k_estimates", tmp_path), stated_precision(fresh["k_estimates"],
+                                                                                         "k_estimates"), check_exact=True)
     assert path.read_bytes() == save_result(read_result("k_estimates", tmp_path), "k_estimates", tmp_path).read_bytes()
     with pytest.raises(ResultMissing, match=r"fk_vs_table1.csv is missing: run notebooks/05_forward_kinematics.ipynb"):
         read_result("fk_vs_table1", tmp_path / "empty")

@@ -11,6 +11,7 @@ from functools import lru_cache
 import pandas as pd
 
 from .paths import DATA_DIR
+from .perturbation import perturbed
 
 __all__ = ["paper_parameter", "paper_count", "paper_value", "claims", "claim_criteria"]
 
@@ -36,7 +37,7 @@ def paper_parameter(name):
     unit = table.loc[name, "unit"]
     if unit not in _TO_MM:
         raise ValueError(f"{path}: parameter {name!r} has unit {unit!r}, not one of {list(_TO_MM)}")
-    return float(table.loc[name, "value"]) * _TO_MM[unit]
+    return float(perturbed(float(table.loc[name, "value"]) * _TO_MM[unit], f"parameters.csv:{name}"))
 
 
 def paper_count(name):

@@ -16,12 +16,14 @@ import csv
 import io
 import math
 import re
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from .paths import DATA_DIR, find
+from .perturbation import perturbed
 from .precision import decimals
 
 __all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TABLES2_6_COLUMNS",
@@ -204,7 +206,8 @@ def load_table1(path=None):
     beta_deg     13.38
     """
     path = DATA_DIR / "table1.csv" if path is None else path
-    return read_table(path, TABLE1_COLUMNS, key=("L_a", "L_b"), positive=("L_a", "L_b"), integer=("series",))
+    table = read_table(path, TABLE1_COLUMNS, key=("L_a", "L_b"), positive=("L_a", "L_b"), integer=("series",))
+    return _measured(table, path, ("x_M", "z_M", "beta_deg", "ratio_mm_per_deg"))
 
 
 def load_tables2_6(path=None):
@@ -237,8 +240,16 @@ def load_tables2_6(path=None):
     [3, 4]
     """
     path = DATA_DIR / "tables2_6.csv" if path is None else path
-    return read_table(path, TABLES2_6_COLUMNS, key=("table", "delta_L"), positive=("table", "L_b", "delta_L"),
-                      integer=("table",))
+    table = read_table(path, TABLES2_6_COLUMNS, key=("table", "delta_L"), positive=("table", "L_b", "delta_L"),
+                       integer=("table",))
+    return _measured(table, path, ("X_m", "Z_m", "L_m", "mean_length", "e_L"))
+
+
+def _measured(table, path, columns):
+    """The table with its measured ``columns`` moved by the round-off perturbation of :mod:`.perturbation` (if set)."""
+    for column in columns:
+        table[column] = perturbed(table[column].to_numpy(), f"{Path(path).name}:{column}")
+    return table
 
 
 class Poses(NamedTuple):

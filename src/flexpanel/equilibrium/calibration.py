@@ -129,15 +129,19 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
         100 (L_IK - L) / L for L_a and L_b.
     d_errors : ndarray, shape (n, 2, 4), only with ``jacobian``
         Their derivatives with respect to the geometry parameters (order
-        :data:`~flexpanel.equilibrium.forward.GEOMETRY_PARAMETERS`), from the model's exact
-        sensitivities at the IK's solution: the lengths minimise |W (pose(L, g) - target)|^2,
-        so dL/dg = -(J_L^T W^2 J_L)^-1 J_L^T W^2 J_g (Gauss-Newton: exact when the model
-        reaches the pose, first order in its residual otherwise).
+        :data:`~flexpanel.equilibrium.forward.GEOMETRY_PARAMETERS`). The lengths L minimise
+        |W r|^2, r = pose(L, g) - target, so that G(L, g) = J_L^T W^2 r = 0 and
+        dL/dg = -(dG/dL)^-1 dG/dg (implicit functions), with
+        dG/dL = J_L^T W^2 J_L + sum_m (W^2 r)_m d^2 pose_m / dL^2 and
+        dG/dg = J_L^T W^2 J_g + sum_m (W^2 r)_m d^2 pose_m / dL dg: the second derivatives by
+        central differences (step :data:`_LENGTH_STEP`) of the model's exact Jacobians. (The
+        first terms alone are Gauss-Newton's, exact only where the model reaches the pose: a
+        few percent off at Table 1's poses, which lie off the reachable surface.)
     """
     p = _arrays(poses)
     weights = _weights(weights, L_d)
     ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
-                                      **geometry)
+                                      xtol=_IK_XTOL, ftol=_IK_FTOL, **geometry)
     if not np.all(ik.success):
         raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}: {ik.message}")
     commanded = np.stack([p.L_a, p.L_b], axis=-1)
@@ -146,11 +150,35 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
     if not jacobian:
         return errors
     forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, initial=ik.forward, **geometry)
-    w2 = (weights**2)[None, :, None]
-    normal = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.jacobian)  # J_L^T W^2 J_L
-    cross = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.geometry_jacobian)  # J_L^T W^2 J_g
-    d_lengths = -np.linalg.solve(normal, cross)  # (n, 2, 4)
+    w2 = (weights**2)[None, :]
+    weighted = w2 * np.stack([forward.x_M - p.x_M, forward.z_M - p.z_M, forward.beta - p.beta], axis=-1)  # W^2 r
+    d_lengths_L = np.einsum("nmi,nm,nmj->nij", forward.jacobian, w2, forward.jacobian)  # J_L^T W^2 J_L
+    d_lengths_g = np.einsum("nmi,nm,nmj->nij", forward.jacobian, w2, forward.geometry_jacobian)  # J_L^T W^2 J_g
+    for k in range(2):  # the second-order terms, by central differences of the exact Jacobians along L_k
+        moved = []
+        for sign in (1.0, -1.0):
+            shifted = lengths.copy()
+            shifted[:, k] += sign * _LENGTH_STEP
+            moved.append(forward_kinematics(shifted[:, 0], shifted[:, 1], L_d=L_d, jacobian=True, initial=forward,
+                                            **geometry))
+        if not all(np.all(m.success) for m in moved):
+            raise ValueError(f"the forward model fails {_LENGTH_STEP} mm from the IK's lengths with geometry {geometry}")
+        d2_L = (moved[0].jacobian - moved[1].jacobian) / (2 * _LENGTH_STEP)  # d J_L / d L_k: (n, 3, 2)
+        d2_g = (moved[0].geometry_jacobian - moved[1].geometry_jacobian) / (2 * _LENGTH_STEP)  # d J_g / d L_k
+        d_lengths_L[:, :, k] += np.einsum("nm,nmi->ni", weighted, d2_L)
+        d_lengths_g[:, k, :] += np.einsum("nm,nmj->nj", weighted, d2_g)
+    d_lengths = -np.linalg.solve(d_lengths_L, d_lengths_g)  # (n, 2, 4)
     return errors, 100 * d_lengths / commanded[..., None]
+
+
+#: The IK inside :func:`ik_length_errors` converged to round-off (mm; fraction of the squared error),
+#: not to the defaults' 1e-9 mm: a fit differentiates its answer, and a stopping point that moves with
+#: the geometry by 1e-9 mm would be noise in the fit's derivatives and in where the fit ends.
+_IK_XTOL, _IK_FTOL = 1e-12, 1e-24
+
+#: Step (mm) of the central differences of :func:`ik_length_errors`' second-order terms: their
+#: truncation error (about 1e-10 relative) and round-off (about 1e-11) both far below what is written.
+_LENGTH_STEP = 1e-2
 
 
 def _weights(weights, L_d):
@@ -184,8 +212,50 @@ def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
     # typical size inside.
     inside = np.array([0.1 * _TYPICAL[name] for name in fitted])
     start = np.clip(start, bounds[0] + inside, bounds[1])
-    return least_squares(lambda v: evaluate(v)[0], start, jac=lambda v: evaluate(v)[1], bounds=bounds,
-                         x_scale=[_TYPICAL[name] for name in fitted], xtol=1e-10, ftol=1e-10, gtol=1e-10)
+    scale = np.array([_TYPICAL[name] for name in fitted])
+    solution = least_squares(lambda v: evaluate(v)[0], start, jac=lambda v: evaluate(v)[1], bounds=bounds,
+                             x_scale=scale, xtol=1e-10, ftol=1e-10, gtol=1e-10)
+    solution.x, solution.fun, solution.jac = _polished(evaluate, solution.x, bounds, scale)
+    solution.cost = 0.5 * float(solution.fun @ solution.fun)
+    return solution
+
+
+#: Gauss-Newton steps of the polish (:func:`_polished`) at most, and the step (relative to a typical size) that ends it.
+_POLISH_STEPS, _POLISH_TOL = 12, 1e-12
+
+
+def _polished(evaluate, x, bounds, scale):
+    """Gauss-Newton steps from least_squares' answer to the zero of the gradient J^T r, to its noise floor.
+
+    least_squares stops where the cost no longer decreases measurably. Near a minimum the cost
+    is flat to round-off over about sqrt(eps) of the parameters, so that answer moves by up to
+    1e-7 of a parameter with the last bits of the data (another machine's, or a perturbation
+    of the data by an ulp). A Gauss-Newton step is computed from r and J themselves; repeated,
+    it converges to where J^T r = 0, until the steps stop contracting (the residuals' own
+    noise: round-off, or the numerical IK's tolerance inside the objective) or fall below
+    :data:`_POLISH_TOL` of a typical size. Parameters on a bound stay there; a step that
+    would leave the bounds ends the polish.
+
+    Returns
+    -------
+    (x, r, J) at the polished point.
+    """
+    x = np.array(x, dtype=float)
+    residual, jacobian = evaluate(x)
+    free = (x > bounds[0] + _POLISH_TOL * scale) & (x < bounds[1] - _POLISH_TOL * scale)
+    previous = np.inf
+    for _ in range(_POLISH_STEPS if free.any() else 0):
+        step = np.linalg.lstsq(jacobian[:, free], -residual, rcond=None)[0]
+        size = float(np.max(np.abs(step) / scale[free]))
+        trial = x.copy()
+        trial[free] += step
+        if size > 0.5 * previous or np.any(trial <= bounds[0]) or np.any(trial >= bounds[1]):
+            break  # no longer contracting: at the noise floor (or at a bound)
+        x, previous = trial, size
+        residual, jacobian = evaluate(x)
+        if size <= _POLISH_TOL:
+            break
+    return x, residual, jacobian
 
 
 def _frame(errors, suffix=""):

@@ -891,14 +891,16 @@ def _converged(size_state, size_length, previous_step, predicted, squared_error,
     O(size^2) after it: the error left is C size^2 with C = 1 (about 0.5 for this
     problem, as in forward_kinematics). The lengths: Gauss-Newton converges linearly for
     a target the model does not reach, so their error left is estimated as size x rate,
-    the rate from the last two steps (conservative where the convergence is quadratic);
+    the rate from the last two length steps (conservative where the convergence is
+    quadratic; a rate from the joint steps, whose state part converges quadratically,
+    would underestimate it by orders of magnitude);
     without a contracting history (a first step, or rate > 1/2) the step itself must be
     below the tolerance. Or the step would hardly reduce the squared pose error (ftol).
     Steps at round-off level always end the iteration.
     """
     size = np.maximum(size_state, size_length)
     with np.errstate(all="ignore"):
-        rate = size / previous_step
+        rate = size_length / previous_step
     left_length = np.where(rate <= 0.5, size_length * rate, size_length)
     return (size <= _FLOOR) | (
         (size * size <= _STATE_TOL) & ((left_length <= length_tol) | (predicted <= ftol * squared_error))
@@ -1034,10 +1036,10 @@ def _solve_chunk(out, part, lam, geo, offsets, target, scale, grid, base_point, 
             index, geo, target, free, trials = index[keep], geo[keep], target[keep], free[keep], trials[keep]
             state = {key: value[keep] for key, value in state.items()}
             damping, merit = damping[keep], merit[keep]
-            previous_step = np.maximum(size_state, size_length)[keep]
+            previous_step = size_length[keep]
             step, step_phi, step_globals = step[keep], step_phi[keep], step_globals[keep]
         else:
-            previous_step = np.where(free, np.maximum(size_state, size_length), previous_step)
+            previous_step = np.where(free, size_length, previous_step)
         # The next trial: the base point plus the step (phase 1: the Newton step alone).
         t_phi = state["phi"] + step_phi
         t_phi[..., 0] = 0.0
@@ -1126,7 +1128,7 @@ def _solve_one(model, target, scale, lam_a, lam_b, omega, kappa, base, tip, warm
         size_state = float(np.abs(step_state).max())
         size_length = max(abs(s0), abs(s1))
         size = max(size_state, size_length)
-        rate = size / previous_step
+        rate = size_length / previous_step
         left_length = size_length * rate if rate <= 0.5 else size_length
         if size <= _FLOOR or (size * size <= _STATE_TOL
                               and (left_length <= length_tol or predicted <= ftol * squared_error)):
@@ -1139,7 +1141,7 @@ def _solve_one(model, target, scale, lam_a, lam_b, omega, kappa, base, tip, warm
             return 3, nit, u, lam_a, lam_b, jacobian, tangent
         if trials >= max_iter:
             return 1, nit, u, lam_a, lam_b, jacobian, tangent
-        previous_step = size
+        previous_step = size_length
         trial = (u + step_state, lam_a + s0, lam_b + s1)
 
 

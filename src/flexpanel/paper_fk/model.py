@@ -33,6 +33,7 @@ from scipy.optimize.elementwise import find_root
 from scipy.special import ellipeinc, ellipkinc
 
 from .._checks import choice, count, nan_outside_domain, positive_scalar, real_array, within_scale
+from ..formatting import power
 
 __all__ = [
     "panel1_length",
@@ -53,6 +54,7 @@ __all__ = [
     "VARIANTS",
     "tip_slope_sweep",
     "printed_multistart",
+    "spread_on_constraints",
     "paper_model_table",
 ]
 
@@ -515,7 +517,8 @@ class PaperModelResult:
     z_M: float  # NaN unless success
     beta: float  # NaN unless success
     success: bool
-    message: str
+    message: str  # the verdict (whether the constraints and the balance are met to _SOLVED)
+    diagnosis: str  # where the best start stopped, and SLSQP's message: depends on the last bits
     f: float  # F_x / EI, 1/mm^2
     theta_1: float  # end slope of panel 1 (tension, inside), rad
     theta_2: float  # end slope of panel 2 (compression, outside), rad
@@ -527,7 +530,7 @@ class PaperModelResult:
     constraint_residual: float  # largest |equality constraint| (mm or rad)
     perpendicularity: float  # |beta| - mean end slope (rad): 0 when the ends are normal to AB
     nit: int
-    starts_tried: int  # how many SLSQP starts were run (see START_FORCE_SCALES)
+    starts_tried: int  # how many SLSQP starts were run (see START_FORCE_SCALES): depends on the last bits
 
 
 def sqp_start(L_a, L_b, *, L_d):
@@ -559,6 +562,10 @@ def _start(L_in, L_out, L_d):
     # both lambdas are then inside their domains (lambda_1 >= 1, lambda_2 + cos theta >= 0).
     return np.array([f * L_d**2, theta, theta, 1 + k_in**2 / (2 * f), k_out**2 / (2 * f) - np.cos(theta)])
 
+
+#: Eq 4 counts as solved when its constraints (mm, rad) and L_d times its moment balance per EI are met
+#: to this, far above where SLSQP and Newton's polish end (round-off).
+_SOLVED = 1e-6
 
 #: Factors applied to the start's force when the constant-curvature start fails (in this order).
 START_FORCE_SCALES = (1.0, 0.5, 2.0, 0.3, 3.0)
@@ -612,8 +619,10 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
     Returns
     -------
     PaperModelResult
-        ``success`` is False, with SLSQP's message or the violated constraint, when the
-        solver did not converge to a feasible point.
+        ``success`` when a start meets the constraints and the moment balance to 1e-6
+        (then, for the completed variant, Newton's steps locate the root to round-off);
+        ``message`` says which was not met otherwise, ``diagnosis`` where the best start
+        stopped (that, and how many starts were tried, depend on the machine's last bits).
 
     Raises
     ------
@@ -699,10 +708,10 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
         eq = equalities(sol.x)
         violation = float(np.max(np.abs(eq * np.r_[[L_d] * 3, np.ones(eq.size - 3)])))  # mm, rad
         balance = float(moment_balance(k1, k2, f, L_d, beta, form))
-        feasible = np.isfinite(violation) and violation < 1e-6
-        balanced = np.isfinite(balance) and abs(balance) * L_d < 1e-6
+        feasible = np.isfinite(violation) and violation < _SOLVED
+        balanced = np.isfinite(balance) and abs(balance) * L_d < _SOLVED
         if not feasible:
-            message = f"{sol.message}; equality constraints violated by {violation:.3g}"
+            diagnosis = f"{sol.message}; equality constraints violated by {violation:.3g}"
         elif not balanced:
             if v[4] + np.cos(v[2]) < 1e-4:
                 why = (f"panel 2's end curvature is zero (lambda_2 + cos theta_2 = {v[4] + np.cos(v[2]):.1e}): "
@@ -711,18 +720,35 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
                 why = f"F -> 0 (F L_d^2/EI = {v[0]:.1e}): the constant-curvature limit, where nothing balances the end moments"
             else:
                 why = "a constrained minimum of the residual"
-            message = f"{sol.message}, but the moment balance is not met: L_d*|residual| = {abs(balance) * L_d:.3g}; {why}"
+            diagnosis = f"{sol.message}, but the moment balance is not met: L_d*|residual| = {abs(balance) * L_d:.3g}; {why}"
         else:
-            message = str(sol.message)
+            diagnosis = str(sol.message)
         score = (not (feasible and balanced), not feasible, abs(balance) if np.isfinite(balance) else np.inf)
         if best is None or score < best[0]:
-            best = (score, sol, v, f, A, B, beta, k1, k2, violation, message, tried)
-        if feasible and balanced and sol.success:
+            best = (score, sol, v, f, A, B, beta, k1, k2, violation, diagnosis, tried)
+        if feasible and balanced:
             break
-    score, sol, v, f, A, B, beta, k1, k2, violation, message, tried = best
+    score, sol, v, f, A, B, beta, k1, k2, violation, diagnosis, tried = best
+    success = not score[0]
+    if success:
+        message = f"Eq 4 solved: constraints and moment balance met to {power(_SOLVED)}"
+    elif score[1]:
+        message = f"no start meets Eq 4's constraints to {power(_SOLVED)} mm"
+    else:
+        message = f"no start meets the moment balance to {power(_SOLVED)} (L_d times its residual per EI)"
+    if success and variant == "completed":
+        # Square: four equalities and the balance in five unknowns. SLSQP stops where the last bits
+        # decide; Newton's steps from there find the root to round-off, the same on every machine.
+        def square(u):
+            v, f, A, B, beta, k1, k2, _ = pieces(u)
+            return np.r_[equalities(u), L_d * moment_balance(k1, k2, f, L_d, beta, form)]
+
+        polished = _newton_polish(square, sol.x)
+        v, f, A, B, beta, k1, k2, _ = pieces(polished)
+        eq = equalities(polished)
+        violation = float(np.max(np.abs(eq * np.r_[[L_d] * 3, np.ones(eq.size - 3)])))
     x_M, z_M, beta = platform_pose(A, B)
     mean_slope = 0.5 * (v[1] + v[2])
-    success = bool(sol.success and not score[0])
     perpendicularity = float(abs(beta) - mean_slope)
     moment_residual = float(moment_balance(k1, k2, f, L_d, beta, "derived"))
     if not success:  # no pose is reported for a failure; A, B and the unknowns say where SLSQP stopped
@@ -730,7 +756,7 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
     return PaperModelResult(
         L_a=L_a, L_b=L_b, L_d=L_d, variant=variant,
         x_M=float(x_M), z_M=float(z_M), beta=float(beta),
-        success=success, message=message,
+        success=success, message=message, diagnosis=diagnosis,
         f=float(f), theta_1=float(v[1]), theta_2=float(v[2]), lambda_1=float(v[3]), lambda_2=float(v[4]),
         A=A, B=B,
         moment_residual=moment_residual,
@@ -739,6 +765,43 @@ def paper_forward_kinematics(L_a, L_b, *, L_d, variant="completed", x0=None, tol
         nit=int(sol.nit),
         starts_tried=tried,
     )
+
+
+def _balance_terms(pieces):
+    """(kappa_1, kappa_2, f) of :func:`moment_balance` from the evaluated pieces of :func:`paper_forward_kinematics`."""
+    v, f, A, B, beta, k1, k2, _ = pieces
+    return k1, k2, f
+
+
+#: Newton steps of :func:`_newton_polish`, and the relative step of its central differences.
+_NEWTON_STEPS, _DIFFERENCE_STEP = 12, 1e-6
+
+
+def _newton_polish(residual, u):
+    """Newton's method on a square system from ``u``, with a central-difference Jacobian; the best point it visits.
+
+    Each step solves the linearised system; it ends when a step no longer reduces the
+    largest |residual| (round-off reached) or after :data:`_NEWTON_STEPS` steps. The root
+    is then located to round-off whatever the Jacobian's small error (which only slows the
+    convergence), so that machines that differ in their last bits agree on it.
+    """
+    u = np.array(u, dtype=float)
+    r = residual(u)
+    best, best_norm = u, float(np.max(np.abs(r)))
+    for _ in range(_NEWTON_STEPS):
+        h = _DIFFERENCE_STEP * np.maximum(np.abs(u), 1e-3)
+        jacobian = np.column_stack([(residual(u + h[k] * e) - residual(u - h[k] * e)) / (2 * h[k])
+                                    for k, e in enumerate(np.eye(u.size))])
+        try:
+            u = u - np.linalg.solve(jacobian, r)
+        except np.linalg.LinAlgError:
+            break
+        r = residual(u)
+        norm = float(np.max(np.abs(r)))
+        if not np.isfinite(norm) or norm >= best_norm:
+            break
+        best, best_norm = u, norm
+    return best
 
 
 def _lambdas_for_lengths(panel, f, theta, length):
@@ -861,7 +924,10 @@ def printed_multistart(L_a, L_b, *, L_d, rng, n_starts=10):
         One row per start: ``start``, ``success``, where SLSQP stopped (``x_M``, ``z_M``,
         ``beta_deg`` from the end points, also when it failed), ``theta_1_deg``,
         ``theta_2_deg``, ``F_Ld2_per_EI``, ``constraints_mm`` (largest equality
-        violation) and ``stop`` (SLSQP's message, shortened).
+        violation) and ``solved`` (the verdict). The problem has a family of solutions
+        (:func:`flexpanel.paper_fk.printed.eq4_family`), so where each start stops, and how
+        many meet the printed objective, depend on the machine's last bits: report what is
+        robust about them (:func:`spread_on_constraints`).
     """
     if not isinstance(rng, np.random.Generator):
         raise TypeError(f"rng must be a numpy.random.Generator (numpy.random.default_rng(seed)); got {rng!r}")
@@ -877,8 +943,23 @@ def printed_multistart(L_a, L_b, *, L_d, rng, n_starts=10):
         runs.append({"start": k, "success": r.success, "x_M": float(x_M), "z_M": float(z_M),
                      "beta_deg": float(np.degrees(beta)), "theta_1_deg": np.degrees(r.theta_1),
                      "theta_2_deg": np.degrees(r.theta_2), "F_Ld2_per_EI": r.f * L_d**2,
-                     "constraints_mm": r.constraint_residual, "stop": r.message.split(";")[0].split(", but")[0]})
+                     "constraints_mm": r.constraint_residual, "solved": r.message})
     return pd.DataFrame(runs)
+
+
+def spread_on_constraints(runs, tolerance=_SOLVED):
+    """How far apart the starts of :func:`printed_multistart` that end on Eq 4's constraints stop: the span of x_M (mm).
+
+    Where each start stops depends on the machine's last bits, but that they stop far apart
+    (tens of millimetres at Table 1's inputs) does not: compare the span with a stated
+    distance, far from it, to say so.
+
+    >>> import pandas as pd
+    >>> spread_on_constraints(pd.DataFrame({"x_M": [200.0, 240.0, 260.0], "constraints_mm": [0.0, 0.0, 5.0]}))
+    40.0
+    """
+    feasible = runs[runs["constraints_mm"] < tolerance]
+    return float(feasible["x_M"].max() - feasible["x_M"].min()) if len(feasible) else 0.0
 
 
 def paper_model_table(poses, *, L_d):
@@ -890,18 +971,22 @@ def paper_model_table(poses, *, L_d):
         ``L_a``, ``L_b``, ``success``, ``x_M``, ``z_M``, ``beta_deg``, ``theta_L_deg``,
         ``perp_defect_deg`` (|beta| - end slope: the angle between the platform and the
         panel ends' normal that this completion gives up), ``F_Ld2_per_EI``,
-        ``lambda_1``, ``lambda_2``, ``starts``; and the results themselves (messages).
+        ``lambda_1``, ``lambda_2``, all NaN where no start solves Eq 4 (where SLSQP stopped
+        there depends on the machine's last bits); and the results themselves.
     """
     runs = [paper_forward_kinematics(a, b, L_d=L_d) for a, b in zip(poses["L_a"], poses["L_b"])]
+
+    def solved(values):
+        return [value if r.success else np.nan for value, r in zip(values, runs)]
+
     table = pd.DataFrame({
         "L_a": poses["L_a"].to_numpy(), "L_b": poses["L_b"].to_numpy(),
         "success": [r.success for r in runs],
         "x_M": [r.x_M for r in runs], "z_M": [r.z_M for r in runs],
         "beta_deg": [np.degrees(r.beta) for r in runs],
-        "theta_L_deg": [np.degrees(r.theta_1) for r in runs],
-        "perp_defect_deg": [np.degrees(r.perpendicularity) for r in runs],
-        "F_Ld2_per_EI": [r.f * L_d**2 for r in runs],
-        "lambda_1": [r.lambda_1 for r in runs], "lambda_2": [r.lambda_2 for r in runs],
-        "starts": [r.starts_tried for r in runs],
+        "theta_L_deg": solved(np.degrees(r.theta_1) for r in runs),
+        "perp_defect_deg": solved(np.degrees(r.perpendicularity) for r in runs),
+        "F_Ld2_per_EI": solved(r.f * L_d**2 for r in runs),
+        "lambda_1": solved(r.lambda_1 for r in runs), "lambda_2": solved(r.lambda_2 for r in runs),
     })
     return table, runs

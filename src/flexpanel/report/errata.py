@@ -31,12 +31,17 @@ from ..backbone.printed import FORM_CHORD, FORM_EQ12, FORM_EQ13_CORRECTED, FORM_
 from ..backbone.tables import MM_PER_M, SOURCE_FOLLOWS, SOURCE_MISPRINT, SOURCE_OWN_INPUTS, SOURCE_TABLE1, SOURCES, \
     TABLES2_6_VALUES, L_m_reproducing_interval, arc_forms_by_pose
 from ..data import differs_from_printed, half_unit, load_table1, load_tables2_6, paper_parameter
+from ..formatting import below
 from ..paper_fk.printed import EQ2_SECOND_FORM, EQ3_SECOND_FORM, EQ5, EQ6_SECOND_BRANCH, EQ6_SECOND_BRANCH_LITERAL, \
     EQ7, EQ7_EQ8, EQ8, SAMPLE_LAMBDA_1, SAMPLE_LAMBDA_2, SAMPLE_LAMBDA_PRINTED_DOMAIN, eq4_family, \
     eq4_printed_sign_zero_force
 from .results import RESULTS, ResultMissing, labelled_row, tables2_6_frame
 
 __all__ = ["errata_table", "derived_evidence", "DECIDABLE_YES", "AMBIGUOUS", "NOT_DECIDABLE", "ERRATA_COLUMNS"]
+
+#: A stated tolerance (far above round-off) that a residual zero in theory is checked against in the
+#: evidence, not a result: the text says "below" it (:func:`flexpanel.formatting.below`).
+RESIDUAL_TOL = 1e-9
 
 #: Values of the column ``decidable``.
 DECIDABLE_YES = "yes"
@@ -857,7 +862,7 @@ def _eq4_count(results, derived):
         "evidence": ("five unknowns against three constraints and a zero objective, a one-parameter family: for "
                      f"L_a = {family.L_a.iloc[0]:.0f}, L_b = {family.L_b.iloc[0]:.0f} (Table 1's first inputs), each "
                      f"of F_xL_d²/EI = {', '.join(f'{p:g}' for p in family.F_Ld2_per_EI)} gives a pose meeting both "
-                     f"lengths, |AB| = L_d and the moment balance (largest residual {family.residual.max():.0e}): "
+                     f"lengths, |AB| = L_d and the moment balance (largest residual {below(family.residual, RESIDUAL_TOL)}): "
                      f"x_M {family.x_M.max():.2f} to {family.x_M.min():.2f} mm, z_M {family.z_M.max():.2f} to "
                      f"{family.z_M.min():.2f} mm, with end slopes that differ by {slopes.min():.2f} to "
                      f"{slopes.max():.2f}°"),

@@ -12,38 +12,63 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
+from typing import NamedTuple
 
 import pandas as pd
 
 from ..backbone.k import K_GEOMETRY, K_THROUGH_ORIGIN
 from ..data.paths import FIGURES_DIR
+from ..data.perturbation import output_folder
+from ..formatting import no_negative_zero
 from ..prbm.mobility import FIGURE3_LABEL
 
-__all__ = ["RESULTS", "save_result", "read_result", "Results", "labelled_row", "ResultMissing", "k_fit_rows",
+__all__ = ["RESULTS", "ResultTable", "stated_precision", "save_result", "read_result", "Results", "labelled_row", "ResultMissing", "k_fit_rows",
            "figure3_mobility", "tables2_6_frame"]
 
-#: name -> (the notebook that writes ``figures/<name>.csv``, the function that builds it).
+class ResultTable(NamedTuple):
+    """What one ``figures/<name>.csv`` is: who writes it, what builds it, and the precision it is written at."""
+
+    notebook: str
+    builder: str
+    #: Decimals of every float column, in the column's unit (mm, deg, %, mm/rad ... or m in
+    #: Tables 2-6); None: the values are written as they were recorded (timings).
+    decimals: int | None = 6
+    #: Columns written with other decimals than ``decimals``.
+    columns: Mapping[str, int] = {}
+
+
+#: Six decimals in the column's unit: 1e-6 mm, 1e-6 deg, 1e-6 % ... is far below what any result
+#: here means (the tracker's noise is 0.25 mm) and far above the differences that another
+#: machine's last bits make in them (below 1e-9 in every column, with the solvers converged to
+#: round-off: ``make test-machines`` checks it), so that every machine writes the same bytes.
+#: Tables 2-6 are in metres, so nine decimals there are the same 1e-6 mm.
+IN_METRES = 9
+
+#: name -> :class:`ResultTable`.
 RESULTS = {
-    "table1": ("01_table1", "flexpanel.backbone.tables.table1_ratio_check"),
-    **{f"table{n}": ("02_backbone_arc", "flexpanel.backbone.tables.tables2_6_results") for n in range(2, 7)},
-    "arc_printed_forms": ("02_backbone_arc", "flexpanel.backbone.printed.printed_forms"),
-    "k_estimates": ("03_figure5_k", "flexpanel.backbone.k.k_estimates"),
-    "k_model": ("03_figure5_k", "flexpanel.studies.k_model.k_model_table"),
-    "ik_errors": ("04_figure6_ik_error", "flexpanel.backbone.ik.ik_errors"),
-    "fk_vs_table1": ("05_forward_kinematics", "flexpanel.studies.validation.fk_vs_table1"),
-    "paper_printed_forms": ("05b_paper_model_and_mobility", "flexpanel.paper_fk.printed.printed_forms"),
-    "paper_model_vs_equilibrium": ("05b_paper_model_and_mobility",
-                                   "flexpanel.studies.paper_model.paper_model_vs_equilibrium"),
-    "mobility": ("05b_paper_model_and_mobility", "flexpanel.prbm.mobility.mobility_table"),
-    "ik_workspace_summary": ("06_ik_workspace", "flexpanel.studies.workspace.ik_workspace_summary"),
-    "ik_error_sources": ("06_ik_workspace", "flexpanel.studies.error_sources.ik_error_sources"),
-    "ik_noise_montecarlo": ("06_ik_workspace", "flexpanel.studies.noise.noise_table"),
-    "ik_noise_summary": ("06_ik_workspace", "flexpanel.studies.noise.noise_summary"),
-    "realtime": ("07_realtime", "flexpanel.report.recorded.read_recorded (benchmarks/results_ik.csv)"),
-    "morphing_path": ("08_shape_morphing", "flexpanel.studies.morphing.morphing_table"),
-    "ik_model_vs_simplified": ("09_model_ik", "flexpanel.studies.model_ik.ik_comparison"),
-    "calibration": ("09_model_ik", "flexpanel.studies.model_ik.calibration_table"),
-    "calibration_candidates": ("09_model_ik", "flexpanel.studies.model_ik.candidate_table"),
+    "table1": ResultTable("01_table1", "flexpanel.backbone.tables.table1_ratio_check"),
+    **{f"table{n}": ResultTable("02_backbone_arc", "flexpanel.backbone.tables.tables2_6_results", IN_METRES,
+                                {"theta_deg": 6, "beta_deg": 6}) for n in range(2, 7)},
+    "arc_printed_forms": ResultTable("02_backbone_arc", "flexpanel.backbone.printed.printed_forms",
+                                     columns={"first_pose_L_m_m": IN_METRES}),
+    "k_estimates": ResultTable("03_figure5_k", "flexpanel.backbone.k.k_estimates"),
+    "k_model": ResultTable("03_figure5_k", "flexpanel.studies.k_model.k_model_table"),
+    "ik_errors": ResultTable("04_figure6_ik_error", "flexpanel.backbone.ik.ik_errors"),
+    "fk_vs_table1": ResultTable("05_forward_kinematics", "flexpanel.studies.validation.fk_vs_table1"),
+    "paper_printed_forms": ResultTable("05b_paper_model_and_mobility", "flexpanel.paper_fk.printed.printed_forms"),
+    "paper_model_vs_equilibrium": ResultTable("05b_paper_model_and_mobility",
+                                              "flexpanel.studies.paper_model.paper_model_vs_equilibrium"),
+    "mobility": ResultTable("05b_paper_model_and_mobility", "flexpanel.prbm.mobility.mobility_table"),
+    "ik_workspace_summary": ResultTable("06_ik_workspace", "flexpanel.studies.workspace.ik_workspace_summary"),
+    "ik_error_sources": ResultTable("06_ik_workspace", "flexpanel.studies.error_sources.ik_error_sources"),
+    "ik_noise_montecarlo": ResultTable("06_ik_workspace", "flexpanel.studies.noise.noise_table"),
+    "ik_noise_summary": ResultTable("06_ik_workspace", "flexpanel.studies.noise.noise_summary"),
+    "realtime": ResultTable("07_realtime", "flexpanel.report.recorded.read_recorded (benchmarks/results_ik.csv)",
+                            None),
+    "morphing_path": ResultTable("08_shape_morphing", "flexpanel.studies.morphing.morphing_table"),
+    "ik_model_vs_simplified": ResultTable("09_model_ik", "flexpanel.studies.model_ik.ik_comparison"),
+    "calibration": ResultTable("09_model_ik", "flexpanel.studies.model_ik.calibration_table"),
+    "calibration_candidates": ResultTable("09_model_ik", "flexpanel.studies.model_ik.candidate_table"),
 }
 
 
@@ -57,18 +82,46 @@ def _known(name):
     return RESULTS[name]
 
 
-def save_result(frame, name, folder=None):
-    """Write a result table as ``<folder>/<name>.csv`` (default ``figures/``), reproducibly; returns the path.
+def stated_precision(frame, name):
+    """``frame`` as :func:`save_result` writes it: every float column rounded to the decimals that
+    :data:`RESULTS` states for the table, negative zeros made zero.
 
-    A named index (a table indexed by its labels) is written as a column. Numbers are
-    written with 10 significant digits, so that a rerun rewrites identical bytes.
+    >>> import pandas as pd
+    >>> stated_precision(pd.DataFrame({"k_mm_per_rad": [210.408019672, -2.8e-14]}), "k_estimates").k_mm_per_rad.tolist()
+    [210.40802, 0.0]
     """
-    _known(name)
-    folder = Path(FIGURES_DIR if folder is None else folder)
+    spec = _known(name)
+    table = frame.reset_index() if frame.index.name is not None else frame.copy()
+    if spec.decimals is None:
+        return table
+    unknown = sorted(set(spec.columns) - set(table.columns))
+    if unknown:
+        raise ValueError(f"{name}: RESULTS states the precision of columns it does not have: {unknown}")
+    for column in table.columns:
+        if table[column].dtype.kind == "f":
+            table[column] = no_negative_zero(table[column].round(spec.columns.get(column, spec.decimals)))
+    return table
+
+
+def save_result(frame, name, folder=None):
+    """Write a result table as ``<folder>/<name>.csv`` (default :data:`~flexpanel.data.paths.FIGURES_DIR`); returns the path.
+
+    A named index (a table indexed by its labels) is written as a column. Every float column
+    is written at the precision :data:`RESULTS` states for the table (:func:`stated_precision`),
+    so that a rerun, and a rerun on another machine, rewrites identical bytes.
+
+    Raises
+    ------
+    ValueError
+        For an unknown table, or when the data carry the round-off perturbation of
+        :mod:`flexpanel.data.perturbation` and ``folder`` is the repository's ``figures/``.
+    """
+    table = stated_precision(frame, name)
+    folder = output_folder(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{name}.csv"
-    table = frame.reset_index() if frame.index.name is not None else frame
-    table.to_csv(path, index=False, float_format="%.10g", lineterminator="\n")
+    float_format = "%.10g" if _known(name).decimals is None else "%.15g"  # rounded: the shortest exact text
+    table.to_csv(path, index=False, float_format=float_format, lineterminator="\n")
     return path
 
 
@@ -80,7 +133,7 @@ def read_result(name, folder=None):
     ResultMissing
         If the file is missing, naming the notebook that writes it.
     """
-    notebook, _ = _known(name)
+    notebook = _known(name).notebook
     path = Path(FIGURES_DIR if folder is None else folder) / f"{name}.csv"
     if not path.is_file():
         raise ResultMissing(f"{path} is missing: run notebooks/{notebook}.ipynb first (make reproduce)")

@@ -29,8 +29,9 @@ from ..backbone.ik import inverse_kinematics, leave_one_out_errors
 from ..data import pose_arrays
 from ..equilibrium.calibration import calibrate, ik_length_errors, pose_error_summary, pose_errors
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
+from ..formatting import on_bound
 
-__all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "PARSIMONY", "candidate_fits", "select_fit", "loo_model_ik",
+__all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "BOUND_TOLERANCE", "PARSIMONY", "candidate_fits", "select_fit", "loo_model_ik",
            "fit_k_beta", "closed_form_k_beta", "ik_comparison", "METHODS", "calibration_table", "candidate_table",
            "OBJECTIVE_LABELS", "STAGES", "loo_refits", "model_ik_study", "ModelIKStudy", "reading"]
 
@@ -41,6 +42,9 @@ CANDIDATES = (("platform_width",), ("base_clamp",), ("platform_clamp",), ("stiff
 #: This project's criteria for a set of parameters the poses can identify.
 MAX_CORRELATION = 0.9
 MAX_RELATIVE_SE = 0.5
+#: A fitted parameter this close to its bound (mm, or for the ratio dimensionless) is on it: printed as the
+#: bound (:func:`flexpanel.formatting.on_bound`), not as where the fit stopped, and not identifiable.
+BOUND_TOLERANCE = 1e-6
 #: Parsimony: the smallest identifiable set whose leave-one-out rms is within this factor of the best one's.
 PARSIMONY = 1.05
 #: The methods of :func:`ik_comparison`, in order (row labels of ``figures/ik_model_vs_simplified.csv``).
@@ -114,12 +118,13 @@ def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES,
         correlation = result.correlation.to_numpy()
         off_diagonal = np.abs(correlation[~np.eye(len(fit), dtype=bool)]) if len(fit) > 1 else np.zeros(1)
         lower = np.array([1e-3 if name == "stiffness_ratio" else 0.0 for name in fit])
-        at_bound = bool(np.any(values - lower < 1e-6))
+        at_bound = bool(np.any(values - lower <= BOUND_TOLERANCE))
         with np.errstate(all="ignore"):
-            relative = np.where(values - lower > 1e-6, errors / np.abs(values), np.inf)
+            relative = np.where(values - lower > BOUND_TOLERANCE, errors / np.abs(values), np.inf)
         identifiable = (off_diagonal.max() < MAX_CORRELATION) and (relative.max() < MAX_RELATIVE_SE) and not at_bound
         row = {"parameters": "+".join(fit),
-               "values": ", ".join(f"{v:.4g}" for v in values), "standard_errors": ", ".join(f"{e:.2g}" for e in errors),
+               "values": ", ".join(on_bound(v, low, tolerance=BOUND_TOLERANCE) for v, low in zip(values, lower)),
+               "standard_errors": ", ".join(f"{e:.2g}" for e in errors),
                "max_correlation": float(off_diagonal.max()), "max_relative_se": float(relative.max()),
                "at_bound": at_bound, "identifiable": bool(identifiable),
                "unit": "mm" if objective == "pose" else "%"}

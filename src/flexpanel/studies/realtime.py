@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from .._checks import count, positive_scalar, real_array
+from ..formatting import below
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.ik import ik_error_parts, inverse_kinematics
 from ..equilibrium.forward import forward_kinematics
@@ -26,6 +27,7 @@ __all__ = [
     "midpoint_line",
     "timing_reading",
     "PATH_XTOL",
+    "EXACT_MM",
     "sample_poses",
     "model_grid",
     "model_path",
@@ -68,6 +70,9 @@ FORWARD_SOLVE_TARGETS = {
 #: Gauss-Newton step from the previous solution already lands this close, so each pose
 #: costs one forward_kinematics call instead of two.
 PATH_XTOL = 1e-4
+#: mm: the numerical IK counts as exact for the model when its lengths are this close to the true ones (a
+#: stated tolerance, far above the round-off it reaches, so that the check reads the same on every machine).
+EXACT_MM = 1e-9
 
 
 def sample_poses(n, *, L_d, seed=6):
@@ -310,7 +315,8 @@ def path_accuracy(L_a, L_b, forward, *, L_d, tolerances=(1e-9, PATH_XTOL)):
     -------
     pandas.DataFrame
         Indexed by ``xtol mm``: ``poses``, ``all converged``, ``max |numerical - true| mm``
-        (the largest length error, as text) and ``model evaluations per pose (after the first)``.
+        (the largest length error, as a check against :data:`EXACT_MM`) and ``model
+        evaluations per pose (after the first)``.
     """
     rows = []
     for xtol in tolerances:
@@ -318,7 +324,7 @@ def path_accuracy(L_a, L_b, forward, *, L_d, tolerances=(1e-9, PATH_XTOL)):
         error = max(max(abs(r.L_a - a), abs(r.L_b - b)) for r, a, b in zip(solved, L_a, L_b))
         calls = pd.Series([r.nfev for r in solved[1:]]).value_counts().sort_index()
         rows.append({"xtol mm": f"{xtol:.0e}", "poses": len(solved), "all converged": all(r.success for r in solved),
-                     "max |numerical - true| mm": f"{error:.1e}",
+                     "max |numerical - true| mm": below(error, EXACT_MM),
                      "model evaluations per pose (after the first)": ", ".join(f"{n}: {c}" for n, c in calls.items())})
     return pd.DataFrame(rows).set_index("xtol mm")
 

@@ -19,18 +19,8 @@ from ..data import pose_arrays
 from ..equilibrium.elastica import cantilever_tip_load_exact, end_moment_arc, solve_cantilever
 from ..equilibrium.forward import DEFAULT_NODES, forward_kinematics
 
-__all__ = ["decade", "cantilever_checks", "end_moment_checks", "symmetry_checks", "convergence_study",
+__all__ = ["cantilever_checks", "end_moment_checks", "symmetry_checks", "convergence_study",
            "fk_vs_table1", "fk_summary", "residual_what_if"]
-
-
-def decade(error):
-    """The largest |error| rounded up to a power of ten, as text (round-off-level digits are not stable).
-
-    >>> decade([3e-12, -2e-11]), decade(0.0)
-    ('≤ 1e-10', '0')
-    """
-    error = float(np.max(np.abs(error)))
-    return "0" if error == 0 else f"≤ 1e{int(np.ceil(np.log10(error)))}"
 
 
 def cantilever_checks(alphas=(0.5, 1.0, 2.0, 5.0), *, length=300.0, n_nodes=DEFAULT_NODES + 12):
@@ -39,18 +29,19 @@ def cantilever_checks(alphas=(0.5, 1.0, 2.0, 5.0), *, length=300.0, n_nodes=DEFA
     Returns
     -------
     pandas.DataFrame
-        Per alpha: the exact ``tip slope (deg)``, ``x_tip / L``, ``δ / L`` and the
-        collocation's ``tip error (mm)`` and ``slope error (rad)`` (as :func:`decade`).
+        Indexed by ``alpha = PL²/EI``: the exact ``tip slope (deg)``, ``x_tip / L``,
+        ``δ / L`` and the collocation's ``tip error (mm)`` (distance of the tips) and
+        ``slope error (rad)`` (collocation minus exact).
     """
     rows = []
     for alpha in alphas:
         tip_slope, x_ratio, deflection = cantilever_tip_load_exact(alpha)
         beam = solve_cantilever(length, force=(0.0, -alpha / length**2), n_nodes=n_nodes)
         rows.append({
-            "alpha = PL²/EI": f"{alpha:.1f}", "tip slope (deg)": f"{np.degrees(tip_slope):.4f}",
-            "x_tip / L": f"{x_ratio:.6f}", "δ / L": f"{deflection:.6f}",
-            "tip error (mm)": decade(np.hypot(beam.x_tip - length * x_ratio, -beam.z_tip - length * deflection)),
-            "slope error (rad)": decade(-beam.tip_angle - tip_slope),
+            "alpha = PL²/EI": alpha, "tip slope (deg)": np.degrees(tip_slope), "x_tip / L": x_ratio,
+            "δ / L": deflection,
+            "tip error (mm)": float(np.hypot(beam.x_tip - length * x_ratio, -beam.z_tip - length * deflection)),
+            "slope error (rad)": float(-beam.tip_angle - tip_slope),
         })
     return pd.DataFrame(rows).set_index("alpha = PL²/EI")
 

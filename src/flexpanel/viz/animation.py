@@ -3,21 +3,22 @@
 matplotlib's :class:`~matplotlib.animation.PillowWriter` renders each frame with
 Agg and hands the frames to Pillow, which writes a GIF without dates or other
 run-dependent metadata; only the frames themselves, the frame duration and the
-loop count go into the file. Kept separate from :mod:`flexpanel.viz.style`, which
+loop count go into the file; each frame's data coordinates are rounded first, as a saved
+figure's are (:func:`flexpanel.viz.precision.at_stated_precision`). Kept separate from :mod:`flexpanel.viz.style`, which
 saves still figures.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 
 from .._checks import count
-from ..data.paths import FIGURES_DIR
+from ..data.perturbation import output_folder
 from .morphing import MORPHING_LIMITS
+from .precision import at_stated_precision
 from .robot import draw_bases, draw_pose, set_pose
 from .style import SERIES_COLORS, SYMBOLS, axis_label
 
@@ -50,11 +51,19 @@ def save_gif(animation, stem, *, fps=10, dpi=60, folder=None):
     """
     count("fps", fps, 1)
     count("dpi", dpi, 1)
-    folder = Path(FIGURES_DIR if folder is None else folder)
+    folder = output_folder(folder)
     folder.mkdir(parents=True, exist_ok=True)
     target = folder / f"{stem}.gif"
-    animation.save(target, writer=PillowWriter(fps=fps), dpi=dpi)
+    animation.save(target, writer=_StatedPrecisionWriter(fps=fps), dpi=dpi)
     return target
+
+
+class _StatedPrecisionWriter(PillowWriter):
+    """Pillow's GIF writer with each frame's data coordinates rounded as a saved figure's are (:mod:`.precision`)."""
+
+    def grab_frame(self, **savefig_kwargs):
+        at_stated_precision(self.fig)
+        super().grab_frame(**savefig_kwargs)
 
 
 def morphing_animation(path, line, L_d):

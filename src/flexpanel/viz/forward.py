@@ -6,13 +6,23 @@ Presentation only.
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+import numpy as np
 
+from ..formatting import power
+from .precision import log10_ticks, log10_values
 from .style import SERIES_COLORS, SYMBOLS, axis_label
 
-__all__ = ["convergence_figure", "residual_causes_figure"]
+__all__ = ["ROUND_OFF_FLOOR_MM", "convergence_figure", "residual_causes_figure"]
 
 
-def convergence_figure(convergence, *, default_nodes, alpha):
+#: Errors below this (mm) are drawn on it: near it their round-off part, which differs from machine to
+#: machine, is already 1e-3 of them (at 1e-11 mm, the default 21 nodes' error, it is most of them).
+ROUND_OFF_FLOOR_MM = 1e-8
+#: Decades to which the errors are rounded: just above the floor their round-off part is 1e-3 of them.
+_LOG_STEP = 0.02
+
+
+def convergence_figure(convergence, *, default_nodes, alpha, floor=ROUND_OFF_FLOOR_MM):
     """Error of the collocation against the number of nodes per panel, on a logarithmic scale.
 
     Parameters
@@ -23,20 +33,28 @@ def convergence_figure(convergence, *, default_nodes, alpha):
         Marked by a vertical line.
     alpha : float
         The cantilever's load PL²/EI in the study.
+    floor : float
+        Errors below it (mm) are drawn on it, in a shaded band.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     fig, ax = plt.subplots(figsize=(5.6, 3.8))
-    ax.semilogy(convergence.index, convergence.pose_error_mm, "o-", color=SERIES_COLORS[0],
-                label="platform position, 15 Table 1 poses (max)")
-    ax.semilogy(convergence.index, convergence.cantilever_error_mm, "s--", color=SERIES_COLORS[1],
-                label=f"cantilever tip, {SYMBOLS['alpha']} = {alpha:g}, against Bisshopp–Drucker")
+    ax.plot(convergence.index, log10_values(convergence.pose_error_mm, floor, _LOG_STEP), "o-",
+            color=SERIES_COLORS[0], label="platform position, 15 Table 1 poses (max)")
+    ax.plot(convergence.index, log10_values(convergence.cantilever_error_mm, floor, _LOG_STEP), "s--",
+            color=SERIES_COLORS[1], label=f"cantilever tip, {SYMBOLS['alpha']} = {alpha:g}, against Bisshopp–Drucker")
+    low, high = np.log10(floor) - 1, 0
+    ax.axhspan(low, np.log10(floor), color="0.9", lw=0)
+    ax.annotate(f"below {power(floor)} mm, drawn on the line: there the last digits vary by machine", (1, np.log10(floor)),
+                xycoords=("axes fraction", "data"), xytext=(-4, -3), textcoords="offset points", ha="right",
+                va="top", color="0.35", fontsize=8)
     ax.axvline(default_nodes, color="0.5", lw=0.8, ls=":")
     ax.annotate(f"default: {default_nodes}", (default_nodes, 0.5), xycoords=("data", "axes fraction"),
                 xytext=(4, 0), textcoords="offset points", color="0.35", fontsize=9)
-    ax.set(xlabel="collocation nodes per panel", ylabel="error (mm)")
+    log10_ticks(ax, "y", low, high)  # a logarithmic axis, drawn as log10 on a linear one (.precision)
+    ax.set(xlabel="collocation nodes per panel", ylabel="error (mm)", ylim=(low, high + 0.3))
     ax.set_title("Chebyshev collocation converges spectrally", fontsize=11)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()

@@ -6,6 +6,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 
+from .precision import log10_ticks, log10_values
 from .style import SERIES_COLORS, SYMBOLS, axis_label
 
 __all__ = ["tip_slope_figure", "paper_vs_equilibrium_figure", "SWEEP_STYLES"]
@@ -34,11 +35,14 @@ def tip_slope_figure(sweeps, *, L_d):
     for ((L_a, L_b), forces, gap, moment), color, (style, width) in zip(sweeps, SERIES_COLORS, SWEEP_STYLES):
         label = f"{SYMBOLS['L_a']} = {L_a:.0f}, {SYMBOLS['L_b']} = {L_b:.0f} mm"
         for ax, values in zip(axes, (gap, moment)):
-            ax.plot(np.asarray(forces) * L_d**2, values, style, color=color, lw=width, label=label)
+            ax.plot(log10_values(np.asarray(forces) * L_d**2), values, style, color=color, lw=width, label=label)
+    decades = [np.floor(log10_values(min(np.min(s[1]) for s in sweeps) * L_d**2)),
+               np.ceil(log10_values(max(np.max(s[1]) for s in sweeps) * L_d**2))]
     names = (r"normal gap $(A - B)\cdot n - L_d$ (mm)", rf"{SYMBOLS['L_d']} × moment residual")
     for ax, name in zip(axes, names):
         ax.axhline(0, color="0.5", lw=0.8)
-        ax.set(xscale="log", xlabel=axis_label("F_x L_d^2/EI"), ylabel=name)
+        log10_ticks(ax, "x", *decades)  # a logarithmic axis, drawn as log10 on a linear one (.precision)
+        ax.set(xlabel=axis_label("F_x L_d^2/EI"), ylabel=name)
     axes[0].legend(fontsize=8, loc="lower left")
     fig.suptitle("x-force model with both ends normal to AB: closure and moment balance cannot both hold", fontsize=10)
     fig.tight_layout()

@@ -6,12 +6,12 @@ Only presentation lives here; the models are elsewhere in the package.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 
-from ..data.paths import FIGURES_DIR
+from ..data.perturbation import output_folder
+from .precision import at_stated_precision
 
 __all__ = ["use_style", "savefig", "close", "html_table", "SERIES_COLORS", "SYMBOLS", "axis_label", "series_label",
            "plain_symbols"]
@@ -102,7 +102,12 @@ def use_style():
 
 
 def savefig(fig, stem, formats=("png", "pdf"), folder=None):
-    """Save ``fig`` as ``<folder>/<stem>.<fmt>`` for each format, reproducibly.
+    """Save ``fig`` as ``<folder>/<stem>.<fmt>`` for each format, reproducibly, on any machine.
+
+    The files carry no date or software version, and the figure's data coordinates are
+    rounded first to a millionth of their axis's span
+    (:func:`flexpanel.viz.precision.at_stated_precision`), so that another machine's last
+    bits do not change a byte.
 
     Parameters
     ----------
@@ -111,15 +116,16 @@ def savefig(fig, stem, formats=("png", "pdf"), folder=None):
         File name without extension, e.g. ``"figure5"``.
     formats : sequence of {"png", "pdf"}
     folder : path-like, optional
-        Default: the repository's ``figures/``.
+        Default: :data:`flexpanel.data.paths.FIGURES_DIR` (the repository's ``figures/``).
 
     Returns
     -------
     list of pathlib.Path
         The files written.
     """
-    folder = Path(FIGURES_DIR if folder is None else folder)
+    folder = output_folder(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    at_stated_precision(fig)
     written = []
     for fmt in formats:
         target = folder / f"{stem}.{fmt}"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 
+from .precision import log10_ticks, log10_values
 from .style import SERIES_COLORS
 
 __all__ = ["readable_duration", "timing_chart", "SHORT_NAMES"]
@@ -55,19 +56,21 @@ def timing_chart(recorded, *, budgets, targets):
     """
     rows = recorded[recorded["seconds_per_pose"].notna()].iloc[::-1].reset_index(drop=True)
     where = recorded.iloc[0]
+    low, high = -9, 0  # decades of seconds: a logarithmic axis drawn as log10 on a linear one (.precision)
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     for i, row in rows.iterrows():
         name, color = next(value for key, value in _FAMILIES.items() if row["quantity"].startswith(key))
-        ax.barh(i, row["seconds_per_pose"], color=color, label=name)
-        ax.text(max(row["seconds_per_pose"], targets.get(row["quantity"], 0)) * 1.6, i,
+        ax.barh(i, log10_values(row["seconds_per_pose"]) - low, left=low, color=color, label=name)
+        ax.text(log10_values(max(row["seconds_per_pose"], targets.get(row["quantity"], 0)) * 1.6), i,
                 readable_duration(row["seconds_per_pose"]), va="center", fontsize=8,
                 bbox={"facecolor": "white", "edgecolor": "none", "pad": 1})
         if row["quantity"] in targets:
-            ax.plot([targets[row["quantity"]]] * 2, [i - 0.4, i + 0.4], color="black", lw=2)
+            ax.plot([log10_values(targets[row["quantity"]])] * 2, [i - 0.4, i + 0.4], color="black", lw=2)
     for (label, budget), style in zip(budgets.items(), ("--", ":")):
-        ax.axvline(budget, color="0.3", ls=style, lw=1, label=f"{label} ({budget * 1e3:g} ms)")
+        ax.axvline(log10_values(budget), color="0.3", ls=style, lw=1, label=f"{label} ({budget * 1e3:g} ms)")
     ax.set_yticks(range(len(rows)), [SHORT_NAMES.get(q, q) for q in rows["quantity"]], fontsize=8)
-    ax.set(xscale="log", xlim=(1e-9, 1), xlabel="median wall time per pose (s); black ticks: this benchmark's targets")
+    log10_ticks(ax, "x", low, high)
+    ax.set(xlim=(low, high), xlabel="median wall time per pose (s); black ticks: this benchmark's targets")
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles))
     ax.legend(unique.values(), unique.keys(), loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3, fontsize=8)
