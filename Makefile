@@ -68,7 +68,8 @@ bench-record: $(STAMP)
 	$(MAKE) reproduce
 
 # Static pages of the executed notebooks in reading order (stored outputs, figures embedded; no
-# kernel runs): navigation, html/index.html, alt text, links to figures/ (copied), the animation.
+# kernel runs): navigation, html/index.html, alt text, links to figures/ (copied), the animation;
+# no script or stylesheet from outside, so they read offline.
 HTML_DIR ?= html
 html: $(STAMP)
 	$(BIN)/python tools/build_html.py --output-dir $(HTML_DIR) $(READING)

@@ -1,7 +1,9 @@
 """make html (tools/build_html.py): every link and image of the static pages resolves, every image has alt
-text, every page links the overview and its neighbours in reading order, and the index lists every page."""
+text, every page links the overview and its neighbours in reading order, the index lists every page, and the
+pages load nothing from outside."""
 
 import functools
+import hashlib
 import importlib.util
 import re
 import subprocess
@@ -21,13 +23,19 @@ build_html = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(build_html)
 
 
+def _digests():
+    return {nb.name: hashlib.sha256(nb.read_bytes()).hexdigest() for nb in NOTEBOOKS}
+
+
 @pytest.fixture(scope="module")
 def site(tmp_path_factory):
     out = tmp_path_factory.mktemp("html")
+    before = _digests()
     done = subprocess.run(["make", "--no-print-directory", "-C", str(ROOT), "html", f"HTML_DIR={out}"],
                           capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout + done.stderr
     assert "Alternative text is missing" not in done.stdout + done.stderr
+    assert _digests() == before, "make html changed a notebook"
     return out
 
 
@@ -122,3 +130,103 @@ def test_figure_paths_in_markdown_are_links_and_the_animation_is_shown(site):
 ])
 def test_figure_title_from_the_cell_source(source, title):
     assert build_html.figure_title(source) == title
+
+
+# -- nothing from outside -------------------------------------------------------------------
+
+def _remote(url):
+    url = (url or "").strip()
+    return url.startswith("//") or urlsplit(url).scheme in ("http", "https", "ftp")
+
+
+_CSS_COMMENT = re.compile(r"/\*.*?\*/", re.DOTALL)
+_CSS_REMOTE = re.compile(r"""@import\s+(?:url\()?\s*['"]?\s*(?:https?:)?//|url\(\s*['"]?\s*(?:https?:)?//""", re.IGNORECASE)
+_LOADERS = re.compile(r"require(?:\.min)?\.js|requirejs|mathjax|mermaid", re.IGNORECASE)
+
+
+def remote_loads(page):
+    """What a parsed page would fetch from outside: remote script, stylesheet, frame or media sources, remote
+    URLs or imports in inline scripts, remote @import/url() in styles, and any require.js, MathJax or mermaid
+    loader. Links to read (``<a href>``) are not loads."""
+    found = []
+    for element in page.find_all(["script", "img", "iframe", "frame", "source", "video", "audio", "track",
+                                  "embed", "input"], src=True):
+        if _remote(element["src"]):
+            found.append(f"<{element.name} src={element['src']}>")
+    found += [f"<object data={e['data']}>" for e in page.find_all("object", data=True) if _remote(e["data"])]
+    found += [f"<link href={e['href']}>" for e in page.find_all("link", href=True) if _remote(e["href"])]
+    for script in page.find_all("script"):
+        code = script.get("src", "") + " " + script.get_text()
+        if re.search(r"(?:https?:)?//[\w.-]+\.\w+/|\bimport\s*\(", code):
+            found.append(f"<script> fetching from outside: {code.strip()[:80]!r}")
+        if match := _LOADERS.search(code):
+            found.append(f"<script> loading {match.group(0)}")
+    styles = [tag.get_text() for tag in page.find_all("style")] + [tag["style"] for tag in page.find_all(style=True)]
+    found += [f"style: {m.group(0)}" for text in styles for m in _CSS_REMOTE.finditer(_CSS_COMMENT.sub("", text))]
+    return found
+
+
+def test_pages_load_nothing_from_outside(site):
+    pages = sorted(site.glob("*.html"))
+    assert len(pages) == len(NOTEBOOKS) + 1
+    for page in pages:
+        assert remote_loads(soup(page)) == [], page.name
+
+
+def test_remote_loads_finds_what_nbconvert_s_lab_template_loads():
+    head = BeautifulSoup("""<head>
+<script src="https://cdnjs.cloudflare.com/ajax/libs/require.js/2.1.10/require.min.js"></script>
+<script src="https://cdnjs.cloudflare.com/ajax/libs/mathjax/2.7.7/latest.js?config=TeX-AMS_CHTML-full,Safe"> </script>
+<script type="module">const m = (await import("https://cdnjs.cloudflare.com/ajax/libs/mermaid/11.10.0/mermaid.esm.min.mjs"));</script>
+<script src="static/require.js"></script>
+<link rel="stylesheet" href="//fonts.example.org/css">
+<style>/* https://meyerweb.com/ only a comment */ @import url("https://fonts.example.org/x.css");</style>
+</head><body><a href="https://doi.org/10.3390/machines11010104">the paper</a><img src="figures/x.png"></body>""",
+                         "html.parser")
+    found = remote_loads(head)
+    assert sum("require.js" in f or "require.min.js" in f for f in found) >= 2  # the remote one, and a local copy
+    assert any("mathjax" in f.lower() for f in found) and any("mermaid" in f for f in found)
+    assert any(f.startswith("<link") for f in found) and any(f.startswith("style:") for f in found)
+    assert not any("doi.org" in f or "meyerweb" in f or "figures/x.png" in f for f in found)
+
+
+def _markdown(cell_source):
+    return nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell(cell_source)])
+
+
+PRIORITY = ["application/vnd.jupyter.widget-view+json", "application/javascript", "text/html", "text/markdown",
+            "image/svg+xml", "text/vnd.mermaid", "text/latex", "image/png", "image/jpeg", "text/plain"]
+
+
+@pytest.mark.parametrize("source, needs", [
+    ("The tip angle $\\beta$ grows with $\\Delta L$.", ["cell 0: TeX maths $\\beta$"]),
+    ("$$L_m = (L_a + L_b)/2$$", ["cell 0: TeX maths $$L_m = (L_a + L_b)/2$$"]),
+    ("inline \\(k\\beta\\) maths", ["cell 0: TeX maths \\("]),
+    ("```mermaid\ngraph LR; A-->B\n```", ["cell 0: a mermaid diagram"]),
+    ("a shell variable `$HOME` and `$PATH`, a price of 5 $ alone", []),
+    ("```python\nprint(f'${x}$')\n```", []),
+    ("no maths: L_a − L_b = kβ (Eq 20)", []),
+])
+def test_needs_scripts_finds_maths_and_diagrams_in_markdown(source, needs):
+    assert build_html.needs_scripts(_markdown(source), PRIORITY) == needs
+
+
+def test_needs_scripts_reads_the_output_a_page_shows():
+    cell = nbformat.v4.new_code_cell("x")
+    cell.outputs = [nbformat.v4.new_output("display_data", data={"text/latex": "$x$", "text/plain": "x"}),
+                    nbformat.v4.new_output("display_data", data={"text/latex": "$x$", "text/html": "<b>x</b>"})]
+    nb = nbformat.v4.new_notebook(cells=[cell])
+    assert build_html.needs_scripts(nb, PRIORITY) == ["cell 0: a LaTeX output"]  # the first one: LaTeX before text
+
+
+def test_no_notebook_needs_a_script():
+    # No markdown of the notebooks has TeX maths or a diagram: the pages drop MathJax and mermaid, vendor nothing.
+    for nb in NOTEBOOKS:
+        assert build_html.needs_scripts(nbformat.read(nb, as_version=4), PRIORITY) == [], nb.name
+
+
+def test_the_build_refuses_a_notebook_that_needs_a_script(tmp_path):
+    path = tmp_path / "00_maths.ipynb"
+    nbformat.write(_markdown("# A page\n\nThe angle $\\beta$."), path)
+    with pytest.raises(SystemExit, match=r"00_maths.ipynb: cell 0: TeX maths \$\\beta\$, which the pages do not"):
+        build_html.build([path], tmp_path / "html", tmp_path / "no-figures")

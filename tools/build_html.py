@@ -17,10 +17,13 @@ pages show the stored outputs, PNG figures embedded. What the pages add to nbcon
   become links; ``figures/`` is copied into the output folder, so the pages work from
   there and the folder can be moved as a whole;
 - animations: after the first markdown cell that names a GIF of ``figures/`` (the notebook
-  saves it but does not display it), the page shows it.
+  saves it but does not display it), the page shows it;
+- nothing from outside: the pages load no script (no require.js, MathJax or mermaid; no
+  notebook needs them) and no stylesheet, so they read offline.
 
-The build fails if nbconvert warns that alternative text is missing, or if a page has an
-image without alt text.
+The build fails if nbconvert warns that alternative text is missing, if a page has an
+image without alt text, or if a notebook needs one of the scripts the pages leave out
+(TeX maths or a mermaid diagram in markdown, a LaTeX or mermaid output, widgets).
 """
 
 from __future__ import annotations
@@ -75,6 +78,41 @@ def first_heading(nb) -> str | None:
             for heading in headings(cell.source):
                 return heading
     return None
+
+
+# What only a script the pages leave out would render (nbconvert's lab template loads MathJax for
+# TeX maths and mermaid for diagrams): maths in markdown, outside code, as nbconvert's markdown
+# renderer delimits it; a mermaid code block; an output shown as one of these kinds.
+_CODE = re.compile(r"^\s*(```|~~~).*?^\s*\1[^\n]*$|`[^`\n]+`", re.MULTILINE | re.DOTALL)
+_MATHS = re.compile(r"\$\$.+?\$\$|(?<![$\\])\$[^$\n]+?(?<![$\\])\$|\\\(|\\\[|\\begin\{", re.DOTALL)
+_MERMAID = re.compile(r"^\s*(```|~~~)\s*mermaid", re.MULTILINE)
+_SCRIPTED_OUTPUTS = {"text/latex": "a LaTeX output", "text/vnd.mermaid": "a mermaid output",
+                     "application/vnd.jupyter.widget-view+json": "a widget", "application/javascript": "JavaScript"}
+
+
+def _markdown_needs(source: str) -> list[str]:
+    found = ["a mermaid diagram"] if _MERMAID.search(source) else []
+    if match := _MATHS.search(_CODE.sub("", source)):
+        found.append(f"TeX maths {match.group(0)[:40]}")
+    return found
+
+
+def needs_scripts(nb, priority) -> list[str]:
+    """What in a notebook a static page could show only with a script from outside, one line
+    each (none: the page needs no script). ``priority``: the exporter's display_data_priority,
+    which picks the kind of each output that the page shows."""
+    found = ["widget state in the notebook's metadata"] if "widgets" in nb.metadata else []
+    for i, cell in enumerate(nb.cells):
+        if cell.cell_type == "markdown":
+            found += [f"cell {i}: {what}" for what in _markdown_needs(cell.source)]
+        for output in cell.get("outputs", []):
+            data = output.get("data", {})
+            shown = next((kind for kind in priority if kind in data), None)
+            if shown in _SCRIPTED_OUTPUTS:
+                found.append(f"cell {i}: {_SCRIPTED_OUTPUTS[shown]}")
+            elif shown == "text/markdown":
+                found += [f"cell {i}, an output: {what}" for what in _markdown_needs(data[shown])]
+    return found
 
 
 # -- alt text -------------------------------------------------------------------------------
@@ -334,8 +372,11 @@ def build(notebooks, output_dir: Path, figures_dir: Path) -> list[Path]:
     warnings = _Warnings()
     exporter.log.addHandler(warnings)
 
+    priority = exporter.config.NbConvertBase.display_data_priority
     pages, problems = [], []
     for i, (path, nb) in enumerate(zip(notebooks, books)):
+        problems += [f"{path}: {what}, which the pages do not render (they load no script)"
+                     for what in needs_scripts(nb, priority)]
         nb = copy.deepcopy(nb)
         nb.metadata["title"] = titles[i]
         resources = {
