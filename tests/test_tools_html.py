@@ -1,6 +1,6 @@
 """make html (tools/build_html.py): every link and image of the static pages resolves, every image has alt
-text, every page links the overview and its neighbours in reading order, the index lists every page, and the
-pages load nothing from outside."""
+text, every page links the overview and its neighbours in reading order, and the index lists every page; the
+pages load nothing from outside, and their navigation bar stays on one line."""
 
 import functools
 import hashlib
@@ -230,3 +230,53 @@ def test_the_build_refuses_a_notebook_that_needs_a_script(tmp_path):
     nbformat.write(_markdown("# A page\n\nThe angle $\\beta$."), path)
     with pytest.raises(SystemExit, match=r"00_maths.ipynb: cell 0: TeX maths \$\\beta\$, which the pages do not"):
         build_html.build([path], tmp_path / "html", tmp_path / "no-figures")
+
+
+# -- the navigation bar ---------------------------------------------------------------------
+
+# At 1,280 px the bar has about 1,195 px for its text; 100 characters of it took 636 px in Chromium.
+NAV_CHARACTERS = 120
+
+
+def _css(page):
+    """The page's style sheets in document order, comments removed."""
+    return _CSS_COMMENT.sub("", "\n".join(tag.get_text() for tag in page.find_all("style")))
+
+
+def _last_rule(css, selector):
+    """The declarations of the last rule whose selector list is exactly ``selector``."""
+    rules = re.findall(r"(?:^|(?<=}))\s*([^{}]+?)\s*\{([^{}]*)\}", css)
+    found = [body for sel, body in rules if " ".join(sel.split()) == selector]
+    return dict((k.strip(), v.strip()) for k, v in (d.split(":", 1) for d in found[-1].split(";") if ":" in d)) \
+        if found else {}
+
+
+@pytest.mark.parametrize("title, label", [
+    ("04 · Figure 6: the error of the simplified inverse kinematics, and the \"less than 2 %\" claim", "04 · Figure 6"),
+    ("05b · The paper's own forward model (Eqs 1–8, Eq 4) and the mobility count (Eq 11)",
+     "05b · The paper's own forward model"),
+    ("06 · The simplified IK over the whole workspace, and where its error on Table 1 comes from",
+     "06 · The simplified IK over the whole workspace"),
+    ("07 · Real time", "07 · Real time"),
+])
+def test_short_title(title, label):
+    assert build_html.short_title(title) == label
+
+
+def test_the_navigation_bar_stays_on_one_line(site):
+    pages = [soup(site / f"{nb.stem}.html") for nb in NOTEBOOKS]
+    for nb, page in zip(NOTEBOOKS, pages):
+        for nav in page.select("nav.fp-nav"):
+            text = " ".join(nav.get_text(" ").split())
+            assert len(text) <= NAV_CHARACTERS, f"{nb.name}: {text}"
+        css = _css(page)
+        assert _last_rule(css, ".fp-nav").get("white-space") == "nowrap", nb.name
+        assert _last_rule(css, ".fp-nav").get("display") == "flex", nb.name
+        shrink = _last_rule(css, ".fp-nav > a[rel]")
+        assert shrink.get("text-overflow") == "ellipsis" and shrink.get("overflow") == "hidden", nb.name
+    # the labels: each page's short title; its whole title in the link's title (a tooltip)
+    titles = {f"{nb.stem}.html": build_html.first_heading(nbformat.read(nb, as_version=4)) for nb in NOTEBOOKS}
+    for nb, page in zip(NOTEBOOKS, pages):
+        for link in page.select("nav.fp-nav a[rel]"):
+            assert link.get("title") == titles[link["href"]], nb.name
+            assert link.get_text(" ", strip=True).strip("←→ ") == build_html.short_title(titles[link["href"]])

@@ -6,8 +6,9 @@ The notebooks are given in reading order (the overview first). Nothing is execut
 pages show the stored outputs, PNG figures embedded. What the pages add to nbconvert's
 ``lab`` template (the template ``tools/html_template/flexpanel``):
 
-- a navigation bar at the top and the bottom of every page: the page index, the overview,
-  and the previous and next page in reading order;
+- a navigation bar at the top and the bottom of every page, on one line: the page index,
+  the overview, and the previous and next page in reading order (by their short titles,
+  :func:`short_title`, the whole title as the link's tooltip);
 - ``html/index.html``, every page with its title (the notebook's first markdown heading);
 - alt text on every figure: :class:`FigureAltText` takes it from the code cell that drew the
   figure (the figure's title, else the nearest preceding markdown heading) and stores it
@@ -78,6 +79,20 @@ def first_heading(nb) -> str | None:
             for heading in headings(cell.source):
                 return heading
     return None
+
+
+def short_title(title: str) -> str:
+    """The navigation bar's label of a page: its title up to the first ": ", " (" or ", ".
+
+    >>> short_title("04 · Figure 6: the error of the simplified inverse kinematics, and the claim")
+    '04 · Figure 6'
+    >>> short_title("06 · The simplified IK over the whole workspace, and where its error comes from")
+    '06 · The simplified IK over the whole workspace'
+    >>> short_title("01 · Table 1")
+    '01 · Table 1'
+    """
+    cut = min((i for i in (title.find(sep) for sep in (": ", " (", ", ")) if i > 0), default=len(title))
+    return title[:cut]
 
 
 # What only a script the pages leave out would render (nbconvert's lab template loads MathJax for
@@ -309,12 +324,12 @@ class _Warnings(logging.Handler):
 def navigation(order, titles, index):
     """The links of page ``index`` in ``order`` (the overview first)."""
     def link(i):
-        return {"href": f"{order[i].stem}.html", "title": titles[i]}
+        return {"href": f"{order[i].stem}.html", "title": titles[i], "label": short_title(titles[i])}
     return {
         "overview": link(0),
         "previous": link(index - 1) if index > 0 else None,
         "next": link(index + 1) if index + 1 < len(order) else None,
-        "index": {"href": "index.html", "title": "All pages"},
+        "index": {"href": "index.html", "title": "All pages", "label": "All pages"},
     }
 
 
