@@ -1,6 +1,7 @@
 """make html (tools/build_html.py): every link and image of the static pages resolves, every image has alt
 text, every page links the overview and its neighbours in reading order, and the index lists every page; the
-pages load nothing from outside, and their navigation bar stays on one line."""
+pages load nothing from outside, their navigation bar stays on one line, and table headers stand over their
+columns without a row of index names."""
 
 import functools
 import hashlib
@@ -280,3 +281,90 @@ def test_the_navigation_bar_stays_on_one_line(site):
         for link in page.select("nav.fp-nav a[rel]"):
             assert link.get("title") == titles[link["href"]], nb.name
             assert link.get_text(" ", strip=True).strip("←→ ") == build_html.short_title(titles[link["href"]])
+
+
+# -- tables ---------------------------------------------------------------------------------
+
+def _output_tables(page):
+    return [t for t in page.select(".jp-OutputArea-output table") if t.find("thead") and t.find("tbody")]
+
+
+def _is_index_name_row(cells):
+    texts = [c.get_text(strip=True) for c in cells]
+    n = next((i for i, t in enumerate(texts) if not t), len(texts))
+    return 0 < n < len(texts) and not any(texts[n:])
+
+
+def test_no_table_has_a_row_of_index_names(site):
+    tables, named = 0, 0
+    for nb in NOTEBOOKS:
+        for table in _output_tables(soup(site / f"{nb.stem}.html")):
+            tables += 1
+            rows = table.find("thead").find_all("tr", recursive=False)
+            assert not any(_is_index_name_row(r.find_all(["th", "td"], recursive=False)) for r in rows[1:]), \
+                f"{nb.name}: {[c.get_text(strip=True) for c in rows[-1].find_all(['th', 'td'])]}"
+            named += bool(rows[-1].find(["th", "td"]).get_text(strip=True))
+    assert tables > 30 and named > 20  # the index names stand in the header row instead
+
+
+def _stated(cell):
+    match = re.search(r"text-align\s*:\s*([\w-]+)", (cell.get("style") or "") if cell is not None else "")
+    return match.group(1) if match else None
+
+
+def test_table_headers_are_aligned_as_their_columns(site):
+    checked = 0
+    for nb in NOTEBOOKS:
+        page = soup(site / f"{nb.stem}.html")
+        for table in _output_tables(page):
+            body = build_html.table_grid(table.find("tbody").find_all("tr", recursive=False))
+            for line in build_html.table_grid(table.find("thead").find_all("tr", recursive=False)):
+                for col, cell in enumerate(line):
+                    if cell is None or int(cell.get("colspan", 1)) > 1:
+                        continue
+                    column = {_stated(row[col]) if col < len(row) else None for row in body}
+                    if len(column) == 1 and None not in column:  # the cells state it; the header must too
+                        assert _stated(cell) == column.pop(), f"{nb.name}: {cell.get_text(strip=True)}"
+                        checked += 1
+                    else:  # the stylesheet aligns both (right, in an output)
+                        assert _stated(cell) in (None, "right"), f"{nb.name}: {cell.get_text(strip=True)}"
+        # markdown tables: browsers centre a header cell over left-aligned cells
+        assert _last_rule(_css(page), ".jp-RenderedMarkdown.jp-RenderedHTMLCommon th").get("text-align") == "left"
+    assert checked > 10
+
+
+def test_layout_tables_on_a_dataframe():
+    pd = pytest.importorskip("pandas")
+    frame = pd.DataFrame({"parameters": ["a b", "c"], "value": [1.215e-19, 2.5]},
+                         index=pd.MultiIndex.from_tuples([("x", 1), ("x", 2)], names=["objective", "stage"]))
+    frame = frame.set_index("parameters", append=True)
+    page = BeautifulSoup(build_html.layout_tables(frame.to_html()), "html.parser")
+    rows = page.find("thead").find_all("tr")
+    assert [[c.get_text(strip=True) for c in r.find_all("th")] for r in rows] == [
+        ["objective", "stage", "parameters", "value"]]
+    assert "fp-nowrap" in page.find("td").get("class", [])  # 1.215000e-19 on one line
+    styled = BeautifulSoup(build_html.layout_tables(
+        '<table><thead><tr><th></th><th>claim</th></tr><tr><th>id</th><th></th></tr></thead><tbody>'
+        '<tr><th>ratio</th><td style="text-align: left; vertical-align: top">a leave-one-out claim</td></tr>'
+        '</tbody></table>'), "html.parser")
+    assert [th.get_text() for th in styled.find("thead").find_all("th")] == ["id", "claim"]
+    assert styled.find("thead").find_all("th")[1]["style"] == "text-align: left"
+    assert str(styled.find("td").span) == '<span class="fp-nowrap">leave-one-out</span>'
+
+
+def test_layout_tables_keeps_the_columns_name_as_a_title():
+    pd = pytest.importorskip("pandas")
+    frame = pd.DataFrame([[1, 2]], columns=pd.Index(["X_m", "Z_m"], name="column"),
+                         index=pd.MultiIndex.from_tuples([(2, "0.05")], names=["table", "delta_L"]))
+    head = BeautifulSoup(build_html.layout_tables(frame.to_html()), "html.parser").find("thead")
+    assert [[c.get_text(strip=True) for c in r.find_all("th")] for r in head.find_all("tr")] == [
+        ["table", "delta_L", "X_m", "Z_m"]]
+    assert head.find_all("th")[1]["title"] == "columns: column"
+
+
+def test_layout_tables_leaves_several_column_levels_above_the_index_names():
+    pd = pytest.importorskip("pandas")
+    frame = pd.DataFrame([[1, 2]], columns=pd.MultiIndex.from_tuples([("a", "b"), ("a", "c")]))
+    frame.index.name = "row"
+    rows = BeautifulSoup(build_html.layout_tables(frame.to_html()), "html.parser").find("thead").find_all("tr")
+    assert [[c.get_text(strip=True) for c in r.find_all("th")] for r in rows] == [["", "a"], ["row", "b", "c"]]

@@ -20,7 +20,11 @@ pages show the stored outputs, PNG figures embedded. What the pages add to nbcon
 - animations: after the first markdown cell that names a GIF of ``figures/`` (the notebook
   saves it but does not display it), the page shows it;
 - nothing from outside: the pages load no script (no require.js, MathJax or mermaid; no
-  notebook needs them) and no stylesheet, so they read offline.
+  notebook needs them) and no stylesheet, so they read offline;
+- tables (:class:`TableLayout`, in the pages only, the stored outputs are left as they are):
+  a DataFrame's index names stand in its column header row instead of a row of their own,
+  a header takes the alignment its column's cells are given, a cell of numbers stays on one
+  line, and no number, date, range or path in a cell is broken at its hyphen, dash or slash.
 
 The build fails if nbconvert warns that alternative text is missing, if a page has an
 image without alt text, or if a notebook needs one of the scripts the pages leave out
@@ -40,6 +44,7 @@ import sys
 from pathlib import Path
 
 import nbformat
+from bs4 import BeautifulSoup
 from nbconvert import HTMLExporter
 from nbconvert.preprocessors import Preprocessor
 
@@ -310,6 +315,181 @@ def animation_alt(source: str, name: str) -> str:
     return f"Animation {FIGURES}/{name}"
 
 
+# Browsers also break a line inside a run of characters: after a hyphen, a dash, a slash or a
+# bar, before a bracket ("1.5e-|19", "2026-12-|15", "0.06–|0.17", "figures/|x.csv",
+# "L_d*|(moment"). A run (between spaces) with such a character inside is put in a span of the
+# class fp-nowrap (one line): a table's cells break their lines at spaces only.
+_INNER_BREAK = re.compile(r"(?<=\S)[-\u2010-\u2015/\\|*()\[\]{}+=<>^~?!%&#@](?=\S)")
+_RUN = re.compile(r"\S+")
+
+
+def _whole_runs(text: str) -> list[tuple[str, bool]]:
+    """``text`` cut into parts, each with whether it is a run to keep on one line."""
+    parts, end = [], 0
+    for match in _RUN.finditer(text):
+        if _INNER_BREAK.search(match.group(0)):
+            parts += [(text[end:match.start()], False), (match.group(0), True)]
+            end = match.end()
+    return [part for part in parts + [(text[end:], False)] if part[0]]
+
+
+# -- tables ---------------------------------------------------------------------------------
+
+# A cell of numbers only ("13.23, 212.4", "1.5e-19", "07, 09") stays on one line.
+_NUMBER = r"[-+\u2212]?(?:\d+(?:[.,]\d+)*(?:[eE][-+]?\d+)?|nan|NaN|inf)%?"
+_NUMBERS = re.compile(rf"\(?{_NUMBER}\)?(?:(?:\s*[,;/±]\s*|\s*\+-\s*|\s+)\(?{_NUMBER}\)?)*")
+
+
+def _text(cell) -> str:
+    return cell.get_text(" ", strip=True)
+
+
+def _span(cell, name) -> int:
+    try:
+        return max(1, int(cell.get(name, 1)))
+    except ValueError:
+        return 1
+
+
+def table_grid(rows) -> list[list]:
+    """The cells of a row group (``<tr>`` elements) by row and column, a cell that spans
+    several rows or columns standing in each of them."""
+    grid, below = [], {}  # below: column -> [cell, rows it still covers]
+    for tr in rows:
+        line, cells = [], list(tr.find_all(["th", "td"], recursive=False))
+        while cells or any(col >= len(line) for col in below):
+            col = len(line)
+            if col in below:
+                cell = below[col][0]
+                below[col][1] -= 1
+                if not below[col][1]:
+                    del below[col]
+                line.append(cell)
+            elif cells:
+                cell = cells.pop(0)
+                for _ in range(_span(cell, "colspan")):
+                    if _span(cell, "rowspan") > 1:
+                        below[len(line)] = [cell, _span(cell, "rowspan") - 1]
+                    line.append(cell)
+            else:
+                line.append(None)  # a hole below the row's last cell
+        grid.append(line)
+    return grid
+
+
+def _alignment(cell) -> str | None:
+    """The text-align of a cell's own style attribute, if it has one."""
+    match = re.search(r"text-align\s*:\s*([\w-]+)", cell.get("style", "")) if cell is not None else None
+    return match.group(1) if match else None
+
+
+def _merge_index_names(thead) -> bool:
+    """Move a DataFrame's index names from their own header row (names, then empty cells) into
+    the leading cells of the header row above it, and remove that row; False when there is no
+    such row. Where pandas wrote the columns' own name in one of those cells (the last one, with
+    ``columns.name`` set), it stays as that cell's title (a tooltip)."""
+    rows = thead.find_all("tr", recursive=False)
+    if len(rows) < 2:
+        return False
+    names = rows[-1].find_all(["th", "td"], recursive=False)
+    n = next((i for i, cell in enumerate(names) if not _text(cell)), len(names))
+    if not 0 < n < len(names) or any(_text(cell) for cell in names[n:]):
+        return False
+    if any(_span(cell, "colspan") > 1 or _span(cell, "rowspan") > 1 for cell in names):
+        return False
+    above = table_grid(rows)[-2][:n]
+    if len(above) < n or any(cell is None or cell.parent is not rows[-2]
+                             or _span(cell, "colspan") > 1 or _span(cell, "rowspan") > 1 for cell in above):
+        return False
+    for target, name in zip(above, names[:n]):
+        if _text(target):
+            target["title"] = f"columns: {_text(target)}"
+        target.clear()
+        for child in list(name.contents):
+            target.append(child.extract())
+    rows[-1].decompose()
+    return True
+
+
+def _align_headers(table) -> bool:
+    """Give each header cell of a single column the alignment that every cell of its column
+    below states in its style (pandas and this project's HTML tables left-align text columns
+    that way, while the page's stylesheet right-aligns header cells)."""
+    thead, tbody = table.find("thead"), table.find("tbody")
+    if thead is None or tbody is None:
+        return False
+    body = table_grid(tbody.find_all("tr", recursive=False))
+    changed = False
+    for line in table_grid(thead.find_all("tr", recursive=False)):
+        for col, cell in enumerate(line):
+            if cell is None or _span(cell, "colspan") > 1:
+                continue
+            stated = {_alignment(row[col]) if col < len(row) else None for row in body}
+            if len(stated) == 1 and None not in stated and _alignment(cell) != (align := stated.pop()):
+                style = cell.get("style", "").strip().rstrip(";")
+                cell["style"] = f"{style}; text-align: {align}" if style else f"text-align: {align}"
+                changed = True
+    return changed
+
+
+def _keep_numbers_whole(soup, table) -> bool:
+    """Cells of numbers only get the class fp-nowrap; in the others, runs that a browser could
+    break inside are kept whole."""
+    changed = False
+    for cell in table.find_all(["th", "td"]):
+        if _NUMBERS.fullmatch(_text(cell)):
+            if "fp-nowrap" not in cell.get("class", []):
+                cell["class"] = [*cell.get("class", []), "fp-nowrap"]
+                changed = True
+            continue
+        for string in cell.find_all(string=True):
+            parts = _whole_runs(str(string))
+            if not any(whole for _, whole in parts) or string.find_parent(class_="fp-nowrap") is not None:
+                continue
+            for text, whole in parts:
+                string.insert_before(soup.new_tag("span", attrs={"class": "fp-nowrap"}, string=text) if whole else text)
+            string.extract()
+            changed = True
+    return changed
+
+
+def layout_tables(markup: str) -> str:
+    """The HTML of an output with its tables laid out for the pages (see :class:`TableLayout`);
+    the markup unchanged when it has no table."""
+    if "<table" not in markup:
+        return markup
+    soup = BeautifulSoup(markup, "html.parser")
+    changed = False
+    for table in soup.find_all("table"):
+        thead = table.find("thead")
+        changed |= thead is not None and _merge_index_names(thead)
+        changed |= _align_headers(table)
+        changed |= _keep_numbers_whole(soup, table)
+    return str(soup) if changed else markup
+
+
+class TableLayout(Preprocessor):
+    """Lay out the HTML tables of the outputs (DataFrames) for the static pages:
+
+    - the index names (pandas writes them in a header row of their own, below the column
+      names, with empty cells under every column) move into the column header row, over the
+      index column they name;
+    - a header cell takes the alignment that all cells of its column state (the page's
+      stylesheet right-aligns header cells, over text cells a table left-aligns);
+    - a cell of numbers only stays on one line, and in the others no number, date, range or
+      path is broken at its hyphen, dash or slash (the class ``fp-nowrap``).
+
+    Only the page changes: the notebook's stored output is a copy's.
+    """
+
+    def preprocess_cell(self, cell, resources, index):
+        for output in cell.get("outputs", []):
+            data = output.get("data", {})
+            if "text/html" in data:
+                data["text/html"] = layout_tables(data["text/html"])
+        return cell, resources
+
+
 # -- pages ----------------------------------------------------------------------------------
 
 class _Warnings(logging.Handler):
@@ -384,6 +564,7 @@ def build(notebooks, output_dir: Path, figures_dir: Path) -> list[Path]:
     exporter = HTMLExporter(template_name=TEMPLATE_NAME, extra_template_basedirs=[str(TEMPLATE_DIR)])
     exporter.register_preprocessor(FigureAltText(), enabled=True)
     exporter.register_preprocessor(PageLinks(pages=[p.name for p in notebooks], figures=figures), enabled=True)
+    exporter.register_preprocessor(TableLayout(), enabled=True)
     warnings = _Warnings()
     exporter.log.addHandler(warnings)
 
