@@ -1,7 +1,7 @@
 """make html (tools/build_html.py): every link and image of the static pages resolves, every image has alt
 text, every page links the overview and its neighbours in reading order, and the index lists every page; the
-pages load nothing from outside, their navigation bar stays on one line, and table headers stand over their
-columns without a row of index names."""
+pages load nothing from outside, their navigation bar stays on one line, table headers stand over their columns
+without a row of index names, and printed output breaks lines at spaces only."""
 
 import functools
 import hashlib
@@ -368,3 +368,37 @@ def test_layout_tables_leaves_several_column_levels_above_the_index_names():
     frame.index.name = "row"
     rows = BeautifulSoup(build_html.layout_tables(frame.to_html()), "html.parser").find("thead").find_all("tr")
     assert [[c.get_text(strip=True) for c in r.find_all("th")] for r in rows] == [["", "a"], ["row", "b", "c"]]
+
+
+# -- printed output -------------------------------------------------------------------------
+
+# Where a browser may break a line inside a run of characters ("1.5e-|19", "2026-12-|15", "0.06–|0.17", "a/|b").
+_BREAKABLE_RUN = re.compile(r"\S[-\u2013\u2014/]\S")
+
+
+def _unprotected_runs(element):
+    return [s for s in element.find_all(string=True)
+            if s.find_parent(class_="fp-nowrap") is None and _BREAKABLE_RUN.search(s)]
+
+
+def test_printed_output_breaks_lines_at_spaces_only(site):
+    kept = 0
+    for nb in NOTEBOOKS:
+        page = soup(site / f"{nb.stem}.html")
+        rule = _last_rule(_css(page), ".jp-OutputArea-output pre")  # the last one wins over lab's break-all
+        assert rule.get("word-break") == "normal" and rule.get("overflow-wrap") == "normal", nb.name
+        assert rule.get("white-space") == "pre-wrap" and rule.get("overflow-x") == "auto", nb.name
+        assert _last_rule(_css(page), ".fp-nowrap, .jp-RenderedHTMLCommon .fp-nowrap").get("white-space") == "nowrap"
+        for element in page.select(".jp-OutputArea-output pre, .jp-OutputArea-output td, .jp-OutputArea-output th"):
+            assert _unprotected_runs(element) == [], f"{nb.name}: {_unprotected_runs(element)[:3]}"
+            kept += len(element.select(".fp-nowrap")) + ("fp-nowrap" in element.get("class", []))
+    assert kept > 100
+
+
+def test_keep_words_whole():
+    assert build_html.keep_words_whole("recorded 2026-12-15 at 10:03; 0.06–0.17 points, L_d*(moment)") == (
+        'recorded <span class="fp-nowrap">2026-12-15</span> at 10:03; <span class="fp-nowrap">0.06–0.17</span> '
+        'points, <span class="fp-nowrap">L_d*(moment)</span>')
+    assert build_html.keep_words_whole('<span class="ansi-red-fg">a-b</span> F -&gt; 0, |λ₂| (mm) ok') == (
+        '<span class="ansi-red-fg"><span class="fp-nowrap">a-b</span></span> F <span class="fp-nowrap">-&gt;</span> 0, '
+        '<span class="fp-nowrap">|λ₂|</span> (mm) ok')

@@ -23,8 +23,11 @@ pages show the stored outputs, PNG figures embedded. What the pages add to nbcon
   notebook needs them) and no stylesheet, so they read offline;
 - tables (:class:`TableLayout`, in the pages only, the stored outputs are left as they are):
   a DataFrame's index names stand in its column header row instead of a row of their own,
-  a header takes the alignment its column's cells are given, a cell of numbers stays on one
-  line, and no number, date, range or path in a cell is broken at its hyphen, dash or slash.
+  a header takes the alignment its column's cells are given, and a cell of numbers stays on
+  one line;
+- lines break at spaces only: printed output wraps there and scrolls where a word is wider
+  than the page, and no number, date, range or path in it or in a table is broken at its
+  hyphen, dash or slash (:func:`keep_words_whole`).
 
 The build fails if nbconvert warns that alternative text is missing, if a page has an
 image without alt text, or if a notebook needs one of the scripts the pages leave out
@@ -46,6 +49,7 @@ from pathlib import Path
 import nbformat
 from bs4 import BeautifulSoup
 from nbconvert import HTMLExporter
+from nbconvert.filters import ansi2html
 from nbconvert.preprocessors import Preprocessor
 
 TEMPLATE_DIR = Path(__file__).resolve().parent / "html_template"
@@ -315,12 +319,15 @@ def animation_alt(source: str, name: str) -> str:
     return f"Animation {FIGURES}/{name}"
 
 
-# Browsers also break a line inside a run of characters: after a hyphen, a dash, a slash or a
-# bar, before a bracket ("1.5e-|19", "2026-12-|15", "0.06–|0.17", "figures/|x.csv",
-# "L_d*|(moment"). A run (between spaces) with such a character inside is put in a span of the
-# class fp-nowrap (one line): a table's cells break their lines at spaces only.
-_INNER_BREAK = re.compile(r"(?<=\S)[-\u2010-\u2015/\\|*()\[\]{}+=<>^~?!%&#@](?=\S)")
+# -- words kept whole ------------------------------------------------------------------------
+
+# Browsers also break a line inside a run of characters: after a hyphen, a dash, a slash, a
+# bar or another sign, before an opening bracket ("1.5e-|19", "2026-12-|15", "0.06–|0.17",
+# "figures/|x.csv", "-|>", "||λ|", "L_d*|(moment"). A run (between spaces) with such a place in
+# it is put in a span of the class fp-nowrap (one line): the pages break lines at spaces only.
+_INNER_BREAK = re.compile(r"[-\u2010-\u2015/\\|*)\]}+=<>^~?!%&#@](?=\S)|(?<=\S)[(\[{]")
 _RUN = re.compile(r"\S+")
+_TAG = re.compile(r"(<[^>]*>)")
 
 
 def _whole_runs(text: str) -> list[tuple[str, bool]]:
@@ -331,6 +338,28 @@ def _whole_runs(text: str) -> list[tuple[str, bool]]:
             parts += [(text[end:match.start()], False), (match.group(0), True)]
             end = match.end()
     return [part for part in parts + [(text[end:], False)] if part[0]]
+
+
+def keep_words_whole(markup: str) -> str:
+    """HTML with each run of its text that a browser could break inside wrapped in
+    ``<span class="fp-nowrap">`` (tags are left as they are).
+
+    >>> keep_words_whole('max 1.5e-19 mm, <span class="x">leave-one-out</span> ok')
+    'max <span class="fp-nowrap">1.5e-19</span> mm, <span class="x"><span class="fp-nowrap">leave-one-out</span></span> ok'
+    """
+    out = []
+    for piece in _TAG.split(markup):
+        if piece.startswith("<"):
+            out.append(piece)
+        else:
+            out += [f'<span class="fp-nowrap">{t}</span>' if whole else t for t, whole in _whole_runs(piece)]
+    return "".join(out)
+
+
+def ansi2html_words_whole(text: str) -> str:
+    """nbconvert's ``ansi2html`` filter, with :func:`keep_words_whole`: the lab template fills
+    every ``<pre>`` of printed output through it (streams, plain-text results, tracebacks)."""
+    return keep_words_whole(ansi2html(text))
 
 
 # -- tables ---------------------------------------------------------------------------------
@@ -434,7 +463,7 @@ def _align_headers(table) -> bool:
 
 def _keep_numbers_whole(soup, table) -> bool:
     """Cells of numbers only get the class fp-nowrap; in the others, runs that a browser could
-    break inside are kept whole."""
+    break inside are kept whole (:func:`keep_words_whole`)."""
     changed = False
     for cell in table.find_all(["th", "td"]):
         if _NUMBERS.fullmatch(_text(cell)):
@@ -562,6 +591,7 @@ def build(notebooks, output_dir: Path, figures_dir: Path) -> list[Path]:
     titles = [first_heading(nb) or p.stem for nb, p in zip(books, notebooks)]
 
     exporter = HTMLExporter(template_name=TEMPLATE_NAME, extra_template_basedirs=[str(TEMPLATE_DIR)])
+    exporter.register_filter("ansi2html", ansi2html_words_whole)
     exporter.register_preprocessor(FigureAltText(), enabled=True)
     exporter.register_preprocessor(PageLinks(pages=[p.name for p in notebooks], figures=figures), enabled=True)
     exporter.register_preprocessor(TableLayout(), enabled=True)
