@@ -16,7 +16,7 @@ LONGEST := $(wildcard notebooks/09_*.ipynb)
 # (one OpenBLAS thread; glibc's libm without FMA; the data moved by up to 4 ulps, FLEXPANEL_ULPS).
 MACHINES := OPENBLAS_NUM_THREADS=1 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA FLEXPANEL_ULPS=4
 
-.PHONY: reproduce test test-machines lab html bench bench-record venv times
+.PHONY: reproduce notebook test test-machines lab html bench bench-record venv times
 
 venv: $(STAMP)
 
@@ -33,6 +33,15 @@ $(STAMP): environment.txt pyproject.toml
 reproduce: $(STAMP)
 	$(BIN)/python tools/run_notebooks.py --jobs $(JOBS) $(addprefix --first ,$(LONGEST)) \
 	    $(addprefix --last ,$(OVERVIEW)) $(NOTEBOOKS)
+
+# One notebook, e.g. make notebook NB=03 (or NB=05b): re-executes it and rewrites only its outputs and the
+# files of figures/ it writes (README, "The notebooks"). The overview reads every result table: after a
+# change, make notebook NB=00 refreshes it.
+NB ?=
+notebook: $(STAMP)
+	@test -n "$(NB)" || { echo "make notebook NB=<number>, e.g. make notebook NB=03 (notebooks: $(notdir $(NOTEBOOKS)))"; exit 2; }
+	@test -n "$(wildcard notebooks/$(NB)_*.ipynb)" || { echo "no notebook notebooks/$(NB)_*.ipynb"; exit 2; }
+	$(BIN)/python tools/run_notebooks.py $(wildcard notebooks/$(NB)_*.ipynb)
 
 # Unit tests and doctests (src/ and this README) on JOBS workers, a file per worker; then strict
 # nbval of every notebook, run in a temporary folder (the overview, which reads the others' result

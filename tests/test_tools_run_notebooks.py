@@ -56,19 +56,19 @@ def spans(tmp_path):
 
 
 def test_two_at_a_time_in_order_with_outputs_and_summary(books, tmp_path):
-    done = run(tmp_path, "--jobs", "2", "--first", books["b"], "--after", f"{books['c']}={books['a']}",
-               "--last", books["summary"], books["a"], books["b"], books["c"], books["summary"])
+    (tmp_path / "figures" / "a.csv").write_text("x\n1\n")  # as a and b write them, for c and the summary
+    done = run(tmp_path, "--jobs", "2", "--first", books["b"], "--last", books["summary"], books["a"], books["b"],
+               books["c"], books["summary"])
     assert done.returncode == 0, done.stdout + done.stderr
     ran = spans(tmp_path)
     assert ran["a"][0] < ran["b"][1] and ran["b"][0] < ran["a"][1]  # a and b ran at the same time
-    assert ran["c"][0] > ran["a"][1]  # c after a, whose result it reads
     assert ran["summary"][0] > max(end for name, (_, end) in ran.items() if name != "summary")
     assert "without encryption" not in done.stderr  # the kernels talk over CurveZMQ-encrypted sockets
     assert "WARNING" not in done.stderr  # nor any other notice (a kernel left running would say so)
     lines = done.stdout.splitlines()
     assert sum(str(books[n]) in line and " s " in line for n in books for line in lines) == 4
     assert "4 of 4 notebooks run" in done.stdout
-    assert "a.csv" in done.stdout and "b.csv" in done.stdout  # new files in figures/: content changed
+    assert "not a git work tree" in done.stdout  # nothing to compare with
     nb = nbformat.read(books["c"], as_version=4)
     assert nb.cells[0].outputs[0]["text"] == "1\n"
     assert all("execution" not in cell.metadata for cell in nb.cells)  # record_timing=False
@@ -93,3 +93,20 @@ def test_a_failing_notebook_keeps_its_outputs_and_fails_the_command(books, tmp_p
     assert "c.ipynb" in done.stderr and "RuntimeError: stale result" in done.stderr
     assert "not run" in done.stdout  # the summary reads every result: not run after a failure
     assert "WARNING" not in done.stderr  # no notice from the kernels (encryption, orphaned kernels)
+
+
+def test_the_summary_compares_with_the_last_commit(books, tmp_path):
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-C", str(tmp_path)]
+    subprocess.run([*git, "init", "-q"], check=True)
+    (tmp_path / "figures" / "a.csv").write_text("x\n1\n")
+    subprocess.run([*git, "add", "-A"], check=True)
+    subprocess.run([*git, "commit", "-q", "-m", "stored"], check=True)
+    done = run(tmp_path, books["a"], books["b"])  # a rewrites a.csv as committed; b writes a new b.csv
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "differ from the last commit" in done.stdout and "?? figures/b.csv" in done.stdout
+    assert "figures/a.csv" not in done.stdout  # the same bytes as committed: not listed
+    assert "git checkout -- notebooks figures" in done.stdout  # what to do with a dirty tree
+    subprocess.run([*git, "add", "-A"], check=True)
+    subprocess.run([*git, "commit", "-q", "-m", "all"], check=True)
+    again = run(tmp_path, books["a"], books["b"])
+    assert "the same as the last commit" in again.stdout

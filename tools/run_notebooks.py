@@ -4,19 +4,19 @@ Used by ``make reproduce``. Each notebook runs with its own folder as working di
 (as nbval does), cell timing is not recorded, streams are coalesced, and the file is only
 rewritten when execution succeeded, so a failing notebook keeps its stored outputs.
 
-    python tools/run_notebooks.py [--jobs N] [--first NB] [--after NB=DEP[,DEP...]] [--last NB] NB [...]
+    python tools/run_notebooks.py [--jobs N] [--first NB] [--last NB] NB [...]
 
-(each option may be repeated; ``--after`` pairs for the same NB add up).
+(each option may be repeated).
 
 Scheduling: up to ``--jobs`` notebooks run at once, in the order given, except that the
-``--first`` ones start first (give the longest ones) and a notebook starts only after the
-notebooks it reads results from (``--after``) have finished. ``--last`` notebooks read
-every other notebook's results: they run alone, after all the others, in the order given.
+``--first`` ones start first (give the longest ones). ``--last`` notebooks read every other
+notebook's results (the overview): they run alone, after all the others, in the order given.
+No other notebook reads another's results.
 
 Output: one line per notebook as it finishes (seconds, name), then a summary: the
-notebooks run, the wall time, the files of ``figures/`` whose content changed (hashes
-before and after), and ``git status --porcelain``. Exit status 1 if a notebook failed,
-with its name and error.
+notebooks run, the wall time, and which files of ``notebooks/`` and ``figures/`` now differ
+from the last commit (what ``git status`` shows), with what to do about them. Exit status 1
+if a notebook failed, with its name and error.
 
 Kernels are started with CurveZMQ transport encryption when pyzmq supports it (the kernel
 manager's ``transport_encryption = "auto"``; the ipykernel spec declares support), so that
@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import asyncio
-import hashlib
 import re
 import subprocess
 import sys
@@ -52,7 +51,7 @@ class Result:
     seconds: float
     error: str | None = None  # None: success
     rewritten: bool = False
-    skipped: bool = False  # not run, because a notebook whose results it reads failed
+    skipped: bool = False  # not run, because a notebook whose results it reads failed (the --last ones)
 
 
 def kernel_config() -> Config:
@@ -95,80 +94,46 @@ def _describe(error: BaseException) -> str:
     return text
 
 
-def hashes(folder: Path) -> dict[str, str]:
-    if not folder.is_dir():
-        return {}
-    return {
-        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
-        for p in sorted(folder.rglob("*")) if p.is_file()
-    }
-
-
-def git_status() -> str | None:
-    try:
-        done = subprocess.run(["git", "status", "--porcelain"], capture_output=True, text=True, check=True)
-    except (OSError, subprocess.CalledProcessError):
-        return None
-    return done.stdout
-
-
-def plan(paths, first, after, last):
-    """Order the notebooks: return (the others, --first ones first; the dependencies among them; the last).
+def plan(paths, first, last):
+    """Order the notebooks: return (the others, --first ones first; the last).
 
     The options are scheduling hints: those naming notebooks that are not run are left out
-    (``make reproduce NOTEBOOKS=...`` runs a few notebooks with the Makefile's options).
+    (``make notebook NB=...`` runs one notebook with the Makefile's options).
     """
-    known = {str(p) for p in paths}
     rest = [p for p in paths if str(p) not in last]
     rest.sort(key=lambda p: str(p) not in first)  # stable: --first ones first, the rest in order
-    runs = {str(p) for p in rest}
-    after = {n: [d for d in deps if d in runs] for n, deps in after.items() if n in runs}
-    return rest, after, [p for p in paths if str(p) in last and str(p) in known]
+    return rest, [p for p in paths if str(p) in last]
 
 
-async def run_all(rest, after, last, jobs, report) -> list[Result]:
-    results: dict[str, Result] = {}
-    done = {str(p): asyncio.Event() for p in rest}
-    pending = list(rest)
+async def run_all(rest, last, jobs, report) -> list[Result]:
     slots = asyncio.Semaphore(jobs)
 
     async def one(path):
-        await slots.acquire()
-        try:
+        async with slots:
             result = await execute(path)
-        finally:
-            slots.release()
-        results[str(path)] = result
         report(result)
-        done[str(path)].set()
+        return result
 
-    async def start_when_ready(path):
-        deps = after.get(str(path), [])
-        for dep in deps:
-            await done[dep].wait()
-        failed = [d for d in deps if results[d].error is not None]
-        if failed:
-            result = Result(path, 0.0, error=f"not run: it reads the results of {', '.join(failed)}, which failed",
-                            skipped=True)
-            results[str(path)] = result
-            report(result)
-            done[str(path)].set()
-            return
-        await one(path)
-
-    # Start in order; a notebook waiting for its dependencies holds no slot, so later ones overtake it.
-    await asyncio.gather(*(start_when_ready(p) for p in pending))
-    order = [results[str(p)] for p in rest]
+    order = list(await asyncio.gather(*(one(p) for p in rest)))  # started in order, jobs at a time
     for path in last:
         if any(r.error for r in order):
             result = Result(path, 0.0, error="not run: it reads every other notebook's results, and one failed",
                             skipped=True)
-            report(result)
         else:
             result = await execute(path)
-            report(result)
+        report(result)
         order.append(result)
     return order
+
+
+def changed_paths(folders):
+    """The paths under ``folders`` that differ from the last commit (``git status --porcelain``), or None outside git."""
+    try:
+        done = subprocess.run(["git", "status", "--porcelain", "--", *map(str, folders)], capture_output=True,
+                              text=True, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return [line for line in done.stdout.splitlines() if line.strip()]
 
 
 def main(argv=None):
@@ -176,20 +141,13 @@ def main(argv=None):
     parser.add_argument("notebooks", nargs="+", type=Path)
     parser.add_argument("--jobs", "-j", type=int, default=2, help="notebooks at once (default 2)")
     parser.add_argument("--first", action="append", default=[], help="start this notebook first")
-    parser.add_argument("--after", action="append", default=[], metavar="NB=DEP[,DEP...]",
-                        help="run NB only after DEP (NB reads DEP's results)")
     parser.add_argument("--last", action="append", default=[], help="run this notebook after all others")
     parser.add_argument("--figures", type=Path, default=Path("figures"), help="folder to compare (default figures/)")
     args = parser.parse_args(argv)
     if args.jobs < 1:
         parser.error("--jobs must be at least 1")
-    after = {}
-    for item in args.after:
-        name, _, deps = item.partition("=")
-        after.setdefault(name, []).extend(d for d in deps.split(",") if d)
-    rest, after, last = plan(args.notebooks, args.first, after, args.last)
+    rest, last = plan(args.notebooks, args.first, args.last)
 
-    figures_before = hashes(args.figures)
     width = max(len(str(p)) for p in args.notebooks)
 
     def report(result):
@@ -203,33 +161,26 @@ def main(argv=None):
 
     print(f"executing {len(args.notebooks)} notebooks, {args.jobs} at a time", flush=True)
     start = time.perf_counter()
-    results = asyncio.run(run_all(rest, after, last, args.jobs, report))
+    results = asyncio.run(run_all(rest, last, args.jobs, report))
     wall = time.perf_counter() - start
 
-    figures_after = hashes(args.figures)
-    changed = sorted(n for n in figures_after if figures_before.get(n) != figures_after[n])
-    removed = sorted(set(figures_before) - set(figures_after))
     ran = [r for r in results if not r.skipped]
     failed = [r for r in ran if r.error is not None]
     skipped = [r for r in results if r.skipped]
     print(f"-- {len(ran)} of {len(results)} notebooks run in {wall:.1f} s wall time "
           f"(sum of notebook times {sum(r.seconds for r in ran):.1f} s); "
           f"{sum(r.rewritten for r in results)} notebook files rewritten")
-    folder = f"{args.figures}/"
-    if changed or removed:
-        print(f"-- {folder} rewritten with new content: "
-              + ", ".join(changed + [f"{n} (removed)" for n in removed]))
+    changed = changed_paths([args.figures, *sorted({p.parent for p in args.notebooks})])
+    if changed is None:
+        print("-- not a git work tree: nothing to compare with")
+    elif not changed:
+        print("-- notebooks and figures: the same as the last commit (git status is clean there)")
     else:
-        print(f"-- {folder} no file's content changed ({len(figures_after)} files compared by hash)")
-    status = git_status()
-    if status is None:
-        print("-- git status: not a git work tree")
-    elif status.strip():
-        lines = status.rstrip("\n").splitlines()
-        print(f"-- git status --porcelain shows {len(lines)} changed paths:")
-        print("\n".join(f"   {line}" for line in lines[:40]) + ("\n   ..." if len(lines) > 40 else ""))
-    else:
-        print("-- git status --porcelain: clean")
+        print(f"-- {len(changed)} paths differ from the last commit (git status --porcelain):")
+        print("\n".join(f"   {line}" for line in changed[:40]) + ("\n   ..." if len(changed) > 40 else ""))
+        print("-- if you changed the code or the notebooks: read the diff (git diff) and commit these files with your "
+              "change. If you changed nothing, this machine computes the stored outputs differently: restore them with "
+              "`git checkout -- notebooks figures` and report it (README, 'On your machine').")
     if failed:
         for r in failed:
             error = r.error if sys.stderr.isatty() else ANSI.sub("", r.error)
