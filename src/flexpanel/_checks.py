@@ -11,6 +11,8 @@ the same mistake gets the same message everywhere. The rules:
   value is a :class:`ValueError` that names the parameter, the first offending index
   and its value.
 - Counts are integers (``int`` or numpy integers, not ``bool`` and not ``float``).
+- Names (of columns) are strings, each given once; a single string is one name, never a sequence of characters.
+  A file path is a ``str`` or an :class:`os.PathLike` of one (not ``bytes``, not a number).
 - Arrays that must broadcast together are broadcast here, and a failure names every
   parameter with its shape.
 - A result that overflows (an infinite or nan value computed from finite inputs) is
@@ -25,6 +27,9 @@ from __future__ import annotations
 import functools
 import inspect
 import numbers
+import os
+from collections.abc import Iterable, Mapping, Set
+from pathlib import Path
 
 import numpy as np
 
@@ -47,6 +52,8 @@ __all__ = [
     "SCALE_RANGE",
     "nan_outside_domain",
     "unwrap",
+    "names",
+    "file_path",
 ]
 
 
@@ -347,3 +354,54 @@ def nan_outside_domain(domain, arrays):
         return checked
 
     return decorate
+
+
+def names(name, value, *, within=None, within_name=None):
+    """Column names as a tuple of distinct strings, in the order given; a single string is one name.
+
+    ``within``: the names that may be used (those of the argument called ``within_name``).
+
+    >>> names("key", "L_a")
+    ('L_a',)
+    >>> names("columns", ["L_a", "L_a"])
+    Traceback (most recent call last):
+    ...
+    ValueError: columns names 'L_a' more than once; got ['L_a', 'L_a']
+    >>> names("key", ("L_a", "x_M"), within=("L_a", "L_b"), within_name="columns")
+    Traceback (most recent call last):
+    ...
+    ValueError: key names 'x_M', which is not in columns ['L_a', 'L_b']
+    """
+    if isinstance(value, str):
+        return (value,)
+    unordered = isinstance(value, (Mapping, Set))
+    if value is None or isinstance(value, (bytes, bytearray)) or unordered or not isinstance(value, Iterable):
+        _refuse_type(name, value, "a column name or a sequence of column names")
+    found = tuple(value)
+    for element in found:
+        if not isinstance(element, str):
+            raise TypeError(f"{name} must hold column names (str); got {_describe(element)} in {_describe(found)}")
+    for element in found:
+        if found.count(element) > 1:
+            raise ValueError(f"{name} names {element!r} more than once; got {list(found)}")
+    if within is not None:
+        for element in found:
+            if element not in within:
+                raise ValueError(f"{name} names {element!r}, which is not in {within_name} {list(within)}")
+    return found
+
+
+def file_path(name, value):
+    """``value`` as a :class:`pathlib.Path`: a non-empty ``str`` or an :class:`os.PathLike` of one.
+
+    >>> file_path("path", b"data/table1.csv")
+    Traceback (most recent call last):
+    ...
+    TypeError: path must be a file path (str or os.PathLike); got b'data/table1.csv'
+    """
+    text = os.fspath(value) if isinstance(value, (str, os.PathLike)) else None
+    if not isinstance(text, str):
+        _refuse_type(name, value, "a file path (str or os.PathLike)")
+    if not text:
+        raise ValueError(f"{name} must not be empty")
+    return Path(text)
