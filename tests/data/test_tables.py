@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from flexpanel import load_table1
-from flexpanel.data import DATA_DIR
+from flexpanel.data import DATA_DIR, repo_path
 
 TABLE1 = DATA_DIR / "table1.csv"
 
@@ -129,8 +129,10 @@ def test_zero_is_not_underflow(tmp_path):
     assert load_table1(ok).z_M.iloc[2] == 0.0
 
 
-def test_a_relative_path_is_found_from_the_repository_root(monkeypatch, tmp_path):
+def test_a_relative_path_is_read_from_the_working_directory(monkeypatch, tmp_path):
     monkeypatch.chdir(tmp_path)  # as from notebooks/: data/table1.csv is not below the working directory
-    assert len(load_table1("data/table1.csv")) == 15
+    assert len(load_table1(repo_path("data/table1.csv"))) == 15
+    with pytest.raises(ValueError, match="data/table1.csv: no such file"):
+        load_table1("data/table1.csv")  # not looked up from the repository's root
     with pytest.raises(ValueError, match="data/absent.csv: no such file"):
         load_table1("data/absent.csv")

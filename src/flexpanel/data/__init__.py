@@ -6,17 +6,18 @@
   and :func:`paper_value` (the numbers of the paper's claims);
 - :mod:`.precision`: how many decimals a printed number has and whether a
   recomputation rounds to it;
-- :mod:`.paths`: the repository's folders, found from the package's location.
+- :mod:`.paths`: the repository's folders, found from the package's location, and
+  :func:`repo_path` (``repo_path("data/table1.csv")``), the repository's own files from any folder.
 
 May import: :mod:`flexpanel._checks` only.
 """
 
 from .paper import claim_criteria, claims, paper_count, paper_parameter, paper_value
-from .paths import BENCHMARKS_DIR, DATA_DIR, FIGURES_DIR, REPO_ROOT, find
+from .paths import BENCHMARKS_DIR, DATA_DIR, FIGURES_DIR, REPO_ROOT, repo_path
 from .precision import decimals, differs_from_printed, half_unit
 from .tables import Poses, load_table1, load_tables2_6, pose_arrays, read_table
 
-__all__ = ["PAPER_L_D", "DATA_DIR", "FIGURES_DIR", "BENCHMARKS_DIR", "REPO_ROOT", "find", "read_table",
+__all__ = ["PAPER_L_D", "DATA_DIR", "FIGURES_DIR", "BENCHMARKS_DIR", "REPO_ROOT", "repo_path", "read_table",
            "load_table1", "load_tables2_6", "Poses", "pose_arrays", "paper_parameter", "paper_value", "claims",
            "claim_criteria", "paper_count",
            "decimals", "half_unit", "differs_from_printed"]

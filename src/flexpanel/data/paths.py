@@ -1,10 +1,17 @@
-"""Where the repository's folders are, found from the package's own location (nothing is read here)."""
+"""Where the repository's folders are, found from the package's own location (nothing is read here).
+
+A relative path given to a reader of this package is read from the working directory, as
+everywhere in Python. The repository's own files are named with :func:`repo_path`, which
+works from any folder (a notebook's, a user's own).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["REPO_ROOT", "DATA_DIR", "FIGURES_DIR", "BENCHMARKS_DIR", "find"]
+from .._checks import file_path
+
+__all__ = ["REPO_ROOT", "DATA_DIR", "FIGURES_DIR", "BENCHMARKS_DIR", "repo_path"]
 
 #: The repository root (the package is installed editable from ``src/``).
 REPO_ROOT = Path(__file__).resolve().parents[3]
@@ -16,18 +23,42 @@ FIGURES_DIR = REPO_ROOT / "figures"
 BENCHMARKS_DIR = REPO_ROOT / "benchmarks"
 
 
-def find(path):
-    """``path`` as given if it exists; a relative path missing there is looked up from the repository root.
+def repo_path(relative):
+    """The absolute path of one of the repository's own files (or folders), from its path below the root.
 
-    So ``"data/table1.csv"`` works from the repository root and from ``notebooks/``
-    (where Jupyter kernels start). Returns the path as given when neither exists, so
-    that the caller's error names what the user wrote.
+    Parameters
+    ----------
+    relative : str or path-like
+        A path relative to the repository's root, such as ``"data/table1.csv"``.
 
-    >>> find("data/table1.csv").is_file()
-    True
+    Returns
+    -------
+    pathlib.Path
+        ``REPO_ROOT / relative``, which exists.
+
+    Raises
+    ------
+    TypeError
+        If ``relative`` is not a str or path-like.
+    ValueError
+        If it is absolute, leads out of the repository (``..``), or names nothing there.
+
+    Examples
+    --------
+    >>> from flexpanel.data import read_table
+    >>> len(read_table(repo_path("data/table1.csv"), ["L_a", "L_b"]))
+    15
+    >>> repo_path("data/table7.csv")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: data/table7.csv: no such file or folder in the repository (...)
     """
-    path = Path(path)
-    if path.exists() or path.is_absolute():
-        return path
-    candidate = REPO_ROOT / path
-    return candidate if candidate.exists() else path
+    path = file_path("relative", relative)
+    if path.is_absolute():
+        raise ValueError(f"repo_path takes a path relative to the repository's root; got {str(path)!r}")
+    if ".." in path.parts:
+        raise ValueError(f"repo_path takes a path inside the repository; got {str(path)!r}")
+    found = REPO_ROOT / path
+    if not found.exists():
+        raise ValueError(f"{path}: no such file or folder in the repository ({REPO_ROOT})")
+    return found

@@ -16,12 +16,13 @@ import csv
 import io
 import math
 import re
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
-from .paths import DATA_DIR, find
+from .paths import DATA_DIR
 from .precision import decimals
 
 __all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TABLES2_6_COLUMNS",
@@ -81,9 +82,9 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
     Parameters
     ----------
     path : str or path-like
-        CSV file (UTF-8) with a header line. A relative path that does not exist from
-        the working directory is looked up from the repository root
-        (:func:`flexpanel.data.paths.find`).
+        CSV file (UTF-8) with a header line. A relative path is read from the working
+        directory; name the repository's own files with
+        :func:`flexpanel.data.repo_path` (``repo_path("data/table1.csv")``).
     columns : sequence of str
         Columns that must be present; all of them must hold finite numbers.
     key : sequence of str, optional
@@ -113,12 +114,13 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
 
     Examples
     --------
-    >>> t = read_table("data/table1.csv", ["L_a", "L_b"], key=("L_a", "L_b"))
+    >>> from flexpanel.data import repo_path
+    >>> t = read_table(repo_path("data/table1.csv"), ["L_a", "L_b"], key=("L_a", "L_b"))
     >>> len(t), t.attrs["decimals"]
     (15, {'L_a': 0, 'L_b': 0})
     """
     given = path
-    path = find(path)
+    path = Path(path)
     if not path.is_file():
         raise ValueError(f"{given}: no such file")
     records = _records(path, _decode(path, path.read_bytes()))
