@@ -16,12 +16,12 @@ import csv
 import io
 import math
 import re
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
+from .._checks import file_path, names
 from .paths import DATA_DIR
 from .precision import decimals
 
@@ -85,32 +85,40 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
         CSV file (UTF-8) with a header line. A relative path is read from the working
         directory; name the repository's own files with
         :func:`flexpanel.data.repo_path` (``repo_path("data/table1.csv")``).
-    columns : sequence of str
-        Columns that must be present; all of them must hold finite numbers.
-    key : sequence of str, optional
-        Columns whose combination must be unique over the rows.
-    positive : sequence of str, optional
-        Columns whose values must be strictly positive.
-    integer : sequence of str, optional
-        Columns whose cells must be written as integers (``3``, not ``3.0``).
+    columns : str or sequence of str
+        Columns that must be present, each named once; all of them must hold finite numbers.
+    key : str or sequence of str, optional
+        Columns (of ``columns``) whose combination must be unique over the rows.
+    positive : str or sequence of str, optional
+        Columns (of ``columns``) whose values must be strictly positive.
+    integer : str or sequence of str, optional
+        Columns (of ``columns``) whose cells must be written as integers (``3``, not ``3.0``).
+
+    A single string is one column name in each of these (``key="id"`` is a one-column key).
 
     Returns
     -------
     pandas.DataFrame
-        The required columns as float64, in file order. ``df.attrs["decimals"]``
-        maps each column to the largest number of decimals printed in it,
-        ``df.attrs["cell_decimals"]`` to the decimals of each of its cells, and
-        ``df.attrs["source"]`` holds the path, so that a comparison can use the
-        printed precision.
+        The required columns as float64, in file order (rows numbered 0, 1, ...).
+        ``df.attrs["decimals"]`` maps each column to the largest number of decimals
+        printed in it, ``df.attrs["cell_decimals"]`` to the decimals of each of its
+        cells, and ``df.attrs["source"]`` holds the path, so that a comparison can use
+        the printed precision.
 
     Raises
     ------
+    TypeError
+        For a path that is not a str or path-like, or names that are not strings.
     ValueError
-        For a missing, empty or non-UTF-8 file, a duplicated or missing column name,
-        a row whose number of cells is not the header's, a non-numeric, non-finite,
-        underflowing or (in ``integer`` columns) non-integer cell, a non-positive value
-        in a ``positive`` column, or a duplicated key. The message names the file, the
-        line and, for a cell, the row and the column.
+        Before the file is read: for an empty path, a column named twice, no column,
+        or ``key``, ``positive`` or ``integer`` naming a column not in ``columns``.
+        Then for a missing, unreadable, empty or non-UTF-8 file, a duplicated or
+        missing column name, a row whose number of cells is not the header's, a
+        non-numeric, non-finite, underflowing or (in ``integer`` columns) non-integer
+        cell, a non-positive value in a ``positive`` column, or a duplicated key. The
+        message names the file, the line and, for a cell, the row, the column and the
+        cell as written; for several bad cells, the first row's (and in it, the first
+        of ``columns``).
 
     Examples
     --------
@@ -120,10 +128,13 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
     (15, {'L_a': 0, 'L_b': 0})
     """
     given = path
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{given}: no such file")
-    records = _records(path, _decode(path, path.read_bytes()))
+    path = file_path("path", path)
+    columns = names("columns", columns)
+    if not columns:
+        raise ValueError("columns must name at least one column; got []")
+    key, positive, integer = (names(name, value, within=columns, within_name="columns")
+                              for name, value in (("key", key), ("positive", positive), ("integer", integer)))
+    records = _records(path, _decode(path, _read_bytes(given, path)))
     if not records:
         raise ValueError(f"{path}: the file is empty (no header, no data rows)")
     header_line, header = records[0]
@@ -169,6 +180,18 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
     table.attrs["cell_decimals"] = printed
     table.attrs["source"] = str(path)
     return table
+
+
+def _read_bytes(given, path):
+    """The file's bytes; ValueError naming the path as given for a file that is missing or cannot be read."""
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise ValueError(f"{given}: no such file") from None
+    except OSError as error:
+        raise ValueError(f"{given}: cannot be read ({error.strerror or error})") from None
+    except ValueError as error:  # a path the system cannot name (an embedded null byte)
+        raise ValueError(f"{given!r}: cannot be read ({error})") from None
 
 
 def load_table1(path=None):
