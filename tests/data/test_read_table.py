@@ -1,4 +1,4 @@
-"""read_table: arguments refused before any work, paths read as given."""
+"""read_table: strict number syntax, arguments refused before any work, paths read as given."""
 
 import os
 
@@ -9,6 +9,97 @@ from flexpanel.data import DATA_DIR, read_table
 
 TABLE1 = DATA_DIR / "table1.csv"
 POSES = ["L_a", "L_b", "x_M", "z_M", "beta_deg"]
+
+
+def table1_with(tmp_path, row, column, text):
+    """data/table1.csv with one cell (data row ``row``, 1-based) replaced by ``text``."""
+    lines = TABLE1.read_text(encoding="utf-8").splitlines()
+    cells = lines[row].split(",")
+    cells[lines[0].split(",").index(column)] = text
+    lines[row] = ",".join(cells)
+    target = tmp_path / "table1_variant.csv"
+    target.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return target
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Strict number syntax: what Python's float() and int() accept beyond plain ASCII numbers is refused by name.
+
+@pytest.mark.parametrize(
+    "column, text, problem",
+    [
+        pytest.param("x_M", "1_200", "is not a number", id="underscore"),
+        pytest.param("x_M", "1_7_4.06", "is not a number", id="underscores"),
+        pytest.param("x_M", "\u0661\u0667\u0664.\u0660\u0666", "is not a number", id="arabic-indic-digits"),
+        pytest.param("L_a", "\uff12\uff10\uff10", "is not a number", id="full-width-digits"),
+        pytest.param("series", "\uff11", "is not an integer", id="full-width-digit-in-integer-column"),
+        pytest.param("series", "\u0661", "is not an integer", id="arabic-indic-digit-in-integer-column"),
+        pytest.param("series", "1_0", "is not an integer", id="underscore-in-integer-column"),
+        pytest.param("beta_deg", "\u0967\u0969.\u0969\u096e", "is not a number", id="devanagari-digits"),
+    ],
+)
+def test_only_ascii_numbers_without_separators_are_read(tmp_path, column, text, problem):
+    bad = table1_with(tmp_path, 4, column, text)
+    with pytest.raises(ValueError) as info:
+        read_table(bad, ["series", *POSES], integer=("series",))
+    message = str(info.value)
+    assert message.startswith(f"{bad}: row 4 (line 5), column '{column}': {text!r} {problem}"), message
+
+
+@pytest.mark.parametrize("text, value", [(" 174.06 ", 174.06), ("+174.06", 174.06), ("1.7406e2", 174.06),
+                                         ("17406E-2", 174.06), (".5", 0.5), ("5.", 5.0), ("-0", -0.0),
+                                         ("\u00a0174.06\u3000", 174.06)])
+def test_plain_numbers_are_read_as_python_reads_them(tmp_path, text, value):
+    table = read_table(table1_with(tmp_path, 2, "x_M", text), POSES)
+    assert table.x_M.iloc[1] == value and str(table.x_M.iloc[1]) == str(value)
+
+
+def test_the_first_offending_cell_is_named_in_row_then_column_order(tmp_path):
+    lines = TABLE1.read_text(encoding="utf-8").splitlines()
+    header = lines[0].split(",")
+    bad = tmp_path / "several.csv"
+
+    def save(row=None, column=None, text=None):
+        if row is not None:
+            cells = lines[row].split(",")
+            cells[header.index(column)] = text
+            lines[row] = ",".join(cells)
+        bad.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+    lines[12] = lines[12] + ",1"  # a row with one cell too many, after the bad cells
+    lines.append(lines[3])        # a duplicated pose, at the end
+    save(9, "x_M", "x")           # a later row
+    save(6, "z_M", "z")
+    save(6, "beta_deg", "b")      # row 6: beta_deg is named before z_M in the columns asked for
+    columns = ["L_a", "L_b", "beta_deg", "z_M", "x_M"]
+    with pytest.raises(ValueError, match=r"row 6 \(line 7\), column 'beta_deg': 'b' is not a number"):
+        read_table(bad, columns)
+    save(6, "beta_deg", "13.38")
+    with pytest.raises(ValueError, match=r"row 6 \(line 7\), column 'z_M': 'z' is not a number"):
+        read_table(bad, columns)
+    save(6, "z_M", "-120.0")
+    with pytest.raises(ValueError, match=r"row 9 \(line 10\), column 'x_M': 'x' is not a number"):
+        read_table(bad, columns)
+    save(9, "x_M", "200.0")
+    with pytest.raises(ValueError, match=r"line 13 \(row 12\) has 8 cells, the header has 7"):
+        read_table(bad, columns)
+    lines[12] = lines[12].rsplit(",", 1)[0]
+    save()
+    with pytest.raises(ValueError, match=r"row 16 \(line 17\), columns \['L_a', 'L_b'\]: .* duplicates row 3"):
+        read_table(bad, columns, key=("L_a", "L_b"))
+
+
+def test_a_bad_cell_is_named_in_a_long_file(tmp_path):
+    rows = [f"{i},{150 + i % 250},{1000 + i}.25,-1{i % 97}.5" for i in range(100_000)]
+    rows[87_654] = "87654,154,88654.25,-1_2.5"
+    path = tmp_path / "long.csv"
+    path.write_text("id,L_b,L_a,z_M\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    with pytest.raises(ValueError, match=r"row 87655 \(line 87656\), column 'z_M': '-1_2.5' is not a number"):
+        read_table(path, ["id", "L_a", "z_M"], key="id", integer="id")
+    rows[87_654] = "87654,154,88654.25,-12.5"
+    path.write_text("id,L_b,L_a,z_M\n" + "\n".join(rows) + "\n", encoding="utf-8")
+    table = read_table(path, ["id", "L_a", "z_M"], key="id", integer="id")
+    assert len(table) == 100_000 and table.z_M.iloc[87_654] == -12.5 and table.attrs["decimals"]["L_a"] == 2
 
 
 # ---------------------------------------------------------------------------------------------------------------

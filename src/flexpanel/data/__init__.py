@@ -7,7 +7,8 @@
 - :mod:`.precision`: how many decimals a printed number has and whether a
   recomputation rounds to it;
 - :mod:`.paths`: the repository's folders, found from the package's location, and
-  :func:`repo_path` (``repo_path("data/table1.csv")``), the repository's own files from any folder.
+  :func:`repo_path` (``repo_path("data/table1.csv")``), the repository's own files from any folder;
+- :mod:`.numbers`: how :func:`read_table` reads a cell as a number.
 
 May import: :mod:`flexpanel._checks` only.
 """

@@ -14,14 +14,13 @@ from __future__ import annotations
 
 import csv
 import io
-import math
-import re
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from .._checks import file_path, names
+from .numbers import cell_problem
 from .paths import DATA_DIR
 from .precision import decimals
 
@@ -30,9 +29,6 @@ __all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TAB
 
 TABLE1_COLUMNS = ("series", "L_b", "L_a", "x_M", "z_M", "beta_deg", "ratio_mm_per_deg")
 TABLES2_6_COLUMNS = ("table", "L_b", "delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
-
-_INTEGER = re.compile(r"^[+-]?\d+$")
-_NONZERO_MANTISSA = re.compile(r"[1-9]")
 
 
 def _decode(path, raw):
@@ -61,21 +57,6 @@ def _records(path, text):
         line = reader.line_num + 1
 
 
-def _number(text, where, integer):
-    """One cell as a finite float; ValueError naming the cell for anything else."""
-    if integer and not _INTEGER.match(text):
-        raise ValueError(f"{where}: {text!r} is not an integer")
-    try:
-        number = float(text)
-    except ValueError:
-        raise ValueError(f"{where}: {text!r} is not a number") from None
-    if not math.isfinite(number):
-        raise ValueError(f"{where}: {text!r} is not finite")
-    if number == 0.0 and _NONZERO_MANTISSA.search(text.lower().split("e")[0]):
-        raise ValueError(f"{where}: {text!r} underflows to 0 in double precision")
-    return number
-
-
 def read_table(path, columns, *, key=(), positive=(), integer=()):
     """Read a transcribed paper table and check every cell.
 
@@ -95,6 +76,9 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
         Columns (of ``columns``) whose cells must be written as integers (``3``, not ``3.0``).
 
     A single string is one column name in each of these (``key="id"`` is a one-column key).
+    Cells are numbers written with the ASCII digits 0-9 (an optional sign, decimal point
+    and exponent, white space around them allowed): ``1_200`` and other digits
+    (Arabic-Indic, full-width ...) are refused (:func:`flexpanel.data.numbers.cell_problem`).
 
     Returns
     -------
@@ -157,11 +141,10 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
                              f"{len(header)}; every row must have exactly the header's cells")
         for column in columns:
             text = cells[position[column]]
-            where = f"{path}: row {row} (line {line}), column '{column}'"
-            number = _number(text, where, column in integer)
-            if column in positive and number <= 0:
-                raise ValueError(f"{where}: {text!r} must be positive")
-            values[column].append(number)
+            problem = cell_problem(text, column in integer, column in positive)
+            if problem is not None:
+                raise ValueError(f"{path}: row {row} (line {line}), column '{column}': {text!r} {problem}")
+            values[column].append(float(text))
             printed[column].append(decimals(text))
     table = pd.DataFrame(values, columns=list(columns), dtype="float64")
 
