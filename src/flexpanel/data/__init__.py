@@ -8,7 +8,8 @@
   recomputation rounds to it;
 - :mod:`.paths`: the repository's folders, found from the package's location, and
   :func:`repo_path` (``repo_path("data/table1.csv")``), the repository's own files from any folder;
-- :mod:`.numbers`: how :func:`read_table` reads a cell as a number.
+- :mod:`.numbers` and :mod:`.csvgrid`: how :func:`read_table` reads a cell as a number and finds
+  the cells of a file.
 
 May import: :mod:`flexpanel._checks` only.
 """

@@ -8,53 +8,29 @@ cannot trust, with an error that names the file, the line, the row and the colum
 Rows are counted as data rows (row 1 is the first one below the header); lines are
 the file's physical lines (line 1 holds the column names), so the two differ by one,
 or by more where blank lines stand between the rows.
+
+The checks run over whole columns at once (:mod:`.csvgrid` finds the cells,
+:mod:`.numbers` reads them), so that a file of a million rows reads in about the time
+pandas takes; a bad file is refused with the first offending cell in file order.
 """
 
 from __future__ import annotations
 
-import csv
-import io
 from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from .._checks import file_path, names
-from .numbers import cell_problem
+from .csvgrid import read_grid
+from .numbers import cell_problem, read_cells
 from .paths import DATA_DIR
-from .precision import decimals
 
 __all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TABLES2_6_COLUMNS",
            "Poses", "pose_arrays"]
 
 TABLE1_COLUMNS = ("series", "L_b", "L_a", "x_M", "z_M", "beta_deg", "ratio_mm_per_deg")
 TABLES2_6_COLUMNS = ("table", "L_b", "delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
-
-
-def _decode(path, raw):
-    """The file's text (UTF-8, an optional byte-order mark); ValueError naming the line of a bad byte."""
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as error:
-        line = raw[: error.start].count(b"\n") + 1
-        raise ValueError(f"{path}: line {line}: not UTF-8 text (byte {raw[error.start]:#04x} at offset "
-                         f"{error.start}); save the file as UTF-8") from None
-
-
-def _records(path, text):
-    """(line number, cells) for every non-blank line, cells stripped of surrounding spaces."""
-    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
-    records, line = [], 1
-    while True:
-        try:
-            cells = next(reader)
-        except StopIteration:
-            return records
-        except csv.Error as error:
-            raise ValueError(f"{path}: line {reader.line_num}: cannot be read as CSV ({error})") from None
-        if cells and any(cell.strip() for cell in cells):
-            records.append((line, [cell.strip() for cell in cells]))
-        line = reader.line_num + 1
 
 
 def read_table(path, columns, *, key=(), positive=(), integer=()):
@@ -118,49 +94,23 @@ def read_table(path, columns, *, key=(), positive=(), integer=()):
         raise ValueError("columns must name at least one column; got []")
     key, positive, integer = (names(name, value, within=columns, within_name="columns")
                               for name, value in (("key", key), ("positive", positive), ("integer", integer)))
-    records = _records(path, _decode(path, _read_bytes(given, path)))
-    if not records:
-        raise ValueError(f"{path}: the file is empty (no header, no data rows)")
-    header_line, header = records[0]
-    repeated = sorted({name for name in header if header.count(name) > 1})
-    if repeated:
-        raise ValueError(f"{path}: line {header_line}: column name(s) {repeated} appear more than once")
-    missing = [c for c in columns if c not in header]
-    if missing:
-        raise ValueError(f"{path}: missing column(s) {missing}; found {header}")
-    rows = records[1:]
-    if not rows:
-        raise ValueError(f"{path}: no data rows below the header")
-
-    values = {column: [] for column in columns}
-    printed = {column: [] for column in columns}
-    position = {column: header.index(column) for column in columns}
-    for row, (line, cells) in enumerate(rows, start=1):
-        if len(cells) != len(header):
-            raise ValueError(f"{path}: line {line} (row {row}) has {len(cells)} cells, the header has "
-                             f"{len(header)}; every row must have exactly the header's cells")
-        for column in columns:
-            text = cells[position[column]]
-            problem = cell_problem(text, column in integer, column in positive)
-            if problem is not None:
-                raise ValueError(f"{path}: row {row} (line {line}), column '{column}': {text!r} {problem}")
-            values[column].append(float(text))
-            printed[column].append(decimals(text))
-    table = pd.DataFrame(values, columns=list(columns), dtype="float64")
-
+    grid = read_grid(path, _read_bytes(given, path))
+    position = _positions(path, grid, columns)
+    wrong = np.flatnonzero(grid.counts != len(grid.header))
+    stop = int(wrong[0]) if wrong.size else len(grid.lines)  # the rows before the first with a wrong number of cells
+    values, printed, bad = np.empty((len(columns), stop)), {}, {}  # one row per column: the frame's block
+    for j, column in enumerate(columns):
+        values[j], printed[column], bad[column] = read_cells(
+            *grid.cells(position[column], stop), integer=column in integer, positive=column in positive)
+    _refuse_first_bad_cell(path, grid, columns, position, bad, integer, positive)
+    if stop < len(grid.lines):
+        raise ValueError(f"{path}: line {grid.lines[stop]} (row {stop + 1}) has {grid.counts[stop]} cells, the "
+                         f"header has {len(grid.header)}; every row must have exactly the header's cells")
+    table = pd.DataFrame(values.T, columns=list(columns), copy=False)
     if key:
-        seen = {}
-        lines = [line for line, _ in rows]
-        for row, combination in enumerate(zip(*(table[c] for c in key)), start=1):
-            if combination in seen:
-                raise ValueError(
-                    f"{path}: row {row} (line {lines[row - 1]}), columns {list(key)}: "
-                    f"{dict(zip(key, combination))} duplicates row {seen[combination]}"
-                )
-            seen[combination] = row
-
-    table.attrs["decimals"] = {c: max(printed[c]) for c in columns}
-    table.attrs["cell_decimals"] = printed
+        _refuse_duplicated_key(path, grid, table, key)
+    table.attrs["decimals"] = {c: int(printed[c].max()) for c in columns}
+    table.attrs["cell_decimals"] = {c: printed[c].tolist() for c in columns}
     table.attrs["source"] = str(path)
     return table
 
@@ -175,6 +125,47 @@ def _read_bytes(given, path):
         raise ValueError(f"{given}: cannot be read ({error.strerror or error})") from None
     except ValueError as error:  # a path the system cannot name (an embedded null byte)
         raise ValueError(f"{given!r}: cannot be read ({error})") from None
+
+
+def _positions(path, grid, columns):
+    """Each column's position in the header; ValueError for an empty file, repeated or missing names, no rows."""
+    if not grid.header_line:
+        raise ValueError(f"{path}: the file is empty (no header, no data rows)")
+    header = grid.header
+    repeated = sorted({name for name in header if header.count(name) > 1})
+    if repeated:
+        raise ValueError(f"{path}: line {grid.header_line}: column name(s) {repeated} appear more than once")
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise ValueError(f"{path}: missing column(s) {missing}; found {header}")
+    if not len(grid.lines):
+        raise ValueError(f"{path}: no data rows below the header")
+    return {column: header.index(column) for column in columns}
+
+
+def _refuse_first_bad_cell(path, grid, columns, position, bad, integer, positive):
+    """ValueError naming the first bad cell, rows in file order and in a row the columns in the order asked for."""
+    first = {column: int(np.argmax(flags)) for column, flags in bad.items() if flags.any()}
+    if not first:
+        return
+    row = min(first.values())
+    column = next(c for c in columns if first.get(c) == row)
+    text = grid.text(position[column], row)
+    problem = cell_problem(text, column in integer, column in positive)
+    raise ValueError(f"{path}: row {row + 1} (line {grid.lines[row]}), column '{column}': {text!r} {problem}")
+
+
+def _refuse_duplicated_key(path, grid, table, key):
+    """ValueError naming the first row whose key repeats an earlier row's (and that row)."""
+    combinations = table[list(key)].to_numpy() + 0.0  # + 0.0: -0.0 and 0.0 are one value
+    repeated = pd.DataFrame(combinations, copy=False).duplicated().to_numpy()
+    if not repeated.any():
+        return
+    row = int(np.argmax(repeated))
+    same = (combinations == combinations[row]).all(axis=1)
+    combination = {c: float(table[c].iloc[row]) for c in key}
+    raise ValueError(f"{path}: row {row + 1} (line {grid.lines[row]}), columns {list(key)}: {combination} "
+                     f"duplicates row {int(np.argmax(same)) + 1}")
 
 
 def load_table1(path=None):
