@@ -4,10 +4,13 @@
 - mirror symmetry: exchanging the panels mirrors the pose about z = -L_d/2;
 - scale invariance: the forward model in units of L_d does not depend on L_d;
 - every public function either returns finite numbers or raises ValueError / TypeError, over generated bad input
-  (a solver's result may carry nan for a pose it reports as failed, with ``success`` False).
+  (a solver's result may carry nan for a pose it reports as failed, with ``success`` False);
+- read_table reads a cell only if it is a plain ASCII number (as float reads it) and names every other cell, and
+  refuses bad arguments by name before it reads anything.
 """
 
 import math
+import re
 import warnings
 
 import numpy as np
@@ -147,3 +150,68 @@ def test_bad_input_is_refused_or_the_result_is_finite(name, argument, value):
             assert all(finite(pose[success] if pose.shape == success.shape else pose) for pose in poses)
         return
     assert finite(result), f"{name}({argument}={value!r}) returned a non-finite result: {result!r}"
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# read_table: a malformed number is refused with the file, line, column and cell named, or read as float reads it;
+# bad arguments are refused by name before the file is looked at.
+
+TABLE = "series,L_a,beta_deg\n1,200,13.38\n1,250,27.55\n{cell},300,40.72\n"
+number_parts = st.tuples(
+    st.sampled_from(["", " ", "\t", "\u00a0", "\u3000"]),                    # white space before
+    st.sampled_from(["", "+", "-", "--", "+-"]),                               # signs
+    st.text("0123456789_\u0661\u0663\uff11\uff19\u0967", min_size=0, max_size=6),  # digits, separators, other digits
+    st.sampled_from(["", ".", ".."]),
+    st.text("0123456789_\u0664", max_size=4),
+    st.sampled_from(["", "e", "E", "e-", "E+", "e+-", "e_"]),                  # exponents
+    st.text("0123456789\u0665", max_size=4),
+    st.sampled_from(["", " ", "\t", "\u2003"]),                                # white space after
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(parts=number_parts, integer=st.booleans())
+def test_a_malformed_number_is_refused_by_name_or_read_as_float_reads_it(tmp_path_factory, parts, integer):
+    cell = "".join(parts)
+    path = tmp_path_factory.mktemp("cells") / "poses.csv"
+    path.write_text(TABLE.format(cell=cell), encoding="utf-8")
+    text = cell.strip()
+    plain = re.fullmatch(r"[+-]?[0-9]+" if integer else r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?",
+                         text)
+    try:
+        table = flexpanel.read_table(path, ["series", "L_a", "beta_deg"], integer=("series",) if integer else ())
+    except ValueError as error:
+        underflow = plain and float(text) == 0.0 and re.search("[1-9]", text.lower().split("e")[0])
+        assert not plain or not math.isfinite(float(text)) or underflow  # only a real defect is refused
+        assert str(error).startswith(f"{path}: row 3 (line 4), column 'series': {text!r} "), str(error)
+        return
+    read = table.series.iloc[2]
+    assert plain, f"{cell!r} was read as {read!r}"
+    assert read == float(text) and math.copysign(1, read) == math.copysign(1, float(text))
+
+
+NAME_ARGUMENTS = st.one_of(
+    st.sampled_from([None, "", b"L_a", 3, 1.5, True, object(), ["L_a", "L_a"], ["L_a", 3], ["L_a", None], {"L_a"},
+                     {"L_a": 1}, ("L_a", b"L_b"), ["zz"], "zz", "L_a", ["L_a"], (), "x" * 300, ["x" * 300],
+                     np.array(["L_a", "L_b"]), np.array([1, 2])]),
+    st.lists(st.sampled_from(["L_a", "L_b", "beta_deg", "zz", ""]), max_size=4),
+)
+PATHS = st.sampled_from([b"data/table1.csv", 3, 1.5, None, "", object(), ["data/table1.csv"], True])
+
+
+@settings(max_examples=200, deadline=None)
+@given(argument=st.sampled_from(["columns", "key", "positive", "integer"]), value=NAME_ARGUMENTS)
+def test_read_table_refuses_bad_names_by_name_before_reading(tmp_path_factory, argument, value):
+    missing = tmp_path_factory.mktemp("names") / "absent.csv"  # so that only the arguments can be the problem
+    arguments = {"columns": ["L_a", "L_b", "beta_deg"], argument: value}
+    with pytest.raises((TypeError, ValueError)) as info:
+        flexpanel.read_table(missing, **arguments)
+    message = str(info.value)
+    assert message.startswith(f"{argument} ") or message == f"{missing}: no such file", message
+
+
+@settings(max_examples=50, deadline=None)
+@given(path=PATHS)
+def test_read_table_refuses_a_path_that_is_not_a_path_by_name(path):
+    with pytest.raises((TypeError, ValueError), match=r"^path must"):
+        flexpanel.read_table(path, ["L_a"])
