@@ -367,17 +367,15 @@ def names(name, value, *, within=None, within_name=None):
     Traceback (most recent call last):
     ...
     ValueError: columns names 'L_a' more than once; got ['L_a', 'L_a']
-    >>> names("key", ("L_a", "x_M"), within=("L_a", "L_b"), within_name="columns")
+    >>> names("key", "x_M", within=("L_a", "L_b"), within_name="columns")
     Traceback (most recent call last):
     ...
     ValueError: key names 'x_M', which is not in columns ['L_a', 'L_b']
     """
-    if isinstance(value, str):
-        return (value,)
     unordered = isinstance(value, (Mapping, Set))
     if value is None or isinstance(value, (bytes, bytearray)) or unordered or not isinstance(value, Iterable):
         _refuse_type(name, value, "a column name or a sequence of column names")
-    found = tuple(value)
+    found = (value,) if isinstance(value, str) else tuple(value)
     for element in found:
         if not isinstance(element, str):
             raise TypeError(f"{name} must hold column names (str); got {_describe(element)} in {_describe(found)}")

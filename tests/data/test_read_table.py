@@ -116,6 +116,8 @@ def test_a_bad_cell_is_named_in_a_long_file(tmp_path):
                      r"positive names 'z_M', which is not in columns", id="positive-outside-columns"),
         pytest.param(dict(columns=["L_a", "L_b"], integer=("series",)), ValueError,
                      r"integer names 'series', which is not in columns", id="integer-outside-columns"),
+        pytest.param(dict(columns=["L_a", "L_b"], key="x_M"), ValueError,
+                     r"key names 'x_M', which is not in columns", id="a-single-name-outside-columns"),
         pytest.param(dict(columns=None), TypeError, r"columns must be a column name or a sequence of column names; "
                      r"got None", id="columns-none"),
         pytest.param(dict(columns=[]), ValueError, r"columns must name at least one column", id="no-columns"),
