@@ -156,7 +156,7 @@ def test_bad_input_is_refused_or_the_result_is_finite(name, argument, value):
 # read_table: a malformed number is refused with the file, line, column and cell named, or read as float reads it;
 # bad arguments are refused by name before the file is looked at.
 
-TABLE = "series,L_a,beta_deg\n1,200,13.38\n1,250,27.55\n{cell},300,40.72\n"
+TABLE = "series,L_a,beta_deg\n1,200,13.38\n2,250,27.55\n{cell},300,40.72\n"
 number_parts = st.tuples(
     st.sampled_from(["", " ", "\t", "\u00a0", "\u3000"]),                    # white space before
     st.sampled_from(["", "+", "-", "--", "+-"]),                               # signs
@@ -199,15 +199,43 @@ NAME_ARGUMENTS = st.one_of(
 PATHS = st.sampled_from([b"data/table1.csv", 3, 1.5, None, "", object(), ["data/table1.csv"], True])
 
 
+def valid_names(argument, value, columns):
+    """The names read_table takes from ``value`` for ``argument``, or None where it must refuse them."""
+    found = (value,) if isinstance(value, str) else value
+    if found is None or isinstance(found, (bytes, dict, set)) or not hasattr(found, "__iter__"):
+        return None
+    found = tuple(found)
+    if not all(isinstance(name, str) for name in found) or len(set(found)) < len(found):
+        return None
+    if argument == "columns":
+        return found or None
+    return found if set(found) <= set(columns) else None
+
+
 @settings(max_examples=200, deadline=None)
 @given(argument=st.sampled_from(["columns", "key", "positive", "integer"]), value=NAME_ARGUMENTS)
 def test_read_table_refuses_bad_names_by_name_before_reading(tmp_path_factory, argument, value):
-    missing = tmp_path_factory.mktemp("names") / "absent.csv"  # so that only the arguments can be the problem
-    arguments = {"columns": ["L_a", "L_b", "beta_deg"], argument: value}
-    with pytest.raises((TypeError, ValueError)) as info:
-        flexpanel.read_table(missing, **arguments)
-    message = str(info.value)
-    assert message.startswith(f"{argument} ") or message == f"{missing}: no such file", message
+    folder = tmp_path_factory.mktemp("names")
+    present = folder / "poses.csv"
+    present.write_text(TABLE.format(cell="3"), encoding="utf-8")
+    arguments = {"columns": ["series", "L_a", "beta_deg"], argument: value}
+    names = valid_names(argument, value, arguments["columns"])
+    with pytest.raises((TypeError, ValueError)) as info:  # a file that is not there: the arguments are refused first
+        flexpanel.read_table(folder / "absent.csv", **arguments)
+    assert str(info.value).startswith(f"{argument} ") if names is None else str(info.value).endswith("no such file")
+    if names is None:
+        with pytest.raises((TypeError, ValueError), match=rf"^{argument} "):
+            flexpanel.read_table(present, **arguments)
+    elif argument == "columns" and not set(names) <= {"series", "L_a", "beta_deg"}:
+        with pytest.raises(ValueError, match=r"missing column\(s\)"):
+            flexpanel.read_table(present, **arguments)
+    elif argument == "integer" and "beta_deg" in names:
+        with pytest.raises(ValueError, match=r"column 'beta_deg': '13.38' is not an integer"):
+            flexpanel.read_table(present, **arguments)
+    else:
+        table = flexpanel.read_table(present, **arguments)
+        assert list(table.columns) == list(names if argument == "columns" else arguments["columns"])
+        assert len(table) == 3
 
 
 @settings(max_examples=50, deadline=None)
