@@ -27,6 +27,7 @@ from .backbone.k import calibrate_k, fit_k
 from .data.tables import load_table1, read_table
 from .equilibrium.calibration import CalibrationResult, calibrate
 from .equilibrium.forward import ForwardResult, forward_kinematics
+from .equilibrium.geometry import Geometry
 from .equilibrium.numerical_ik import NumericalIKResult, inverse_kinematics_numerical
 from .paper_fk.model import paper_forward_kinematics
 from .prbm.mobility import mobility
@@ -36,7 +37,7 @@ from .studies.noise import tracker_noise_montecarlo
 from .studies.workspace import ik_error_grid
 
 __all__ = ["PAPER_L_D", "load_table1", "read_table", "backbone_arc", "arc_pose", "constant_curvature_pose",
-           "fit_k", "calibrate_k", "inverse_kinematics", "forward_kinematics", "ForwardResult", "mobility",
+           "fit_k", "calibrate_k", "inverse_kinematics", "forward_kinematics", "ForwardResult", "Geometry", "mobility",
            "paper_forward_kinematics", "inverse_kinematics_numerical", "NumericalIKResult", "calibrate", "CalibrationResult",
            "ik_error_grid", "ik_error_sources", "tracker_noise_montecarlo", "track_path"]
 __version__ = "0.1.0"

@@ -6,11 +6,13 @@ size. A fit must give the geometry back within a few of its own standard errors,
 its standard errors must be of the size the noise implies.
 """
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import pytest
 
-from flexpanel import PAPER_L_D, calibrate, forward_kinematics, load_table1
+from flexpanel import PAPER_L_D, Geometry, calibrate, forward_kinematics, load_table1
 from flexpanel.equilibrium.calibration import identifiability, ik_length_errors, pose_errors
 
 L_D = PAPER_L_D
@@ -22,7 +24,7 @@ NOISE_RAD = NOISE_MM / (L_D / 2)  # the same size through the default angle weig
 def made_poses(geometry, *, noise=True, seed=3):
     """Table 1's lengths, the poses the model gives them with ``geometry``, plus noise."""
     L_a, L_b = TABLE1.L_a.to_numpy(float), TABLE1.L_b.to_numpy(float)
-    made = forward_kinematics(L_a, L_b, L_d=L_D, **geometry)
+    made = forward_kinematics(L_a, L_b, L_d=L_D, geometry=Geometry(**geometry))
     rng = np.random.default_rng(seed)
     scale = (NOISE_MM, NOISE_MM, NOISE_RAD) if noise else (0.0, 0.0, 0.0)
     dx, dz, dbeta = (rng.normal(0.0, s, L_a.size) for s in scale)
@@ -67,7 +69,7 @@ def test_leave_one_out_predicts_each_pose_from_a_fit_to_the_others():
     for i in (0, 7, 14):
         others = calibrate(poses.drop(index=poses.index[i]), L_d=L_D, fit=("base_clamp",), leave_one_out=False)
         assert result.loo.loc[i, "base_clamp"] == pytest.approx(others.parameters["base_clamp"], abs=1e-5)
-        errors, _ = pose_errors(poses.iloc[[i]], others.parameters, L_d=L_D)
+        errors, _ = pose_errors(poses.iloc[[i]], others.geometry, L_d=L_D)
         assert result.loo.loc[i, "dx_mm"] == pytest.approx(errors[0, 0], abs=1e-5)
         assert result.loo.loc[i, "dbeta_deg"] == pytest.approx(np.degrees(errors[0, 2]), abs=1e-5)
     # A pose left out is predicted less well than when it is fitted, over the set.
@@ -79,13 +81,14 @@ def test_ik_length_objective_recovers_the_geometry_and_its_sensitivities_are_exa
     poses = made_poses(truth, noise=False)
     result = calibrate(poses, L_d=L_D, fit=("platform_width",), objective="ik_lengths", leave_one_out=False)
     assert result.parameters["platform_width"] == pytest.approx(222.0, abs=1e-4)
+    assert result.geometry == Geometry(**result.parameters) and result.geometry.platform_width == pytest.approx(222.0)
     # Gauss-Newton dL/dg against central differences, at a geometry where the model misses the poses.
-    geometry = {"platform_width": 218.0, "base_clamp": 5.0, "platform_clamp": 0.0, "stiffness_ratio": 1.0}
+    geometry = Geometry(platform_width=218.0, base_clamp=5.0, platform_clamp=0.0, stiffness_ratio=1.0)
     noisy = made_poses(truth).iloc[:4]
     _, d_errors = ik_length_errors(noisy, geometry, L_d=L_D, jacobian=True)
     step = 1e-3
-    up = ik_length_errors(noisy, {**geometry, "platform_width": 218.0 + step}, L_d=L_D)
-    down = ik_length_errors(noisy, {**geometry, "platform_width": 218.0 - step}, L_d=L_D)
+    up = ik_length_errors(noisy, dataclasses.replace(geometry, platform_width=218.0 + step), L_d=L_D)
+    down = ik_length_errors(noisy, dataclasses.replace(geometry, platform_width=218.0 - step), L_d=L_D)
     np.testing.assert_allclose(d_errors[..., 0], (up - down) / (2 * step), rtol=0.05, atol=1e-4)
 
 

@@ -1,15 +1,15 @@
-"""forward_kinematics' geometry options: the defaults reproduce the model before them, and each option does what it says.
+"""forward_kinematics' geometry: the defaults reproduce the model before it, and each parameter does what it says.
 
-platform_width (|AB|), base_clamp and platform_clamp (rigid lengths of each panel at the
-rollers and at the platform, included in L_a and L_b), stiffness_ratio (EI_B / EI_A).
+The Geometry's platform_width (|AB|), base_clamp and platform_clamp (rigid lengths of each
+panel at the rollers and at the platform, included in L_a and L_b), stiffness_ratio (EI_B / EI_A).
 """
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_bvp
 
-from flexpanel import PAPER_L_D, forward_kinematics, load_table1
-from flexpanel.equilibrium.forward import GEOMETRY_PARAMETERS
+from flexpanel import PAPER_L_D, Geometry, forward_kinematics, load_table1
+from flexpanel.equilibrium.geometry import GEOMETRY_PARAMETERS
 from primary_reference import fine_continuation
 
 L_D = PAPER_L_D
@@ -127,8 +127,9 @@ def test_defaults_reproduce_a_wide_grid():
 def test_explicit_defaults_and_the_jacobian_option_change_nothing():
     L_a, L_b = np.meshgrid(np.linspace(100.0, 500.0, 9), np.linspace(100.0, 500.0, 9))
     plain = forward_kinematics(L_a, L_b, L_d=L_D)
-    explicit = forward_kinematics(L_a, L_b, L_d=L_D, platform_width=L_D, base_clamp=0.0, platform_clamp=0.0,
-                                  stiffness_ratio=1.0, jacobian=True)
+    explicit = forward_kinematics(L_a, L_b, L_d=L_D, jacobian=True,
+                                  geometry=Geometry(platform_width=L_D, base_clamp=0.0, platform_clamp=0.0,
+                                                    stiffness_ratio=1.0))
     for name in ("x_M", "z_M", "beta", "force", "moment_A", "moment_B", "A", "B", "phi_nodes", "nit"):
         np.testing.assert_array_equal(getattr(explicit, name), getattr(plain, name), err_msg=name)
     assert plain.jacobian is None and plain.geometry_jacobian is None
@@ -139,7 +140,7 @@ def test_explicit_defaults_and_the_jacobian_option_change_nothing():
 @pytest.mark.parametrize("clamp", [5.0, 30.0])
 def test_base_clamp_shifts_the_model_of_the_elastic_lengths(clamp):
     """A straight rigid length c at the rollers: the model with lengths L - c, moved by (c, 0)."""
-    clamped = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, base_clamp=clamp)
+    clamped = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, geometry=Geometry(base_clamp=clamp))
     shorter = forward_kinematics(TABLE1_L_A - clamp, TABLE1_L_B - clamp, L_d=L_D)
     assert clamped.success.all()
     assert_same_pose(pose_of(clamped), pose_of(shorter) + [clamp, 0.0, 0.0], mm=1e-10)
@@ -150,7 +151,7 @@ def test_base_clamp_shifts_the_model_of_the_elastic_lengths(clamp):
 def test_platform_clamp_extends_the_elastic_ends_along_their_tangent(clamp):
     """A rigid length c at the platform, along the end tangent (angle -beta): the elastic
     model of L - c, its ends (and so M) moved by c (cos beta, -sin beta)."""
-    clamped = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, platform_clamp=clamp)
+    clamped = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, geometry=Geometry(platform_clamp=clamp))
     shorter = forward_kinematics(TABLE1_L_A - clamp, TABLE1_L_B - clamp, L_d=L_D)
     beta = shorter.beta
     shift = clamp * np.stack([np.cos(beta), -np.sin(beta), 0 * beta], axis=-1)
@@ -161,7 +162,7 @@ def test_platform_clamp_extends_the_elastic_ends_along_their_tangent(clamp):
 
 def test_both_clamps_and_the_shapes():
     L_a, L_b, base, tip = np.array([300.0, 180.0]), np.array([200.0, 330.0]), 12.0, 20.0
-    r = forward_kinematics(L_a, L_b, L_d=L_D, base_clamp=base, platform_clamp=tip, shapes=401)
+    r = forward_kinematics(L_a, L_b, L_d=L_D, geometry=Geometry(base_clamp=base, platform_clamp=tip), shapes=401)
     for shape, start_z, end, length in ((r.shape_A, 0.0, r.A, L_a), (r.shape_B, -L_D, r.B, L_b)):
         np.testing.assert_allclose(shape.s[:, -1], length)                    # the whole panel, clamps included
         np.testing.assert_allclose(shape.x[:, 0], 0.0, atol=1e-12)
@@ -182,7 +183,7 @@ def test_both_clamps_and_the_shapes():
 
 @pytest.mark.parametrize("width", [150.0, 190.0, 240.0])
 def test_platform_width_closes_the_loop(width):
-    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, platform_width=width, shapes=True)
+    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, geometry=Geometry(platform_width=width), shapes=True)
     assert r.success.all()
     AB = r.A - r.B
     np.testing.assert_allclose(np.hypot(AB[:, 0], AB[:, 1]), width, atol=1e-10)     # |AB| = w
@@ -194,14 +195,14 @@ def test_platform_width_closes_the_loop(width):
     np.testing.assert_allclose(r.shape_B.phi[:, -1], -r.beta, atol=1e-13)
     # Equal lengths: symmetric S-bends, the platform stays upright at mid-height and comes
     # closer to the rollers (the panels are no longer straight).
-    equal = forward_kinematics(300.0, 300.0, L_d=L_D, platform_width=width)
+    equal = forward_kinematics(300.0, 300.0, L_d=L_D, geometry=Geometry(platform_width=width))
     assert abs(equal.beta) < 1e-13 and abs(equal.z_M + L_D / 2) < 1e-10
     assert equal.x_M < 300.0 - 1e-3
 
 
 def test_platform_width_equal_to_L_d_is_the_default():
     default = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D)
-    same = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, platform_width=L_D)
+    same = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, geometry=Geometry(platform_width=L_D))
     np.testing.assert_array_equal(pose_of(same), pose_of(default))
 
 
@@ -209,8 +210,9 @@ def test_platform_width_equal_to_L_d_is_the_default():
 def test_stiffness_ratio_symmetry_under_swapping_the_panels(ratio):
     """Swapping the panels and inverting EI_B / EI_A mirrors the pose about z = -L_d/2."""
     geometry = dict(platform_width=200.0, base_clamp=4.0, platform_clamp=9.0)
-    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, stiffness_ratio=ratio, **geometry)
-    swapped = forward_kinematics(TABLE1_L_B, TABLE1_L_A, L_d=L_D, stiffness_ratio=1 / ratio, **geometry)
+    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, geometry=Geometry(stiffness_ratio=ratio, **geometry))
+    swapped = forward_kinematics(TABLE1_L_B, TABLE1_L_A, L_d=L_D, geometry=Geometry(stiffness_ratio=1 / ratio,
+                                                                                     **geometry))
     assert r.success.all() and swapped.success.all()
     np.testing.assert_allclose(swapped.x_M, r.x_M, rtol=0, atol=1e-10)
     np.testing.assert_allclose(swapped.z_M, -L_D - r.z_M, rtol=0, atol=1e-10)
@@ -223,7 +225,8 @@ def test_stiffness_ratio_symmetry_under_swapping_the_panels(ratio):
 def test_stiffness_ratio_effects_are_sane():
     L_a, L_b = 300.0, 200.0
     base = forward_kinematics(L_a, L_b, L_d=L_D)
-    poses = [forward_kinematics(L_a, L_b, L_d=L_D, stiffness_ratio=ratio) for ratio in (0.25, 1.0, 4.0)]
+    poses = [forward_kinematics(L_a, L_b, L_d=L_D, geometry=Geometry(stiffness_ratio=ratio))
+             for ratio in (0.25, 1.0, 4.0)]
     assert poses[1].x_M == base.x_M and poses[1].beta == base.beta
     for r, ratio in zip(poses, (0.25, 1.0, 4.0)):
         assert r.success
@@ -233,7 +236,7 @@ def test_stiffness_ratio_effects_are_sane():
     # A stiffer panel B (the shorter, inner one here) bends less: the tip turns less.
     assert poses[2].beta < poses[1].beta < poses[0].beta
     # Equal lengths: straight and unloaded whatever the stiffnesses.
-    straight = forward_kinematics(250.0, 250.0, L_d=L_D, stiffness_ratio=3.0)
+    straight = forward_kinematics(250.0, 250.0, L_d=L_D, geometry=Geometry(stiffness_ratio=3.0))
     assert abs(straight.beta) < 1e-14 and abs(straight.x_M - 250.0) < 1e-12 and np.abs(straight.force).max() < 1e-18
 
 
@@ -280,8 +283,8 @@ def equilibrium_by_solve_bvp(L_a, L_b, L_d, width, base, tip, ratio):
     (400.0, 150.0, 210.0, 0.0, 25.0, 2.0),
 ])
 def test_against_an_independent_bvp_solution(L_a, L_b, width, base, tip, ratio):
-    r = forward_kinematics(L_a, L_b, L_d=L_D, platform_width=width, base_clamp=base, platform_clamp=tip,
-                           stiffness_ratio=ratio)
+    r = forward_kinematics(L_a, L_b, L_d=L_D, geometry=Geometry(platform_width=width, base_clamp=base,
+                                                                platform_clamp=tip, stiffness_ratio=ratio))
     x_M, z_M, beta, force = equilibrium_by_solve_bvp(L_a, L_b, L_D, width, base, tip, ratio)
     assert r.success
     assert abs(r.x_M - x_M) < 1e-7 and abs(r.z_M - z_M) < 1e-7
@@ -292,8 +295,9 @@ def test_against_an_independent_bvp_solution(L_a, L_b, width, base, tip, ratio):
 def test_scale_invariance_with_the_geometry():
     """Scaling every length (clamps and platform width included) scales the pose."""
     geometry = dict(platform_width=190.0, base_clamp=10.0, platform_clamp=15.0)
-    r = forward_kinematics(350.0, 250.0, L_d=210.0, stiffness_ratio=1.4, **geometry)
-    scaled = forward_kinematics(3.5, 2.5, L_d=2.1, stiffness_ratio=1.4, **{k: v / 100 for k, v in geometry.items()})
+    r = forward_kinematics(350.0, 250.0, L_d=210.0, geometry=Geometry(stiffness_ratio=1.4, **geometry))
+    scaled = forward_kinematics(3.5, 2.5, L_d=2.1, geometry=Geometry(stiffness_ratio=1.4,
+                                                                     **{k: v / 100 for k, v in geometry.items()}))
     np.testing.assert_allclose([scaled.x_M, scaled.z_M], [r.x_M / 100, r.z_M / 100], rtol=1e-12)
     assert abs(scaled.beta - r.beta) < 1e-13
 
@@ -301,29 +305,30 @@ def test_scale_invariance_with_the_geometry():
 def test_geometry_broadcasts_with_the_lengths():
     widths = np.array([190.0, 210.0, 230.0])
     ratios = np.array([[0.7], [1.5]])
-    batch = forward_kinematics(300.0, 220.0, L_d=L_D, platform_width=widths, stiffness_ratio=ratios, base_clamp=5.0)
+    batch = forward_kinematics(300.0, 220.0, L_d=L_D, geometry=Geometry(platform_width=widths, stiffness_ratio=ratios,
+                                                                        base_clamp=5.0))
     assert batch.x_M.shape == (2, 3)
     for i in range(2):
         for j in range(3):
-            single = forward_kinematics(300.0, 220.0, L_d=L_D, platform_width=widths[j],
-                                        stiffness_ratio=float(ratios[i, 0]), base_clamp=5.0)
+            single = forward_kinematics(300.0, 220.0, L_d=L_D, geometry=Geometry(
+                platform_width=widths[j], stiffness_ratio=float(ratios[i, 0]), base_clamp=5.0))
             assert abs(single.x_M - batch.x_M[i, j]) < 1e-11 and abs(single.beta - batch.beta[i, j]) < 1e-13
 
 
 def test_warm_start_from_another_geometry():
     """A previous result for another geometry is a start (its predictor is not used)."""
-    geometry = dict(platform_width=200.0, base_clamp=8.0, platform_clamp=12.0, stiffness_ratio=1.2)
+    geometry = Geometry(platform_width=200.0, base_clamp=8.0, platform_clamp=12.0, stiffness_ratio=1.2)
     previous = forward_kinematics(300.0, 200.0, L_d=L_D, initial=forward_kinematics(299.0, 200.0, L_d=L_D))
-    warm = forward_kinematics(301.0, 201.0, L_d=L_D, initial=previous, **geometry)
-    cold = forward_kinematics(301.0, 201.0, L_d=L_D, **geometry)
+    warm = forward_kinematics(301.0, 201.0, L_d=L_D, initial=previous, geometry=geometry)
+    cold = forward_kinematics(301.0, 201.0, L_d=L_D, geometry=geometry)
     assert warm.success
     assert abs(warm.x_M - cold.x_M) < 1e-10 and abs(warm.beta - cold.beta) < 1e-13
     # Along a path in the same geometry the predictor applies (fewer iterations).
-    first = forward_kinematics(300.0, 200.0, L_d=L_D, **geometry)
-    second = forward_kinematics(301.0, 200.5, L_d=L_D, initial=first, **geometry)
-    third = forward_kinematics(302.0, 201.0, L_d=L_D, initial=second, **geometry)
+    first = forward_kinematics(300.0, 200.0, L_d=L_D, geometry=geometry)
+    second = forward_kinematics(301.0, 200.5, L_d=L_D, initial=first, geometry=geometry)
+    third = forward_kinematics(302.0, 201.0, L_d=L_D, initial=second, geometry=geometry)
     assert third.nit < second.nit
-    assert abs(third.beta - forward_kinematics(302.0, 201.0, L_d=L_D, **geometry).beta) < 1e-13
+    assert abs(third.beta - forward_kinematics(302.0, 201.0, L_d=L_D, geometry=geometry).beta) < 1e-13
 
 
 @pytest.mark.parametrize("name, bad, error, message", [
@@ -342,17 +347,36 @@ def test_warm_start_from_another_geometry():
 ])
 def test_bad_geometry_is_refused_by_name(name, bad, error, message):
     with pytest.raises(error, match=message):
-        forward_kinematics(300.0, 200.0, L_d=L_D, **{name: bad})
+        Geometry(**{name: bad})
 
 
 def test_bad_geometry_in_an_array_is_named_with_its_index():
     with pytest.raises(ValueError, match=r"stiffness_ratio\[1\] = -1"):
-        forward_kinematics(300.0, 200.0, L_d=L_D, stiffness_ratio=[1.0, -1.0])
+        Geometry(stiffness_ratio=[1.0, -1.0])
+
+
+def test_the_geometry_is_one_value_checked_against_L_d():
+    with pytest.raises(TypeError, match="geometry must be a flexpanel.Geometry"):
+        forward_kinematics(300.0, 200.0, L_d=L_D, geometry={"base_clamp": 5.0})
+    with pytest.raises(TypeError, match="platform_widht"):
+        Geometry(platform_widht=200.0)
+    with pytest.raises(ValueError, match=r"platform_width / L_d = .* is outside \[0.001, 1000.0\]"):
+        forward_kinematics(300.0, 200.0, L_d=L_D, geometry=Geometry(platform_width=1e7))
+    with pytest.raises(ValueError, match=r"stiffness_ratio / 1 = .* is outside"):
+        Geometry(stiffness_ratio=1e7)
+    with pytest.raises(ValueError, match="do not broadcast together"):
+        Geometry(platform_width=[200.0, 210.0], base_clamp=[1.0, 2.0, 3.0])
+    geometry = Geometry(platform_width=[200.0, 210.0], base_clamp=5.0)
+    assert geometry.shape == (2,) and not geometry.platform_width.flags.writeable
+    assert geometry == Geometry(platform_width=np.array([200.0, 210.0]), base_clamp=5) and hash(geometry)
+    assert Geometry().resolved(L_D) == Geometry(platform_width=L_D) != Geometry()
+    assert Geometry(base_clamp=np.float64(3.0)).base_clamp == 3.0 and isinstance(Geometry(5.0).platform_width, float)
 
 
 def test_lengths_that_leave_no_elastic_part_are_refused():
     with pytest.raises(ValueError, match=r"L_a must be longer than base_clamp \+ platform_clamp.*L_a = 20\.0"):
-        forward_kinematics(20.0, 200.0, L_d=L_D, base_clamp=10.0, platform_clamp=10.0)
+        forward_kinematics(20.0, 200.0, L_d=L_D, geometry=Geometry(base_clamp=10.0, platform_clamp=10.0))
     with pytest.raises(ValueError, match=r"L_b must be longer .*L_b = 25\.0"):
-        forward_kinematics(300.0, [200.0, 25.0], L_d=L_D, base_clamp=30.0)
-    assert forward_kinematics(20.5, 200.0, L_d=L_D, base_clamp=10.0, platform_clamp=10.0).status.dtype.kind == "i"
+        forward_kinematics(300.0, [200.0, 25.0], L_d=L_D, geometry=Geometry(base_clamp=30.0))
+    clamps = Geometry(base_clamp=10.0, platform_clamp=10.0)
+    assert forward_kinematics(20.5, 200.0, L_d=L_D, geometry=clamps).status.dtype.kind == "i"

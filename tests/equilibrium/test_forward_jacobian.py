@@ -9,13 +9,14 @@ near-straight and straight poses, with the default and with other geometries.
 import numpy as np
 import pytest
 
-from flexpanel import PAPER_L_D, forward_kinematics, load_table1
+from flexpanel import PAPER_L_D, Geometry, forward_kinematics, load_table1
 from flexpanel.equilibrium import forward as fw
+from flexpanel.equilibrium.geometry import GEOMETRY_PARAMETERS
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
 TABLE1_L_A, TABLE1_L_B = TABLE1.L_a.to_numpy(float), TABLE1.L_b.to_numpy(float)
-PARAMETERS = ("L_a", "L_b") + fw.GEOMETRY_PARAMETERS
+PARAMETERS = ("L_a", "L_b") + GEOMETRY_PARAMETERS
 DEFAULTS = dict(platform_width=L_D, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0)
 OTHER = dict(platform_width=190.0, base_clamp=10.0, platform_clamp=15.0, stiffness_ratio=1.3)
 # Finite-difference steps: 0.01 mm for the lengths, 1e-3 for the ratio (truncation O(h^4)).
@@ -24,7 +25,7 @@ STEPS = dict(L_a=1e-2, L_b=1e-2, platform_width=1e-2, base_clamp=1e-2, platform_
 
 def pose(values):
     kwargs = dict(values)
-    r = forward_kinematics(kwargs.pop("L_a"), kwargs.pop("L_b"), L_d=L_D, tol=1e-14, **kwargs)
+    r = forward_kinematics(kwargs.pop("L_a"), kwargs.pop("L_b"), L_d=L_D, tol=1e-14, geometry=Geometry(**kwargs))
     assert np.all(r.success)
     return np.stack([r.x_M, r.z_M, r.beta], axis=-1)
 
@@ -48,7 +49,7 @@ def finite_difference(values, name):
 def check_against_differences(L_a, L_b, geometry, rtol=1e-6):
     values = dict(L_a=np.asarray(L_a, dtype=float), L_b=np.asarray(L_b, dtype=float), **{**DEFAULTS, **geometry})
     kwargs = {k: v for k, v in values.items() if k not in ("L_a", "L_b")}
-    r = forward_kinematics(values["L_a"], values["L_b"], L_d=L_D, jacobian=True, **kwargs)
+    r = forward_kinematics(values["L_a"], values["L_b"], L_d=L_D, jacobian=True, geometry=Geometry(**kwargs))
     assert np.all(r.success)
     exact = np.concatenate([r.jacobian, r.geometry_jacobian], axis=-1)    # (..., 3, 6)
     for column, name in enumerate(PARAMETERS):
@@ -85,9 +86,9 @@ def test_near_straight_and_straight_poses(geometry, difference):
 def test_mirror_symmetry_of_the_jacobian():
     """Swapping the panels mirrors the pose (z -> -L_d - z, beta -> -beta): the Jacobian's
     columns swap and its z and beta rows change sign."""
-    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, jacobian=True, **OTHER)
+    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, jacobian=True, geometry=Geometry(**OTHER))
     m = forward_kinematics(TABLE1_L_B, TABLE1_L_A, L_d=L_D, jacobian=True,
-                           **{**OTHER, "stiffness_ratio": 1 / OTHER["stiffness_ratio"]})
+                           geometry=Geometry(**{**OTHER, "stiffness_ratio": 1 / OTHER["stiffness_ratio"]}))
     flip = np.array([1.0, -1.0, -1.0])[:, None]
     np.testing.assert_allclose(m.jacobian[..., ::-1], flip * r.jacobian, rtol=1e-8, atol=1e-12)
 
@@ -96,15 +97,15 @@ def test_homogeneity_gives_the_derivative_in_L_d():
     """x_M, z_M are homogeneous of degree 1 in all lengths (L_a, L_b, L_d, w, c_0, c_1) and
     beta of degree 0 (EI cancels): Euler's theorem relates all the columns to d/dL_d."""
     values = dict(L_a=TABLE1_L_A, L_b=TABLE1_L_B, **OTHER)
-    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, jacobian=True, **OTHER)
+    r = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_D, jacobian=True, geometry=Geometry(**OTHER))
     P = np.stack([r.x_M, r.z_M, r.beta], axis=-1)
-    lengths = np.stack([TABLE1_L_A, TABLE1_L_B] + [np.full(15, OTHER[k]) for k in fw.GEOMETRY_PARAMETERS[:3]], -1)
+    lengths = np.stack([TABLE1_L_A, TABLE1_L_B] + [np.full(15, OTHER[k]) for k in GEOMETRY_PARAMETERS[:3]], -1)
     euler = np.einsum("nj,nij->ni", lengths, np.concatenate([r.jacobian, r.geometry_jacobian[..., :3]], -1))
     degree = np.array([1.0, 1.0, 0.0])
     d_L_d = (degree * P - euler) / L_D
 
     def at(L_d):
-        s = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_d, tol=1e-14, **OTHER)
+        s = forward_kinematics(TABLE1_L_A, TABLE1_L_B, L_d=L_d, tol=1e-14, geometry=Geometry(**OTHER))
         return np.stack([s.x_M, s.z_M, s.beta], axis=-1)
 
     h = 1e-2
@@ -142,7 +143,7 @@ def test_the_dense_single_pose_model_matches_the_batched_equations(geometry):
     grid = fw.chebyshev_grid(fw.DEFAULT_NODES)
     model = fw.dense_model(grid)
     rng = np.random.default_rng(3)
-    r = forward_kinematics(300.0, 200.0, L_d=L_D, **geometry)
+    r = forward_kinematics(300.0, 200.0, L_d=L_D, geometry=Geometry(**geometry))
     phi = r.phi_nodes[None] + 0.02 * rng.standard_normal((1, 2, grid.n_nodes))
     phi[..., 0] = 0.0
     globals_ = np.array([[r.beta + 0.01, *(r.force * L_D**2 + 0.03)]])
@@ -164,7 +165,7 @@ def test_the_dense_single_pose_model_matches_the_batched_equations(geometry):
     assert model.residual(u, lam[0, 0], lam[0, 1], geo[0, 0], geo[0, 2]) == pytest.approx(
         max(np.abs(F).max(), np.abs(G).max()), rel=1e-12)
     # At the solution the dense model's pose Jacobian is forward_kinematics'.
-    exact = forward_kinematics(300.0, 200.0, L_d=L_D, jacobian=True, **geometry)
+    exact = forward_kinematics(300.0, 200.0, L_d=L_D, jacobian=True, geometry=Geometry(**geometry))
     u = model.state(exact.phi_nodes, -exact.phi_nodes[0, -1], *(exact.force * L_D**2))
     _, _, corrected, jacobian = model.linearise(u, lam[0, 0], lam[0, 1], geo[0, 0], geo[0, 2],
                                                 g["base_clamp"] / L_D, g["platform_clamp"] / L_D)

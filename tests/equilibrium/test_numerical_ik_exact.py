@@ -12,17 +12,17 @@ import math
 import numpy as np
 import pytest
 
-from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics_numerical, load_table1
+from flexpanel import PAPER_L_D, Geometry, forward_kinematics, inverse_kinematics_numerical, load_table1
 from flexpanel.studies.realtime import sample_poses
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
 TARGETS = (TABLE1.x_M.to_numpy(float), TABLE1.z_M.to_numpy(float), np.radians(TABLE1.beta_deg.to_numpy(float)))
 GEOMETRIES = {
-    "default": {},
-    "clamped": dict(base_clamp=10.0, platform_clamp=15.0),
-    "other": dict(platform_width=190.0, base_clamp=10.0, platform_clamp=15.0, stiffness_ratio=1.3),
-    "wide-soft": dict(platform_width=235.0, base_clamp=3.0, platform_clamp=20.0, stiffness_ratio=0.6),
+    "default": Geometry(),
+    "clamped": Geometry(base_clamp=10.0, platform_clamp=15.0),
+    "other": Geometry(platform_width=190.0, base_clamp=10.0, platform_clamp=15.0, stiffness_ratio=1.3),
+    "wide-soft": Geometry(platform_width=235.0, base_clamp=3.0, platform_clamp=20.0, stiffness_ratio=0.6),
 }
 
 # (L_a, L_b) of the 15 Table 1 poses by inverse_kinematics_numerical before the exact Jacobian
@@ -94,16 +94,16 @@ def test_unreachable_poses_give_a_stationary_point_of_the_objective(name):
     lengths do better."""
     geometry = GEOMETRIES[name]
     weight = L_D / 2
-    result = inverse_kinematics_numerical(*TARGETS, L_d=L_D, **geometry)
+    result = inverse_kinematics_numerical(*TARGETS, L_d=L_D, geometry=geometry)
     assert result.success.all() and (result.residual > 0.1).all()
-    model = forward_kinematics(result.L_a, result.L_b, L_d=L_D, jacobian=True, **geometry)
+    model = forward_kinematics(result.L_a, result.L_b, L_d=L_D, jacobian=True, geometry=geometry)
     scale = np.array([1.0, 1.0, weight])
     error = (np.stack([model.x_M, model.z_M, model.beta], -1) - np.stack(TARGETS, -1)) * scale
     gradient = np.einsum("ni,nij->nj", error, model.jacobian * scale[:, None])
     assert np.abs(gradient).max() < 1e-8 * np.abs(error).max()               # mm (of a ~5 mm error)
     np.testing.assert_allclose(result.residual, np.linalg.norm(error, axis=1), rtol=1e-12)
     for d_a, d_b in [(1e-3, 0), (-1e-3, 0), (0, 1e-3), (0, -1e-3)]:
-        near = forward_kinematics(result.L_a + d_a, result.L_b + d_b, L_d=L_D, **geometry)
+        near = forward_kinematics(result.L_a + d_a, result.L_b + d_b, L_d=L_D, geometry=geometry)
         near_error = (np.stack([near.x_M, near.z_M, near.beta], -1) - np.stack(TARGETS, -1)) * scale
         assert (np.linalg.norm(near_error, axis=1) > result.residual).all()
 
@@ -113,22 +113,23 @@ def test_unreachable_poses_give_a_stationary_point_of_the_objective(name):
 def test_round_trip_on_model_poses(name, position_only):
     geometry = GEOMETRIES[name]
     L_a, L_b = np.meshgrid(np.arange(150.0, 401.0, 25.0), np.arange(150.0, 401.0, 25.0))
-    pose = forward_kinematics(L_a, L_b, L_d=L_D, **geometry)
+    pose = forward_kinematics(L_a, L_b, L_d=L_D, geometry=geometry)
     beta = None if position_only else pose.beta
-    batch = inverse_kinematics_numerical(pose.x_M, pose.z_M, beta, L_d=L_D, **geometry)
+    batch = inverse_kinematics_numerical(pose.x_M, pose.z_M, beta, L_d=L_D, geometry=geometry)
     assert batch.success.all() and batch.L_a.shape == L_a.shape
     np.testing.assert_allclose(batch.L_a, L_a, rtol=0, atol=1e-9)
     np.testing.assert_allclose(batch.L_b, L_b, rtol=0, atol=1e-9)
     assert batch.residual.max() < 1e-9
     np.testing.assert_allclose(batch.beta, pose.beta, rtol=0, atol=1e-12)
     # The returned Jacobian is the model's there (evaluated within 3e-9 L_d of the solution).
-    exact = forward_kinematics(batch.L_a, batch.L_b, L_d=L_D, jacobian=True, **geometry)
+    exact = forward_kinematics(batch.L_a, batch.L_b, L_d=L_D, jacobian=True, geometry=geometry)
     row_size = np.abs(exact.jacobian).max(axis=-1, keepdims=True)
     assert (np.abs(batch.jacobian - exact.jacobian) <= 2e-8 * row_size).all()
     # One target at a time (the dense single-pose path) gives the same.
     for i, j in [(0, 0), (3, 7), (10, 2), (6, 6)]:
         single = inverse_kinematics_numerical(float(pose.x_M[i, j]), float(pose.z_M[i, j]),
-                                              None if position_only else float(pose.beta[i, j]), L_d=L_D, **geometry)
+                                              None if position_only else float(pose.beta[i, j]), L_d=L_D,
+                                              geometry=geometry)
         assert single.success and np.ndim(single.L_a) == 0
         assert abs(single.L_a - L_a[i, j]) < 1e-9 and abs(single.L_b - L_b[i, j]) < 1e-9
         assert (np.abs(single.jacobian - exact.jacobian[i, j]) <= 2e-8 * row_size[i, j]).all()
@@ -137,14 +138,13 @@ def test_round_trip_on_model_poses(name, position_only):
 
 def trajectory(step=1.0, geometry=None):
     """Model poses along a path in lengths, resampled so that the target moves ``step`` mm per pose."""
-    geometry = geometry or {}
     L_a = np.linspace(250.0, 350.0, 2001)
     L_b = 200.0 + (L_a - 250.0) / 3
-    fine = forward_kinematics(L_a, L_b, L_d=L_D, **geometry)
+    fine = forward_kinematics(L_a, L_b, L_d=L_D, geometry=geometry)
     travelled = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fine.x_M), np.diff(fine.z_M)))])
     at = np.arange(0.0, travelled[-1], step)
     L_a, L_b = np.interp(at, travelled, L_a), np.interp(at, travelled, L_b)
-    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_D, **geometry)
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_D, geometry=geometry)
 
 
 @pytest.mark.parametrize("name", ["default", "other"])
@@ -158,7 +158,7 @@ def test_warm_starts_along_a_trajectory(name, position_only):
     previous = None
     for i in range(len(L_a)):
         target = (float(pose.x_M[i]), float(pose.z_M[i]), None if position_only else float(pose.beta[i]))
-        result = inverse_kinematics_numerical(*target, L_d=L_D, initial=previous, **geometry)
+        result = inverse_kinematics_numerical(*target, L_d=L_D, initial=previous, geometry=geometry)
         assert result.success
         assert abs(result.L_a - L_a[i]) < 1e-9 and abs(result.L_b - L_b[i]) < 1e-9
         if previous is not None:
@@ -166,9 +166,9 @@ def test_warm_starts_along_a_trajectory(name, position_only):
         previous = result
     # The same from a batch result: a whole trajectory moved by one step at once.
     batch = inverse_kinematics_numerical(pose.x_M[:-1], pose.z_M[:-1], None if position_only else pose.beta[:-1],
-                                         L_d=L_D, **geometry)
+                                         L_d=L_D, geometry=geometry)
     moved = inverse_kinematics_numerical(pose.x_M[1:], pose.z_M[1:], None if position_only else pose.beta[1:],
-                                         L_d=L_D, initial=batch, **geometry)
+                                         L_d=L_D, initial=batch, geometry=geometry)
     assert moved.success.all() and moved.nit.max() <= 2 and moved.nfev <= 2
     np.testing.assert_allclose(moved.L_a, L_a[1:], rtol=0, atol=1e-9)
 
@@ -219,21 +219,21 @@ def test_failures_on_the_single_pose_path():
 
 def test_result_fields_and_warm_starting_the_forward_model():
     geometry = GEOMETRIES["other"]
-    pose = forward_kinematics(320.0, 210.0, L_d=L_D, **geometry)
-    result = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=L_D, angle_weight=50.0, **geometry)
+    pose = forward_kinematics(320.0, 210.0, L_d=L_D, geometry=geometry)
+    result = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=L_D, angle_weight=50.0, geometry=geometry)
     assert result.angle_weight == 50.0
-    assert result.geometry == (190.0, 10.0, 15.0, 1.3) and isinstance(result.nfev, int)
+    assert result.geometry == Geometry(190.0, 10.0, 15.0, 1.3) and isinstance(result.nfev, int)
     np.testing.assert_array_equal(result.forward.jacobian, result.jacobian)
     assert result.forward.success and result.forward.geometry_jacobian is None
     # Its forward result warm-starts forward_kinematics (with the predictor).
-    nxt = forward_kinematics(321.0, 210.5, L_d=L_D, initial=result.forward, **geometry)
-    assert nxt.nit <= 2 and abs(nxt.beta - forward_kinematics(321.0, 210.5, L_d=L_D, **geometry).beta) < 1e-13
-    position = inverse_kinematics_numerical(pose.x_M, pose.z_M, None, L_d=L_D, **geometry)
+    nxt = forward_kinematics(321.0, 210.5, L_d=L_D, initial=result.forward, geometry=geometry)
+    assert nxt.nit <= 2 and abs(nxt.beta - forward_kinematics(321.0, 210.5, L_d=L_D, geometry=geometry).beta) < 1e-13
+    position = inverse_kinematics_numerical(pose.x_M, pose.z_M, None, L_d=L_D, geometry=geometry)
     assert math.isnan(position.angle_weight) and math.isnan(position.pose_error[2])
     # A previous result for another geometry is only a start.
     other = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=L_D,
                                          initial=inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=L_D))
-    again = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=L_D, initial=other, **geometry)
+    again = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=L_D, initial=other, geometry=geometry)
     assert again.success and abs(again.L_a - 320.0) < 1e-9 and abs(again.L_b - 210.0) < 1e-9
 
 
@@ -250,8 +250,14 @@ def test_result_fields_and_warm_starting_the_forward_model():
 ])
 def test_bad_geometry_is_refused_by_name(kwargs, message):
     error, message = message if isinstance(message, tuple) else (ValueError, message)
+    values = {name: kwargs.pop(name) for name in list(kwargs) if name in Geometry.__dataclass_fields__}
     with pytest.raises(error, match=message):
-        inverse_kinematics_numerical(250.0, -150.0, 0.2, L_d=L_D, **kwargs)
+        inverse_kinematics_numerical(250.0, -150.0, 0.2, L_d=L_D, geometry=Geometry(**values), **kwargs)
+
+
+def test_a_geometry_that_is_not_a_geometry_is_refused():
+    with pytest.raises(TypeError, match="geometry must be a flexpanel.Geometry"):
+        inverse_kinematics_numerical(250.0, -150.0, 0.2, L_d=L_D, geometry={"base_clamp": 5.0})
 
 
 def test_a_start_at_the_solution_converges_at_once():
@@ -261,14 +267,14 @@ def test_a_start_at_the_solution_converges_at_once():
     from flexpanel.data import pose_arrays
 
     p = pose_arrays(load_table1())
-    for geometry in ({}, {"platform_width": 219.27934608549128}):
-        first = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=PAPER_L_D, **geometry)
+    for geometry in (Geometry(), Geometry(platform_width=219.27934608549128)):
+        first = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=PAPER_L_D, geometry=geometry)
         again = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=PAPER_L_D, initial=(first.L_a, first.L_b),
-                                             **geometry)
+                                             geometry=geometry)
         assert again.success.all(), again.status
         assert np.abs(again.L_a - first.L_a).max() < 1e-6 and np.abs(again.L_b - first.L_b).max() < 1e-6
         assert again.nit.max() <= first.nit.max()
         for i in (0, 1, 5):
             one = inverse_kinematics_numerical(float(p.x_M[i]), float(p.z_M[i]), float(p.beta[i]), L_d=PAPER_L_D,
-                                               initial=(float(first.L_a[i]), float(first.L_b[i])), **geometry)
+                                               initial=(float(first.L_a[i]), float(first.L_b[i])), geometry=geometry)
             assert one.success

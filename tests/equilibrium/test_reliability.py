@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics_numerical, load_table1
+from flexpanel import PAPER_L_D, Geometry, forward_kinematics, inverse_kinematics_numerical, load_table1
 from flexpanel.equilibrium import forward as fw
 from flexpanel.equilibrium import reliability
 from flexpanel.equilibrium.collocation import chebyshev_grid
@@ -175,16 +175,15 @@ def test_contact_fast_paths_agree_with_the_plain_segment_test():
     a = np.r_[rng.uniform(300, 2500, 120), 1290.0, 1200.0, 1175.0, 705.0, 1420.0, 2025.0, 1140.0]
     b = np.r_[rng.uniform(20, 500, 120), 320.0, 210.0, 195.0, 25.0, 465.0, 185.0, 130.0]
     totals = np.zeros(3, int)
-    for geometry in ({}, {"base_clamp": 15.0, "platform_clamp": 25.0, "platform_width": 160.0}):
-        clamps = geometry.get("base_clamp", 0.0) + geometry.get("platform_clamp", 0.0)
-        cold = forward_kinematics(a + clamps, b + clamps, L_d=L_D, branch="nearest", **geometry)
-        primary = forward_kinematics(a + clamps, b + clamps, L_d=L_D, **geometry)
+    for geometry in (Geometry(), Geometry(base_clamp=15.0, platform_clamp=25.0, platform_width=160.0)):
+        clamps = geometry.base_clamp + geometry.platform_clamp
+        cold = forward_kinematics(a + clamps, b + clamps, L_d=L_D, branch="nearest", geometry=geometry)
+        primary = forward_kinematics(a + clamps, b + clamps, L_d=L_D, geometry=geometry)
         phi = np.concatenate([cold.phi_nodes[cold.converged], primary.phi_nodes[primary.converged]])
         la = np.concatenate([(a + clamps)[cold.converged], (a + clamps)[primary.converged]])
         lb = np.concatenate([(b + clamps)[cold.converged], (b + clamps)[primary.converged]])
-        options = {k: v for k, v in geometry.items() if k != "platform_width"}
-        c = reliability.contact(phi, la, lb, L_d=L_D, platform_width=geometry.get("platform_width"), **options)
-        pts = reliability.panel_polylines(phi, la, lb, L_d=L_D, **options)
+        c = reliability.contact(phi, la, lb, L_d=L_D, geometry=geometry)
+        pts = reliability.panel_polylines(phi, la, lb, L_d=L_D, geometry=geometry)
         n = pts.shape[2] - 1
         adjacent = np.abs(np.arange(n)[:, None] - np.arange(n)[None, :]) <= 1
         plain_self = np.zeros(len(phi), bool)
@@ -240,32 +239,32 @@ def test_straight_pose_lowest_modes_are_clamped_clamped(L):
     np.testing.assert_allclose(s["mu"], np.array([1.0, 4.0, 4.0]) * (np.pi * L_D / L) ** 2, rtol=1e-8)
 
 
-@pytest.mark.parametrize("geometry", [{}, {"platform_width": 195.0, "stiffness_ratio": 0.85},
-                                      {"platform_width": 225.0, "base_clamp": 10.0, "platform_clamp": 5.0,
-                                       "stiffness_ratio": 1.2}], ids=["default", "narrow", "wide"])
+@pytest.mark.parametrize("geometry", [Geometry(), Geometry(platform_width=195.0, stiffness_ratio=0.85),
+                                      Geometry(platform_width=225.0, base_clamp=10.0, platform_clamp=5.0,
+                                               stiffness_ratio=1.2)], ids=["default", "narrow", "wide"])
 def test_block_inertia_agrees_with_the_eigenproblem_and_the_state_determinant(geometry):
     """The index by block elimination against the projected eigenproblem; its parity against the sign
     of det of the forward model's Jacobian (a simple eigenvalue through 0 flips both); and the
     Lagrangian's gradient at the collocation solutions is small: the energy (with the platform width
     and the stiffness ratio) is the one whose stationary points the forward model solves."""
     rng = np.random.default_rng(3)
-    clamps = geometry.get("base_clamp", 0.0) + geometry.get("platform_clamp", 0.0)
+    clamps = geometry.base_clamp + geometry.platform_clamp
     a = np.r_[rng.uniform(600, 1500, 150), rng.uniform(150, 400, 40), 1200.0, 1175.0, 995.0, 895.0] + clamps
     b = np.r_[rng.uniform(30, 500, 150), rng.uniform(150, 400, 40), 210.0, 195.0, 370.0, 245.0] + clamps
     # Unstable equilibria: the raw cold solves of the default geometry, warm-started into this one.
     r = forward_kinematics(a - clamps, b - clamps, L_d=L_D, branch="nearest")
-    if geometry:
-        r = forward_kinematics(a, b, L_d=L_D, initial=r, **geometry)
+    if geometry != Geometry():
+        r = forward_kinematics(a, b, L_d=L_D, initial=r, geometry=geometry)
     ok = r.converged
     s = reliability.stability(r.phi_nodes[ok], r.force[ok], a[ok], b[ok], L_d=L_D, margin=True, n_modes=37,
-                              **geometry)
+                              geometry=geometry)
     np.testing.assert_array_equal(s["index"], (s["mu"] < -1e-9).sum(axis=1))
     np.testing.assert_array_equal(s["index"], r.stability_index[ok])
     assert (s["index"] > 0).any() and (s["index"] == 0).any()
     # parity against det of the collocation Jacobian
     lam = np.stack([a[ok], b[ok]], axis=1) / L_D - clamps / L_D
     geo = np.empty((lam.shape[0], 3))
-    geo[:] = (geometry.get("platform_width", L_D) / L_D, 1.0, geometry.get("stiffness_ratio", 1.0))
+    geo[:] = (geometry.resolved(L_D).platform_width / L_D, 1.0, geometry.stiffness_ratio)
     phi = r.phi_nodes[ok]
     globals_ = np.concatenate([-phi[:, 0, -1:], r.force[ok] * L_D**2], axis=1)
     _, _, rhs, dF, dG, dG_globals = fw.collocation_equations(phi, globals_, lam, geo, chebyshev_grid(21), True)
@@ -281,12 +280,12 @@ def test_block_inertia_agrees_with_the_eigenproblem_and_the_state_determinant(ge
 def test_stiffness_ratio_mirror_identity(rho):
     """Swapping the panels maps (L_a, L_b, rho) to (L_b, L_a, 1 / rho) with the energy per unit EI_A divided
     by rho: the stability eigenvalues scale by 1 / rho."""
-    r = forward_kinematics(350.0, 200.0, L_d=L_D, stiffness_ratio=rho)
-    m = forward_kinematics(200.0, 350.0, L_d=L_D, stiffness_ratio=1 / rho)
+    stiffer, softer = Geometry(stiffness_ratio=rho), Geometry(stiffness_ratio=1 / rho)
+    r = forward_kinematics(350.0, 200.0, L_d=L_D, geometry=stiffer)
+    m = forward_kinematics(200.0, 350.0, L_d=L_D, geometry=softer)
     np.testing.assert_allclose(m.phi_nodes, -r.phi_nodes[::-1], atol=1e-11)
-    s = reliability.stability(r.phi_nodes, r.force, 350.0, 200.0, L_d=L_D, stiffness_ratio=rho, margin=True, n_modes=3)
-    t = reliability.stability(m.phi_nodes, m.force, 200.0, 350.0, L_d=L_D, stiffness_ratio=1 / rho, margin=True,
-                              n_modes=3)
+    s = reliability.stability(r.phi_nodes, r.force, 350.0, 200.0, L_d=L_D, geometry=stiffer, margin=True, n_modes=3)
+    t = reliability.stability(m.phi_nodes, m.force, 200.0, 350.0, L_d=L_D, geometry=softer, margin=True, n_modes=3)
     np.testing.assert_allclose(t["mu"], s["mu"] / rho, rtol=1e-8)
     u = reliability.stability(r.phi_nodes, r.force, 350.0, 200.0, L_d=L_D, margin=True)
     assert abs(u["mu"][0] - s["mu"][0]) > 1e-2                                 # and the ratio matters
@@ -381,12 +380,13 @@ def test_continuation_failure_has_its_own_status():
 def test_width_and_clamps_follow_the_rule_in_their_units():
     """With a platform width w != L_d the rule is applied in units of min(w, L_d); clamps cancel (the rule
     is on the elastic lengths). A pose beyond the region is continued, and agrees with fine steps."""
-    geometry = dict(platform_width=120.0, base_clamp=10.0, platform_clamp=20.0, stiffness_ratio=1.0)
+    geometry = Geometry(platform_width=120.0, base_clamp=10.0, platform_clamp=20.0, stiffness_ratio=1.0)
     L_a = np.array([30.0 + 300.0, 30.0 + 900.0])
     L_b = np.array([30.0 + 150.0, 30.0 + 150.0])
-    r = forward_kinematics(L_a, L_b, L_d=L_D, **geometry)
+    r = forward_kinematics(L_a, L_b, L_d=L_D, geometry=geometry)
     assert r.success.all() and r.continuation_steps[0] == 0 and r.continuation_steps[1] > 0
-    np.testing.assert_allclose(r.phi_nodes, fine_continuation(L_a, L_b, L_d=L_D, **geometry).phi_nodes, atol=1e-8)
+    reference = fine_continuation(L_a, L_b, L_d=L_D, geometry=geometry)
+    np.testing.assert_allclose(r.phi_nodes, reference.phi_nodes, atol=1e-8)
 
 
 # ----------------------------------------------------------------------------- inverse kinematics

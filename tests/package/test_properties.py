@@ -80,6 +80,16 @@ BAD = st.one_of(
     st.integers(-10**400, 10**400),
 )
 
+def forward_with_geometry(L_a, L_b, L_d, **values):
+    """The forward model with a Geometry of generated values (they reach the model's own scale checks)."""
+    return forward_kinematics(L_a, L_b, L_d=L_d, geometry=flexpanel.Geometry(**values))
+
+
+def ik_with_geometry(x_M, z_M, beta, L_d, **values):
+    """The numerical IK with a Geometry of generated values."""
+    return flexpanel.inverse_kinematics_numerical(x_M, z_M, beta, L_d=L_d, geometry=flexpanel.Geometry(**values))
+
+
 # (callable, good arguments, the names that take generated values)
 API = {
     "backbone_arc": (arc.backbone_arc, dict(x_M=200.0, z_M=-150.0, L_d=210.0)),
@@ -106,14 +116,23 @@ API = {
                                                 L_d=210.0, side=-1)),
     "eq3_printed": (paper_printed.eq3_printed_length, dict(f=2e-5, lam=-0.5, theta=0.5)),
     "eq8_printed": (paper_printed.eq8_printed_z, dict(f=2e-5, lam=-0.5, theta=0.5, L_d=210.0)),
-    "forward_kinematics": (flexpanel.forward_kinematics, dict(L_a=300.0, L_b=200.0, L_d=210.0, platform_width=205.0,
-                                                              base_clamp=5.0, platform_clamp=2.0, stiffness_ratio=1.1)),
+    "Geometry": (flexpanel.Geometry, dict(platform_width=205.0, base_clamp=5.0, platform_clamp=2.0,
+                                          stiffness_ratio=1.1)),
+    "forward_kinematics": (flexpanel.forward_kinematics, dict(L_a=300.0, L_b=200.0, L_d=210.0,
+                                                              geometry=flexpanel.Geometry(205.0, 5.0, 2.0, 1.1))),
+    "forward_kinematics with its geometry's values": (
+        forward_with_geometry, dict(L_a=300.0, L_b=200.0, L_d=210.0, platform_width=205.0, base_clamp=5.0,
+                                    platform_clamp=2.0, stiffness_ratio=1.1)),
     "inverse_kinematics_numerical": (flexpanel.inverse_kinematics_numerical,
-                                     dict(x_M=240.0, z_M=-160.0, beta=0.45, L_d=210.0, base_clamp=5.0)),
+                                     dict(x_M=240.0, z_M=-160.0, beta=0.45, L_d=210.0,
+                                          geometry=flexpanel.Geometry(base_clamp=5.0))),
+    "inverse_kinematics_numerical with its geometry's values": (
+        ik_with_geometry, dict(x_M=240.0, z_M=-160.0, beta=0.45, L_d=210.0, base_clamp=5.0)),
     "paper_forward_kinematics": (flexpanel.paper_forward_kinematics, dict(L_a=300.0, L_b=200.0, L_d=210.0)),
 }
 #: Solvers report a pose they could not find with ``success`` False (and nan in its place), not by raising.
-SOLVERS = {"forward_kinematics", "inverse_kinematics_numerical", "paper_forward_kinematics"}
+SOLVERS = {"forward_kinematics", "forward_kinematics with its geometry's values", "inverse_kinematics_numerical",
+           "inverse_kinematics_numerical with its geometry's values", "paper_forward_kinematics"}
 CASES = [(name, argument) for name, (_, good) in API.items() for argument in good if argument != "side"]
 
 
@@ -124,6 +143,8 @@ def finite(value):
     if hasattr(value, "__dataclass_fields__"):
         return all(finite(getattr(value, name)) for name in value.__dataclass_fields__)
     if isinstance(value, int):  # an integer count (Eq 11) is exact however large
+        return True
+    if value is None:  # an unset option (a Geometry's platform_width: L_d), not a number
         return True
     return bool(np.all(np.isfinite(np.asarray(value, dtype=float))))
 

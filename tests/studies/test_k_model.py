@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, load_table1
+from flexpanel import PAPER_L_D, Geometry, calibrate_k, forward_kinematics, load_table1
 from flexpanel.backbone.k import fit_k
 from flexpanel.report.results import labelled_row, read_result, save_result
 from flexpanel.studies import k_model
@@ -16,24 +16,26 @@ L_A, L_B = TABLE1.L_a.to_numpy(float), TABLE1.L_b.to_numpy(float)
 LENGTHS = np.array([150.0, 275.0, 400.0])
 
 
-@pytest.mark.parametrize("geometry", [{}, {"stiffness_ratio": 2.0}, {"base_clamp": 20.0, "platform_clamp": 10.0}])
+@pytest.mark.parametrize("geometry", [Geometry(), Geometry(stiffness_ratio=2.0),
+                                      Geometry(base_clamp=20.0, platform_clamp=10.0)])
 def test_small_bends_tend_to_L_d_when_the_platform_is_as_wide_as_the_rollers(geometry):
     # ΔL = L_d β to first order whenever |AB| = |CD|: the platform's tilt is all the length difference.
-    np.testing.assert_allclose(small_bend_k(LENGTHS, L_d=L_D, **geometry), L_D, rtol=1e-9)
-    gaps = [np.abs(model_k(LENGTHS + d / 2, LENGTHS - d / 2, L_d=L_D, **geometry) - L_D).max()
+    np.testing.assert_allclose(small_bend_k(LENGTHS, L_d=L_D, geometry=geometry), L_D, rtol=1e-9)
+    gaps = [np.abs(model_k(LENGTHS + d / 2, LENGTHS - d / 2, L_d=L_D, geometry=geometry) - L_D).max()
             for d in (8.0, 4.0, 2.0)]
     assert gaps[0] > gaps[1] > gaps[2] > 0
     assert gaps[1] / gaps[2] == pytest.approx(4.0, rel=0.05)  # k - L_d ~ beta^2
 
 
 def test_a_platform_narrower_than_the_rollers_moves_the_small_bend_limit_off_L_d():
-    limit = small_bend_k(LENGTHS, L_d=L_D, platform_width=200.0)
+    limit = small_bend_k(LENGTHS, L_d=L_D, geometry=Geometry(platform_width=200.0))
     assert np.all((limit > 200.0) & (limit < L_D - 1.0))
 
 
 def test_model_k_at_equal_lengths_is_the_limit_of_its_neighbours():
-    nearby = model_k(LENGTHS + 1e-3, LENGTHS - 1e-3, L_d=L_D, stiffness_ratio=0.5)
-    np.testing.assert_allclose(model_k(LENGTHS, LENGTHS, L_d=L_D, stiffness_ratio=0.5), nearby, rtol=1e-8)
+    nearby = model_k(LENGTHS + 1e-3, LENGTHS - 1e-3, L_d=L_D, geometry=Geometry(stiffness_ratio=0.5))
+    np.testing.assert_allclose(model_k(LENGTHS, LENGTHS, L_d=L_D, geometry=Geometry(stiffness_ratio=0.5)), nearby,
+                               rtol=1e-8)
 
 
 def test_exchanging_the_panels_flips_beta_and_delta_L_and_keeps_k():
@@ -58,7 +60,8 @@ def test_k_grows_with_the_bend():
 
 
 def test_stiffness_ratio_one_is_the_default_model():
-    np.testing.assert_array_equal(model_k(L_A, L_B, L_d=L_D, stiffness_ratio=1.0), model_k(L_A, L_B, L_d=L_D))
+    np.testing.assert_array_equal(model_k(L_A, L_B, L_d=L_D, geometry=Geometry(stiffness_ratio=1.0)),
+                                  model_k(L_A, L_B, L_d=L_D))
     one = k_vs_stiffness_ratio([1.0], 150.0, L_max=400.0, L_d=L_D, n_points=6)
     default = k_over_workspace(150.0, L_max=400.0, L_d=L_D, n_points=6)
     pd.testing.assert_frame_equal(one.drop(columns="stiffness_ratio"), default)
@@ -66,8 +69,8 @@ def test_stiffness_ratio_one_is_the_default_model():
 
 def test_inverting_the_stiffness_ratio_and_exchanging_the_panels_keeps_k():
     for ratio in (0.5, 2.0, 3.0):
-        np.testing.assert_allclose(model_k(L_B, L_A, L_d=L_D, stiffness_ratio=1 / ratio),
-                                   model_k(L_A, L_B, L_d=L_D, stiffness_ratio=ratio), rtol=1e-9)
+        np.testing.assert_allclose(model_k(L_B, L_A, L_d=L_D, geometry=Geometry(stiffness_ratio=1 / ratio)),
+                                   model_k(L_A, L_B, L_d=L_D, geometry=Geometry(stiffness_ratio=ratio)), rtol=1e-9)
     curves = k_vs_stiffness_ratio([0.5, 2.0], 150.0, L_max=400.0, L_d=L_D, n_points=6).set_index(
         ["stiffness_ratio", "direction"])
     np.testing.assert_allclose(curves.loc[(0.5, -1), "k_mm_per_rad"], curves.loc[(2.0, 1), "k_mm_per_rad"], rtol=1e-9)
@@ -76,9 +79,9 @@ def test_inverting_the_stiffness_ratio_and_exchanging_the_panels_keeps_k():
 def test_a_stiffer_shorter_panel_raises_k_at_large_bends_only():
     # At (400, 150) panel B is the shorter one; making it stiffer raises k, making it softer lowers it.
     ratios = np.array([0.25, 0.5, 1.0, 2.0, 4.0])
-    large = model_k(400.0, 150.0, L_d=L_D, stiffness_ratio=ratios)
+    large = model_k(400.0, 150.0, L_d=L_D, geometry=Geometry(stiffness_ratio=ratios))
     assert np.all(np.diff(large) > 0) and large[-1] - large[0] > 10.0
-    small = model_k(151.0, 150.0, L_d=L_D, stiffness_ratio=ratios)
+    small = model_k(151.0, 150.0, L_d=L_D, geometry=Geometry(stiffness_ratio=ratios))
     np.testing.assert_allclose(small, L_D, rtol=1e-5)
 
 
@@ -135,7 +138,7 @@ def test_the_table_rows_are_the_functions_values(table):
     assert smallest.k_mm_per_rad == k.min() and largest.k_mm_per_rad == k.max()
     assert (largest.L_a, largest.L_b) == (400.0, 150.0) and (smallest.L_a, smallest.L_b) == (200.0, 150.0)
     for ratio, label in k_model.K_STIFFNESS.items():
-        expected = model_k(400.0, 150.0, L_d=L_D, stiffness_ratio=ratio)
+        expected = model_k(400.0, 150.0, L_d=L_D, geometry=Geometry(stiffness_ratio=ratio))
         assert row(label).k_mm_per_rad == pytest.approx(expected, rel=1e-12)
     assert row(k_model.K_STIFFNESS[1.0]).k_mm_per_rad == largest.k_mm_per_rad
     data_growth = fit_k_growth(L_A - L_B, np.radians(TABLE1.beta_deg.to_numpy()))
@@ -159,26 +162,28 @@ def test_bad_inputs_are_refused_by_name():
         model_k(200.0, 150.0, L_d=0.0)
     with pytest.raises(TypeError, match=r"L_b must be a real number"):
         model_k(200.0, "150", L_d=L_D)
-    with pytest.raises(TypeError, match=r"unknown geometry parameter\(s\) \['platform_widht'\]"):
+    with pytest.raises(TypeError, match="geometry must be a flexpanel.Geometry"):
+        model_k(200.0, 150.0, L_d=L_D, geometry={"platform_widht": 200.0})
+    with pytest.raises(TypeError, match="platform_widht"):
         model_k(200.0, 150.0, L_d=L_D, platform_widht=200.0)
     with pytest.raises(ValueError, match="stiffness_ratio"):
-        model_k(200.0, 150.0, L_d=L_D, stiffness_ratio=-1.0)
+        model_k(200.0, 150.0, L_d=L_D, geometry=Geometry(stiffness_ratio=-1.0))
     with pytest.raises(ValueError, match=r"no physical pose .* for L_a = 3000.0, L_b = 100.0"):
         model_k(3000.0, 100.0, L_d=L_D)  # the panel would cross itself
     with pytest.raises(ValueError, match="tilted"):
-        model_k(250.0, 250.0, L_d=L_D, stiffness_ratio=2.0, platform_width=200.0)
+        model_k(250.0, 250.0, L_d=L_D, geometry=Geometry(stiffness_ratio=2.0, platform_width=200.0))
     with pytest.raises(ValueError, match="L_short must be < L_max for L_short = 400.0"):
         k_over_workspace([150.0, 400.0], L_max=400.0, L_d=L_D)
     with pytest.raises(ValueError, match="n_points must be an integer >= 2"):
         k_over_workspace(150.0, L_max=400.0, L_d=L_D, n_points=1)
     with pytest.raises(TypeError, match="platform_width must be a single number"):
-        k_over_workspace(150.0, L_max=400.0, L_d=L_D, platform_width=[200.0, 210.0])
+        k_over_workspace(150.0, L_max=400.0, L_d=L_D, geometry=Geometry(platform_width=[200.0, 210.0]))
     with pytest.raises(TypeError, match="stiffness_ratio is varied by this function"):
-        k_vs_stiffness_ratio([0.5], 150.0, L_max=400.0, L_d=L_D, stiffness_ratio=2.0)
+        k_vs_stiffness_ratio([0.5], 150.0, L_max=400.0, L_d=L_D, geometry=Geometry(stiffness_ratio=2.0))
     with pytest.raises(ValueError, match="ratios must be > 0"):
         k_vs_stiffness_ratio([0.0, 1.0], 150.0, L_max=400.0, L_d=L_D)
     with pytest.raises(TypeError, match="stiffness_ratio is varied by this function"):
-        k_model.k_model_table(TABLE1, L_d=L_D, stiffness_ratio=2.0)
+        k_model.k_model_table(TABLE1, L_d=L_D, geometry=Geometry(stiffness_ratio=2.0))
     with pytest.raises(ValueError, match="beta needs at least two distinct non-zero magnitudes"):
         fit_k_growth([50.0, -50.0, 0.0], [0.25, -0.25, 0.0])
     with pytest.raises(ValueError, match="delta_L must be 1-d with at least 3"):

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics, load_table1
+from flexpanel import PAPER_L_D, Geometry, forward_kinematics, inverse_kinematics, load_table1
 from flexpanel.backbone.ik import leave_one_out_errors
 from flexpanel.studies import model_ik
 
@@ -31,7 +31,7 @@ def test_select_fit_prefers_fewer_parameters_unless_more_predict_clearly_better(
 
 def test_candidates_on_poses_made_with_a_base_clamp_choose_the_base_clamp():
     L_a, L_b = TABLE1.L_a.to_numpy(float), TABLE1.L_b.to_numpy(float)
-    made = forward_kinematics(L_a, L_b, L_d=L_D, base_clamp=15.0)
+    made = forward_kinematics(L_a, L_b, L_d=L_D, geometry=Geometry(base_clamp=15.0))
     rng = np.random.default_rng(0)
     poses = pd.DataFrame({"L_a": L_a, "L_b": L_b, "x_M": made.x_M + rng.normal(0, 0.3, 15),
                           "z_M": made.z_M + rng.normal(0, 0.3, 15), "beta_deg": np.degrees(made.beta)})

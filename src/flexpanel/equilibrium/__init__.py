@@ -3,6 +3,7 @@
 - :mod:`.collocation`: the Chebyshev-Lobatto grid (differentiation, quadrature);
 - :mod:`.elastica`: one panel's collocation equations (Eq 1 with a general end force)
   and the exact solutions that test them (Bisshopp-Drucker, the pure-moment arc);
+- :mod:`.geometry`: the robot's geometry beyond the paper's, one :class:`~.geometry.Geometry` value;
 - :mod:`.forward`: the forward kinematics (Eqs 1-10 as one boundary-value problem);
 - :mod:`.numerical_ik`: the forward model inverted by least squares;
 - :mod:`.reliability`: which equilibrium is the physical pose (the primary branch's
@@ -15,7 +16,8 @@ May import: :mod:`flexpanel._checks`, :mod:`flexpanel.data` (the measured poses'
 
 from .calibration import CalibrationResult, calibrate
 from .forward import ForwardResult, forward_kinematics
+from .geometry import Geometry
 from .numerical_ik import NumericalIKResult, inverse_kinematics_numerical
 
-__all__ = ["forward_kinematics", "ForwardResult", "inverse_kinematics_numerical", "NumericalIKResult", "calibrate",
-           "CalibrationResult"]
+__all__ = ["Geometry", "forward_kinematics", "ForwardResult", "inverse_kinematics_numerical", "NumericalIKResult",
+           "calibrate", "CalibrationResult"]

@@ -27,18 +27,17 @@ from scipy.optimize import least_squares
 
 from .._checks import choice, positive_scalar, real_array
 from ..data import Poses, pose_arrays
-from .forward import GEOMETRY_PARAMETERS, forward_kinematics
+from .forward import forward_kinematics
+from .geometry import GEOMETRY_PARAMETERS, IDEALISED, Geometry, as_geometry
 from .numerical_ik import inverse_kinematics_numerical
 
-__all__ = ["calibrate", "identifiability", "CalibrationResult", "DEFAULT_GEOMETRY", "PARAMETER_UNITS", "pose_errors",
-           "ik_length_errors", "OBJECTIVES", "pose_error_summary"]
+__all__ = ["calibrate", "identifiability", "CalibrationResult", "PARAMETER_UNITS", "pose_errors", "ik_length_errors",
+           "OBJECTIVES", "pose_error_summary"]
 
 #: What a calibration minimises: the model's pose errors at the commanded lengths ("pose"), or the percent errors
 #: of the lengths the model's numerical IK returns for the measured poses ("ik_lengths", Figure 6's measure).
 OBJECTIVES = ("pose", "ik_lengths")
 
-#: The idealised robot (the paper's geometry), per geometry parameter; platform_width None means L_d.
-DEFAULT_GEOMETRY = {"platform_width": None, "base_clamp": 0.0, "platform_clamp": 0.0, "stiffness_ratio": 1.0}
 #: Units of the parameters, for tables.
 PARAMETER_UNITS = {"platform_width": "mm", "base_clamp": "mm", "platform_clamp": "mm", "stiffness_ratio": ""}
 #: Typical sizes used to scale the Jacobian's columns (mm, mm, mm, 1) for the singular values.
@@ -54,9 +53,11 @@ class CalibrationResult:
 
     Attributes
     ----------
-    parameters : dict
-        The full geometry: the fitted parameters' values and the others' fixed values
+    geometry : Geometry
+        The fitted geometry: the fitted parameters' values and the others' fixed values
         (``platform_width`` in mm, never None).
+    parameters : dict
+        The same four values by name (``geometry.as_dict()``), for tables.
     fitted : tuple of str
         The names of the fitted parameters.
     standard_errors : dict
@@ -79,6 +80,7 @@ class CalibrationResult:
     message : str
     """
 
+    geometry: Geometry
     parameters: dict
     fitted: tuple
     standard_errors: dict
@@ -92,10 +94,8 @@ class CalibrationResult:
 
 
 def _geometry(values, fitted, fixed, L_d):
-    geometry = {**DEFAULT_GEOMETRY, **fixed, **dict(zip(fitted, values))}
-    if geometry["platform_width"] is None:
-        geometry["platform_width"] = L_d
-    return geometry
+    """The Geometry of the fitted ``values`` (in the order of ``fitted``) and the ``fixed`` ones (else idealised)."""
+    return Geometry(**{**IDEALISED.resolved(L_d).as_dict(), **fixed, **dict(zip(fitted, values))})
 
 
 def _arrays(poses):
@@ -106,14 +106,15 @@ def _arrays(poses):
 def pose_errors(poses, geometry, *, L_d, jacobian=False):
     """The model at each pose's commanded lengths, minus the measured pose: (dx, dz, dbeta) in mm, mm, rad.
 
-    ``poses``: a table as :func:`flexpanel.load_table1`, or its :func:`flexpanel.data.pose_arrays`.
+    ``poses``: a table as :func:`flexpanel.load_table1`, or its :func:`flexpanel.data.pose_arrays`;
+    ``geometry``: a :class:`flexpanel.Geometry` (None: the idealised robot).
 
     Returns
     -------
     (errors, forward) : (ndarray, shape (n, 3), ForwardResult)
     """
     p = _arrays(poses)
-    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, jacobian=jacobian, **geometry)
+    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, jacobian=jacobian, geometry=geometry)
     if not np.all(forward.success):
         raise ValueError(f"the forward model fails at the poses' lengths with geometry {geometry}: {forward.message}")
     errors = np.stack([forward.x_M - p.x_M, forward.z_M - p.z_M, forward.beta - p.beta], axis=-1)
@@ -122,6 +123,8 @@ def pose_errors(poses, geometry, *, L_d, jacobian=False):
 
 def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
     """The model's numerical IK of each measured pose (full pose), minus the commanded lengths, in percent.
+
+    ``geometry``: a :class:`flexpanel.Geometry` (None: the idealised robot).
 
     Returns
     -------
@@ -137,7 +140,7 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
     p = _arrays(poses)
     weights = _weights(weights, L_d)
     ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
-                                      **geometry)
+                                      geometry=geometry)
     if not np.all(ik.success):
         raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}: {ik.message}")
     commanded = np.stack([p.L_a, p.L_b], axis=-1)
@@ -145,7 +148,7 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
     errors = 100 * (lengths - commanded) / commanded
     if not jacobian:
         return errors
-    forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, initial=ik.forward, **geometry)
+    forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, initial=ik.forward, geometry=geometry)
     w2 = (weights**2)[None, :, None]
     normal = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.jacobian)  # J_L^T W^2 J_L
     cross = np.einsum("nmi,nmj->nij", forward.jacobian, w2 * forward.geometry_jacobian)  # J_L^T W^2 J_g
@@ -268,11 +271,12 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     >>> from flexpanel import forward_kinematics
     >>> import pandas as pd
     >>> L_a, L_b = np.array([250.0, 300.0, 350.0, 300.0]), np.array([200.0, 200.0, 250.0, 150.0])
-    >>> made = forward_kinematics(L_a, L_b, L_d=210.0, base_clamp=15.0)
+    >>> from flexpanel import Geometry
+    >>> made = forward_kinematics(L_a, L_b, L_d=210.0, geometry=Geometry(base_clamp=15.0))
     >>> poses = pd.DataFrame({"L_a": L_a, "L_b": L_b, "x_M": made.x_M, "z_M": made.z_M,
     ...                       "beta_deg": np.degrees(made.beta)})
     >>> result = calibrate(poses, L_d=210.0, fit=("base_clamp",), leave_one_out=False)
-    >>> print(f"{result.parameters['base_clamp']:.6f} mm")
+    >>> print(f"{result.geometry.base_clamp:.6f} mm")
     15.000000 mm
     """
     L_d = positive_scalar("L_d", L_d, "mm")
@@ -293,8 +297,7 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     for name in dict(start or {}):
         if name not in fitted:
             raise ValueError(f"start names {name!r}, which is not fitted (fit = {fitted})")
-    start_geometry.update(start or {})
-    start = np.array([start_geometry[name] for name in fitted], dtype=float)
+    start = np.array([{**start_geometry.as_dict(), **(start or {})}[name] for name in fitted], dtype=float)
 
     solution = _fit(poses, fitted, fixed, start, weights, L_d, objective)
     geometry = _geometry(solution.x, fitted, fixed, L_d)
@@ -320,18 +323,18 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
         rows["leave-one-out"] = predicted
     residuals = pd.concat([_frame(after), _frame(before, "_before")], axis=1)
     return CalibrationResult(
-        parameters=geometry, fitted=fitted, standard_errors=dict(zip(fitted, errors)),
+        geometry=geometry, parameters=geometry.as_dict(), fitted=fitted, standard_errors=dict(zip(fitted, errors)),
         correlation=pd.DataFrame(correlation, index=list(fitted), columns=list(fitted)),
         residuals=residuals, summary=pose_error_summary(rows), loo=loo, cost=float(solution.cost),
         success=bool(solution.success), message=str(solution.message),
     )
 
 
-def identifiability(poses, *, L_d, at=None, weights=None):
+def identifiability(poses, *, L_d, geometry=None, weights=None):
     """Which geometry parameters a set of poses can tell apart: the scaled Jacobian's singular values.
 
-    The weighted pose errors' Jacobian with respect to all four parameters, at ``at``
-    (default: the idealised robot), each column scaled by a typical size of its
+    The weighted pose errors' Jacobian with respect to all four parameters, at ``geometry``
+    (a :class:`flexpanel.Geometry`; default the idealised robot), each column scaled by a typical size of its
     parameter (10 mm for the lengths, 0.1 for the stiffness ratio). A singular value
     near zero is a combination of parameters the poses cannot see; the correlation of
     all four (from the same Jacobian) names which ones are confounded.
@@ -345,8 +348,7 @@ def identifiability(poses, *, L_d, at=None, weights=None):
     """
     L_d = positive_scalar("L_d", L_d, "mm")
     weights = _weights(weights, L_d)
-    geometry = _geometry([], (), dict(at or {}), L_d)
-    _, forward = pose_errors(poses, geometry, L_d=L_d, jacobian=True)
+    _, forward = pose_errors(poses, as_geometry(geometry).resolved(L_d), L_d=L_d, jacobian=True)
     jacobian = (forward.geometry_jacobian * weights[:, None]).reshape(-1, len(GEOMETRY_PARAMETERS))
     scaled = jacobian * np.array([_TYPICAL[name] for name in GEOMETRY_PARAMETERS])
     _, values, directions = np.linalg.svd(scaled, full_matrices=False)

@@ -18,22 +18,13 @@ rather than through the paper's elliptic-integral optimisation:
 
 With L_a > L_b the robot bends toward -Z with beta > 0, as in Table 1.
 
-Geometry beyond the paper (keyword arguments of :func:`forward_kinematics`; the defaults
-give the model above):
-
-- ``platform_width`` w = |AB|, the distance between the panels' clamp points on the
-  platform (default L_d, the roller separation C–D): A - B = w (sin beta, cos beta).
-- ``base_clamp`` c_0 and ``platform_clamp`` c_1: straight rigid lengths of each panel
-  at its rollers (along +X from C or D) and at the platform (along the end tangent,
-  angle -beta, ending at A or B). L_a and L_b are measured from the rollers to A and B
-  as the paper measures them, so each panel's elastic part has length
-  l = L - c_0 - c_1. Both panels carry the same clamps, so the clamps' contributions
-  cancel in A - B: the closure and the moment balance read as above with the elastic
-  lengths and the elastic tips A' = A - c_1 (cos beta, -sin beta) (A' - B' = A - B),
-  and the pose is that of the elastic problem shifted by (c_0 + c_1 cos beta, -c_1 sin beta).
-- ``stiffness_ratio`` kappa = EI_B / EI_A: the force p is per unit EI_A, panel B's
-  equation becomes phi'' = -(p_x sin(phi) - p_z cos(phi)) / kappa and the moment
-  balance phi_A'(l_a) + kappa phi_B'(l_b) + (A - B) x p = 0 (EI_A itself still cancels).
+Geometry beyond the paper: ``geometry``, a :class:`flexpanel.Geometry` (platform width w,
+clamps c_0 and c_1 at the rollers and at the platform, stiffness ratio kappa = EI_B / EI_A;
+its docstring says what each means). The default is the model above. Internally each
+panel's elastic part l = L - c_0 - c_1 is solved for, with A - B = w (sin beta, cos beta),
+panel B's load divided by kappa and the moment balance
+phi_A'(l_a) + kappa phi_B'(l_b) + (A - B) x p = 0; the clamps cancel in A - B and shift the
+pose by (c_0 + c_1 cos beta, -c_1 sin beta).
 
 Sensitivities: ``forward_kinematics(..., jacobian=True)`` also returns
 d(x_M, z_M, beta)/d(L_a, L_b) and d(x_M, z_M, beta)/d(w, c_0, c_1, kappa), exactly
@@ -84,12 +75,12 @@ from .._checks import (SCALE_RANGE, broadcast_shape, choice, count, flag, nonneg
                        positive_scalar, within_scale)
 from .collocation import chebyshev_grid
 from .elastica import elastica_rows
+from .geometry import GEOMETRY_PARAMETERS, as_geometry, check_scale
 from .reliability import (CONTINUATION_STEP, MAX_HALVINGS, VERIFIED_STIFFNESS, VERIFIED_THETA, VERIFIED_THETA_STIFFNESS,
                           VERIFIED_WIDTH, contact_flags, stability_index, verified_theta)
 
 __all__ = [
-    "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "GEOMETRY_PARAMETERS",
-    "CONVERGED_STATUS",
+    "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "CONVERGED_STATUS",
 ]
 
 #: Collocation nodes per panel. The convergence study (tests/test_forward.py and
@@ -119,9 +110,6 @@ VERIFIED_NODES = (15, 31)
 #: (below, the pose of equal lengths folds in the width, at |w / L_d - 1| = 0.0085, 0.065, 0.2, 0.61
 #: for lambda_s = 0.1, 0.2, 0.3, 0.5).
 MIN_BRIDGE = (0.8, 0.6)
-
-#: Order of the geometry parameters in ``ForwardResult.geometry_jacobian`` (its last axis).
-GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
 
 # The force on panel B is minus the force on A; the closure A - B enters with the same signs.
 _PANEL_SIGN = np.array([1.0, -1.0])
@@ -901,23 +889,21 @@ def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
     return near
 
 
-def _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
+def _scalar_geometry(L_a, L_b, L_d, geometry):
     """:func:`_prepare` for one pose given as Python (or numpy) floats that pass every check; else None.
 
     The same checks as the general path, on floats (the common single call along a path);
     anything else, or any value that fails, goes the general way, which names the failure.
     """
-    values = (L_a, L_b, L_d, base_clamp, platform_clamp, stiffness_ratio) + (
-        () if platform_width is None else (platform_width,))
-    if not all(isinstance(value, float) for value in values):
+    if not (isinstance(L_a, float) and isinstance(L_b, float) and isinstance(L_d, float) and geometry.shape == ()):
         return None
-    L_a, L_b, L_d, base, tip, ratio = (float(value) for value in values[:6])
-    width = L_d if platform_width is None else float(platform_width)
+    L_a, L_b, L_d = float(L_a), float(L_b), float(L_d)
+    width, base, tip, ratio = geometry.values(L_d)
     low, high = SCALE_RANGE
     elastic_a, elastic_b = L_a - (base + tip), L_b - (base + tip)
     if not (0.0 < L_d < math.inf and low * L_d <= L_a <= high * L_d and low * L_d <= L_b <= high * L_d
-            and low * L_d <= width <= high * L_d and 0.0 <= base <= high * L_d and 0.0 <= tip <= high * L_d
-            and 1e-6 <= ratio <= 1e6 and elastic_a > 0.0 and elastic_b > 0.0):
+            and low * L_d <= width <= high * L_d and base <= high * L_d and tip <= high * L_d
+            and elastic_a > 0.0 and elastic_b > 0.0):
         return None
     L_d_batch = np.array([L_d])
     geometry = np.array([[width, base, tip, ratio]])
@@ -926,28 +912,23 @@ def _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, 
     return (), L_d_batch, lam, geo, geometry
 
 
-def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio):
-    """Validate the lengths and the geometry; flatten them to a batch.
+def _prepare(L_a, L_b, L_d, geometry):
+    """Validate the lengths and check the geometry against L_d; flatten them to a batch.
 
     Returns the broadcast pose shape, L_d (M,), the elastic lengths lam (M, 2) in units
     of L_d, geo (M, 3) = (w / L_d, 1, kappa) for :func:`collocation_equations` and geometry (M, 4) =
     (w, c_0, c_1, kappa) in mm (and the ratio).
     """
-    scalars = _scalar_geometry(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio)
+    scalars = _scalar_geometry(L_a, L_b, L_d, geometry)
     if scalars is not None:
         return scalars
     L_a = _positive_lengths("L_a", L_a)
     L_b = _positive_lengths("L_b", L_b)
     L_d = _positive_lengths("L_d", L_d)
-    width = L_d if platform_width is None else _positive_lengths("platform_width", platform_width)
-    base = _checked("base_clamp", base_clamp, allow_zero=True)
-    tip = _checked("platform_clamp", platform_clamp, allow_zero=True)
-    ratio = _checked("stiffness_ratio", stiffness_ratio, unit="")
-    for name, value in (("L_a", L_a), ("L_b", L_b), ("platform_width", width)):
+    for name, value in (("L_a", L_a), ("L_b", L_b)):
         within_scale(name, value, L_d, "L_d")
-    for name, value in (("base_clamp", base), ("platform_clamp", tip)):
-        within_scale(name, value, L_d, "L_d", low=0.0)
-    within_scale("stiffness_ratio", ratio, 1.0, "1", low=1e-6, high=1e6)
+    check_scale(geometry, L_d)
+    width, base, tip, ratio = (np.asarray(value, dtype=float) for value in geometry.values(L_d))
     clamps = base + tip
     if np.any(clamps):
         _check_elastic_parts({"L_a": L_a, "L_b": L_b}, clamps)
@@ -977,9 +958,8 @@ def _prepare(L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffnes
 
 
 def forward_kinematics(
-    L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
-    n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False, branch="primary",
-    check="auto",
+    L_a, L_b, *, L_d, geometry=None, n_nodes=DEFAULT_NODES, initial=None, shapes=False, tol=1e-12, max_iter=30,
+    jacobian=False, branch="primary", check="auto",
 ):
     """The platform pose (x_M, z_M, beta) for given panel lengths: Eqs 1–10 as equilibrium.
 
@@ -998,16 +978,11 @@ def forward_kinematics(
     L_d : float or array_like
         Distance C–D between the rollers, mm (:data:`flexpanel.PAPER_L_D` for the
         paper's robot).
-    platform_width : float or array_like, optional
-        |AB|, the distance between the panels' clamp points on the platform, mm, > 0;
-        default L_d (the paper's robot).
-    base_clamp, platform_clamp : float or array_like
-        Straight rigid lengths of each panel (the same for both), mm, >= 0, default 0:
-        at the rollers (along +X from C and D) and at the platform (along the panel's
-        end tangent, at angle -beta, ending at A or B). Each panel's elastic part has
-        length L - base_clamp - platform_clamp, which must be positive.
-    stiffness_ratio : float or array_like
-        EI_B / EI_A, > 0, default 1 (EI itself still cancels).
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`: platform width, clamps,
+        stiffness ratio; its values may be arrays, broadcast with L_a and L_b); default
+        the paper's robot. L_a and L_b include the clamps; each panel's elastic part
+        L - base_clamp - platform_clamp must be positive.
     n_nodes : int
         Chebyshev–Lobatto nodes per panel (on its elastic part).
     initial : ForwardResult, optional
@@ -1059,10 +1034,11 @@ def forward_kinematics(
     Raises
     ------
     ValueError
-        If a length or a geometry parameter is not finite or out of its range
-        (lengths, platform_width and stiffness_ratio positive; the clamps
-        non-negative; a panel longer than its clamps), naming it and its value; or for
-        an ``initial`` that does not fit.
+        If a length is not finite or not positive, a panel is not longer than its clamps,
+        or a length or the geometry is beyond the scales the model is solved for
+        (1e-3 to 1e3 L_d), naming it and its value; or for an ``initial`` that does not fit.
+    TypeError
+        For a ``geometry`` that is not a :class:`flexpanel.Geometry`.
 
     Notes
     -----
@@ -1160,7 +1136,8 @@ def forward_kinematics(
 
     A base clamp c is the model of the elastic lengths L - c, shifted by (c, 0):
 
-    >>> clamped = forward_kinematics(250.0, 200.0, L_d=210.0, base_clamp=20.0)
+    >>> from flexpanel import Geometry
+    >>> clamped = forward_kinematics(250.0, 200.0, L_d=210.0, geometry=Geometry(base_clamp=20.0))
     >>> shorter = forward_kinematics(230.0, 180.0, L_d=210.0)
     >>> print(f"{clamped.x_M - shorter.x_M:.9f} {abs(clamped.z_M - shorter.z_M):.9f} {clamped.beta - shorter.beta:.9f}")
     20.000000000 0.000000000 0.000000000
@@ -1173,9 +1150,7 @@ def forward_kinematics(
     if not isinstance(shapes, (bool, np.bool_)):
         count("shapes", shapes, 2)
     grid = chebyshev_grid(n_nodes)
-    shape, L_d, lam, geo, geometry = _prepare(
-        L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio
-    )
+    shape, L_d, lam, geo, geometry = _prepare(L_a, L_b, L_d, as_geometry(geometry))
 
     n_poses = lam.shape[0]
     # A warm-started solve is taken to be a step along a path: it also returns the

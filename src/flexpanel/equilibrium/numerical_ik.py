@@ -65,12 +65,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import forward as fk
-from .._checks import SCALE_RANGE, count, flag, nonnegative_array, positive_array, positive_scalar, real_array, unwrap
+from .._checks import SCALE_RANGE, count, flag, positive_array, positive_scalar, real_array, unwrap
 from .._checks import within_scale
 from ..backbone.arc import backbone_arc
 from ..backbone.ik import inverse_kinematics
 from .collocation import chebyshev_grid
 from .forward import DEFAULT_NODES, ForwardResult, batch_message
+from .geometry import Geometry, as_geometry, resolved_geometry, single_numbers
 from .reliability import FOLD_TABLE, PARTNER_BAND, REACH_TOL, fold_partner_start
 
 __all__ = ["NumericalIKResult", "inverse_kinematics_numerical", "NUMERICAL_IK_STATUS"]
@@ -170,8 +171,8 @@ class NumericalIKResult:
         forward_kinematics with ``jacobian=True`` for that).
     angle_weight : float
         w, mm/rad (nan when fitting the position only).
-    geometry : tuple
-        (platform_width, base_clamp, platform_clamp, stiffness_ratio) used, mm and ratio.
+    geometry : Geometry
+        The geometry used, its platform width as a number (:meth:`flexpanel.Geometry.resolved`).
     reached : ndarray of bool
         The pose residual is at most ``reach_tol`` (mm): the model reaches the target.
         Separate from convergence: a full-pose target (three numbers for two lengths, a
@@ -213,20 +214,12 @@ class NumericalIKResult:
     jacobian: np.ndarray
     forward: ForwardResult
     angle_weight: float = float("nan")
-    geometry: tuple = (float("nan"), 0.0, 0.0, 1.0)
+    geometry: Geometry | None = None
     reached: np.ndarray | None = None
     position_det: np.ndarray | None = None
     ambiguous: np.ndarray | None = None
     partner: np.ndarray | None = None
     reach_tol: float = REACH_TOL
-
-
-def _nonnegative_scalar(name, value):
-    """A finite float >= 0; TypeError or ValueError naming ``name`` otherwise (arrays of more than one number too)."""
-    array = nonnegative_array(name, value, "mm")
-    if array.size != 1:
-        raise TypeError(f"{name} must be a single number; got an array of shape {array.shape}")
-    return float(array.reshape(-1)[0])
 
 
 def _closed_form_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
@@ -278,9 +271,8 @@ def _extended_start(x_M, z_M, beta, position_only, k, L_d, base, tip):
 
 
 def inverse_kinematics_numerical(
-    x_M, z_M, beta, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0,
-    initial=None, k=None, angle_weight=None, xtol=1e-9, ftol=1e-14, max_iter=30, n_nodes=DEFAULT_NODES,
-    reach_tol=REACH_TOL, partner_search=True,
+    x_M, z_M, beta, *, L_d, geometry=None, initial=None, k=None, angle_weight=None, xtol=1e-9, ftol=1e-14, max_iter=30,
+    n_nodes=DEFAULT_NODES, reach_tol=REACH_TOL, partner_search=True,
 ):
     """Panel lengths (L_a, L_b) whose forward-model pose best matches a target pose.
 
@@ -299,10 +291,9 @@ def inverse_kinematics_numerical(
         follows from the model: the ``beta`` of the result).
     L_d : float, keyword-only
         Panel separation (mm), > 0.
-    platform_width, base_clamp, platform_clamp, stiffness_ratio : float, optional
-        The robot's geometry, single numbers, as in :func:`flexpanel.forward_kinematics`
-        (defaults: platform width L_d, no clamps, equal stiffnesses). The lengths
-        returned include the clamps.
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`, single numbers); default the
+        paper's robot. The lengths returned include the clamps.
     initial : NumericalIKResult or (L_a, L_b), optional
         Start here. A previous result (a trajectory's previous pose) also lends its
         pose, Jacobian and equilibrium state, so that the first step needs no new
@@ -348,11 +339,13 @@ def inverse_kinematics_numerical(
     Raises
     ------
     ValueError
-        Naming the input: non-finite targets; L_d, k, angle_weight, xtol, ftol,
-        platform_width, stiffness_ratio or reach_tol not a positive number, a clamp
-        negative; max_iter not a positive integer, starting lengths <= 0 (or not longer
-        than the clamps), or, for the closed-form start, x_M not beyond the base clamp
-        or a target tip angle of more than a turn (see :func:`flexpanel.inverse_kinematics`).
+        Naming the input: non-finite targets; L_d, k, angle_weight, xtol, ftol or
+        reach_tol not a positive number; max_iter not a positive integer, starting
+        lengths <= 0 (or not longer than the clamps), or, for the closed-form start, x_M
+        not beyond the base clamp or a target tip angle of more than a turn (see
+        :func:`flexpanel.inverse_kinematics`).
+    TypeError
+        For a ``geometry`` that is not a :class:`flexpanel.Geometry` of single numbers.
 
     Notes
     -----
@@ -407,9 +400,10 @@ def inverse_kinematics_numerical(
 
     With another geometry (clamps of 10 mm at both ends, a stiffer panel B):
 
-    >>> geometry = dict(base_clamp=10.0, platform_clamp=10.0, stiffness_ratio=1.2)
-    >>> pose = forward_kinematics(300.0, 200.0, L_d=210.0, **geometry)
-    >>> back = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=210.0, **geometry)
+    >>> from flexpanel import Geometry
+    >>> geometry = Geometry(base_clamp=10.0, platform_clamp=10.0, stiffness_ratio=1.2)
+    >>> pose = forward_kinematics(300.0, 200.0, L_d=210.0, geometry=geometry)
+    >>> back = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=210.0, geometry=geometry)
     >>> print(f"L_a = {back.L_a:.6f} mm, L_b = {back.L_b:.6f} mm")
     L_a = 300.000000 mm, L_b = 200.000000 mm
     """
@@ -417,18 +411,16 @@ def inverse_kinematics_numerical(
         reach_tol = positive_scalar("reach_tol", reach_tol, "mm")
     if partner_search is not True:
         flag("partner_search", partner_search)
-    options = dict(L_d=L_d, platform_width=platform_width, base_clamp=base_clamp, platform_clamp=platform_clamp,
-                   stiffness_ratio=stiffness_ratio, k=k, angle_weight=angle_weight, xtol=xtol, ftol=ftol,
+    geometry = as_geometry(geometry)
+    options = dict(L_d=L_d, geometry=geometry, k=k, angle_weight=angle_weight, xtol=xtol, ftol=ftol,
                    max_iter=max_iter, n_nodes=n_nodes)
-    result = _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
-                        angle_weight, xtol, ftol, max_iter, n_nodes)
+    result = _fast_path(x_M, z_M, beta, L_d, geometry, initial, k, angle_weight, xtol, ftol, max_iter, n_nodes)
     if result is None:
         result = _general(x_M, z_M, beta, initial=initial, **options)
     return _assess(result, x_M, z_M, beta, options, reach_tol, partner_search)
 
 
-def _general(x_M, z_M, beta, *, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
-             angle_weight, xtol, ftol, max_iter, n_nodes):
+def _general(x_M, z_M, beta, *, L_d, geometry, initial, k, angle_weight, xtol, ftol, max_iter, n_nodes):
     """The general (batched) path of :func:`inverse_kinematics_numerical`, which also checks every input."""
     x_M = real_array("x_M", x_M)
     z_M = real_array("z_M", z_M)
@@ -437,11 +429,8 @@ def _general(x_M, z_M, beta, *, L_d, platform_width, base_clamp, platform_clamp,
     L_d = positive_scalar("L_d", L_d)
     for name, value in (("x_M", x_M), ("z_M", z_M)):
         within_scale(name, value, L_d, "L_d", low=0.0)
-    width = L_d if platform_width is None else positive_scalar("platform_width", platform_width)
-    base = _nonnegative_scalar("base_clamp", base_clamp)
-    tip = _nonnegative_scalar("platform_clamp", platform_clamp)
-    ratio = positive_scalar("stiffness_ratio", stiffness_ratio)
-    geometry = (width, base, tip, ratio)
+    resolved = resolved_geometry(geometry, L_d)
+    width, base, tip, ratio = geometry = single_numbers(geometry, L_d)
     k = L_d if k is None else positive_scalar("k", k)
     weight = L_d / 2 if angle_weight is None else positive_scalar("angle_weight", angle_weight)
     xtol, ftol = positive_scalar("xtol", xtol), positive_scalar("ftol", ftol)
@@ -534,7 +523,7 @@ def _general(x_M, z_M, beta, *, L_d, platform_width, base_clamp, platform_clamp,
     elif previous.forward.primary is not None:
         out.primary[:] = fk.as_batch(np.asarray(previous.forward.primary, dtype=bool), shape, 0)
     return _result(out, L_d_batch, geo, geometry_batch, offsets, target, scale, grid, shape, nfev,
-                   weight if not position_only else float("nan"), geometry)
+                   weight if not position_only else float("nan"), resolved)
 
 
 def _primary_start(phi, globals_, cold, lam, start_a, start_b, L_d, geometry, geo, grid):
@@ -550,9 +539,8 @@ def _primary_start(phi, globals_, cold, lam, start_a, start_b, L_d, geometry, ge
     rows = rows[~(np.abs(lam[rows, 0] - lam[rows, 1]) <= limit)]
     if rows.size == 0:
         return
-    width, base, tip, ratio = geometry
-    primary = fk.forward_kinematics(start_a[rows], start_b[rows], L_d=L_d, platform_width=width, base_clamp=base,
-                                    platform_clamp=tip, stiffness_ratio=ratio, n_nodes=grid.n_nodes)
+    primary = fk.forward_kinematics(start_a[rows], start_b[rows], L_d=L_d, geometry=Geometry(*geometry),
+                                    n_nodes=grid.n_nodes)
     ok = np.asarray(primary.converged)
     rows = rows[ok]
     phi[rows] = np.asarray(primary.phi_nodes)[ok]
@@ -571,8 +559,8 @@ def _assess(result, x_M, z_M, beta, options, reach_tol, partner_search):
     (see :class:`NumericalIKResult`).
     """
     position_only = beta is None
-    width, base, tip, ratio = result.geometry
     L_d = float(options["L_d"])
+    width, base, tip, ratio = result.geometry.values(L_d)
     clamps = base + tip
     n_nodes = options["n_nodes"]
     if np.ndim(result.L_a) == 0:
@@ -612,8 +600,8 @@ def _fold_theta_one(lam_short):
 def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
     """:func:`_assess` for any shape (flattened)."""
     position_only = beta is None
-    width, base, tip, ratio = result.geometry
     L_d = float(options["L_d"])
+    width, base, tip, ratio = result.geometry.values(L_d)
     clamps = base + tip
     shape = np.shape(result.L_a)
     n_poses = int(np.prod(shape, dtype=int))
@@ -633,9 +621,8 @@ def _assess_arrays(result, x_M, z_M, beta, options, reach_tol, partner_search):
         outside = converged & ~(np.abs(lam[:, 0] - lam[:, 1]) <= fk.verified_limit(lam, geo, options["n_nodes"]))
     if outside.any():
         rows = np.flatnonzero(outside)
-        geometry = dict(platform_width=width, base_clamp=base, platform_clamp=tip, stiffness_ratio=ratio)
-        primary = fk.forward_kinematics(lengths[rows, 0], lengths[rows, 1], L_d=L_d, n_nodes=options["n_nodes"],
-                                        **geometry)
+        primary = fk.forward_kinematics(lengths[rows, 0], lengths[rows, 1], L_d=L_d, geometry=result.geometry,
+                                        n_nodes=options["n_nodes"])
         phi = np.reshape(forward.phi_nodes, (n_poses, 2, -1))[rows]
         with np.errstate(invalid="ignore"):
             same = primary.converged & (np.abs(primary.phi_nodes - phi).max(axis=(1, 2)) < 1e-6)
@@ -700,41 +687,40 @@ def _is_number(value):
     return isinstance(value, (float, int)) and not isinstance(value, bool)
 
 
-def _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, initial, k,
-               angle_weight, xtol, ftol, max_iter, n_nodes):
+def _fast_path(x_M, z_M, beta, L_d, geometry, initial, k, angle_weight, xtol, ftol, max_iter, n_nodes):
     """One target given as numbers with valid options: the lean single-pose path; else None.
 
     Anything it does not take (arrays, a bad value, an initial result of another shape
     or geometry, or with failed poses) goes the general way, which also raises the errors.
     """
     position_only = beta is None
-    numbers = (x_M, z_M, L_d, base_clamp, platform_clamp, stiffness_ratio, xtol, ftol) + (() if position_only else (beta,))
-    if not all(_is_number(value) for value in numbers):
+    numbers = (x_M, z_M, L_d, xtol, ftol) + (() if position_only else (beta,))
+    if not all(_is_number(value) for value in numbers) or geometry.shape != ():
         return None
-    optional = tuple(value for value in (platform_width, k, angle_weight) if value is not None)
+    optional = tuple(value for value in (k, angle_weight) if value is not None)
     if not all(_is_number(value) for value in optional):
         return None
     try:
-        x_M, z_M, L_d, base, tip, ratio, xtol, ftol = (float(value) for value in numbers[:8])
+        x_M, z_M, L_d, xtol, ftol = (float(value) for value in numbers[:5])
         beta = 0.0 if position_only else float(beta)
-        width = L_d if platform_width is None else float(platform_width)
+        width, base, tip, ratio = geometry.values(L_d)
         k = L_d if k is None else float(k)
         weight = L_d / 2 if angle_weight is None else float(angle_weight)
     except OverflowError:  # an int beyond float range: the general path refuses it by name
         return None
     low, high = SCALE_RANGE
     if not (max(abs(x_M), abs(z_M)) <= high * L_d and low * L_d <= width <= high * L_d
-            and max(base, tip) <= high * L_d and 1e-6 <= ratio <= 1e6):
+            and max(base, tip) <= high * L_d):
         return None
-    if not (math.isfinite(x_M) and math.isfinite(z_M) and math.isfinite(beta) and base >= 0 and tip >= 0
-            and all(0 < value < math.inf for value in (L_d, width, ratio, k, weight, xtol, ftol)) and base < math.inf
-            and tip < math.inf):
+    if not (math.isfinite(x_M) and math.isfinite(z_M) and math.isfinite(beta)
+            and all(0 < value < math.inf for value in (L_d, k, weight, xtol, ftol))):
         return None
     if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
         return None
     if isinstance(n_nodes, bool) or not isinstance(n_nodes, (int, np.integer)) or n_nodes < 3:
         return None
     grid = chebyshev_grid(n_nodes)
+    resolved = resolved_geometry(geometry, L_d)
     geometry = (width, base, tip, ratio)
     clamps = base + tip
     if isinstance(initial, NumericalIKResult):
@@ -753,7 +739,7 @@ def _fast_path(x_M, z_M, beta, L_d, platform_width, base_clamp, platform_clamp, 
         return None                                             # the closed form refuses: raise the general way
     started = not isinstance(initial, NumericalIKResult) or bool(initial.forward.primary)
     return _single_result(solution, nit, fk.dense_model(grid), x_M, z_M, beta, position_only, L_d, geometry, weight,
-                          started)
+                          started, resolved)
 
 
 def _same_model(previous, geometry, L_d, grid):
@@ -1176,9 +1162,8 @@ def _single(x_M, z_M, beta, position_only, L_d, geometry, weight, k, initial, xt
         if abs(theta) > fk.verified_limit_one(lam_a, lam_b, omega, ratio, grid.n_nodes):
             # Beyond the verified region a cold start may lead to another equilibrium (or none):
             # start from the primary branch there.
-            primary = fk.forward_kinematics(float(start[0]), float(start[1]), L_d=L_d, platform_width=width,
-                                            base_clamp=base, platform_clamp=tip, stiffness_ratio=ratio,
-                                            n_nodes=grid.n_nodes)
+            primary = fk.forward_kinematics(float(start[0]), float(start[1]), L_d=L_d,
+                                            geometry=resolved_geometry(Geometry(*geometry), L_d), n_nodes=grid.n_nodes)
             if primary.converged:
                 phi = np.asarray(primary.phi_nodes)
                 u = model.state(phi, -float(phi[0, -1]), *(np.asarray(primary.force) * L_d**2).tolist())
@@ -1218,7 +1203,8 @@ def _closed_form_start_scalar(x_M, z_M, beta, position_only, k, L_d, base, tip):
     return float(L_a) + base + tip, float(L_b) + base + tip
 
 
-def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geometry, weight, started_primary=True):
+def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geometry, weight, started_primary,
+                   resolved):
     """The NumericalIKResult (and its ForwardResult) of :func:`_single`, built from floats."""
     width, base, tip, ratio = geometry
     grid = model.grid
@@ -1280,11 +1266,11 @@ def _single_result(solution, nit, model, x_M, z_M, beta, position_only, L_d, geo
         L_a=f(lengths[0]), L_b=f(lengths[1]), success=np.bool_(status == 0), status=np.int64(status),
         message=NUMERICAL_IK_STATUS[status], x_M=f(reached_x), z_M=f(reached_z), beta=f(reached_beta),
         pose_error=error, residual=f(math.sqrt(weighted)), nit=np.int64(nit), nfev=nit, jacobian=jacobian_mm,
-        forward=forward, angle_weight=nan if position_only else weight, geometry=geometry,
+        forward=forward, angle_weight=nan if position_only else weight, geometry=resolved,
     )
 
 
-def _result(out, L_d, geo, geometry, offsets, target, scale, grid, shape, nfev, weight, geometry_tuple):
+def _result(out, L_d, geo, geometry, offsets, target, scale, grid, shape, nfev, weight, resolved):
     """Assemble the NumericalIKResult in the target's shape (and the ForwardResult at its lengths)."""
     phi, globals_, lam = out.phi, out.globals, out.lam
     started = out.status != 2
@@ -1349,5 +1335,5 @@ def _result(out, L_d, geo, geometry, offsets, target, scale, grid, shape, nfev, 
         jacobian=shaped(jacobian),
         forward=forward,
         angle_weight=weight,
-        geometry=geometry_tuple,
+        geometry=resolved,
     )

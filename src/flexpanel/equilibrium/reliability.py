@@ -49,8 +49,9 @@ from numpy.polynomial import chebyshev
 from scipy.linalg.lapack import dpotrf as _dpotrf
 from scipy.linalg.lapack import dpotrs as _dpotrs
 
-from .._checks import nonnegative_array, positive_array, positive_scalar
+from .._checks import positive_array, positive_scalar
 from .collocation import chebyshev_grid
+from .geometry import single_numbers
 
 __all__ = [
     "VERIFIED_THETA", "VERIFIED_THETA_STIFFNESS", "VERIFIED_WIDTH", "VERIFIED_STIFFNESS", "CONTINUATION_STEP",
@@ -640,7 +641,7 @@ def _apart_one(phi, lam, clamps, grid, n_points):
 # --------------------------------------------------------------------------------------
 # the public, physical-unit versions
 # --------------------------------------------------------------------------------------
-def _physical(phi_nodes, L_a, L_b, L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio, force=None):
+def _physical(phi_nodes, L_a, L_b, L_d, geometry, force=None):
     """Flatten the arrays of a ForwardResult and the geometry to the internal variables."""
     phi = np.asarray(phi_nodes, dtype=float)                      # nan for failed poses: flagged, not refused
     if phi.ndim < 2 or phi.shape[-2] != 2:
@@ -649,10 +650,7 @@ def _physical(phi_nodes, L_a, L_b, L_d, platform_width, base_clamp, platform_cla
     n = phi.shape[-1]
     L_a, L_b = positive_array("L_a", L_a, "mm"), positive_array("L_b", L_b, "mm")
     L_d = positive_scalar("L_d", L_d, "mm")
-    width = L_d if platform_width is None else positive_scalar("platform_width", platform_width, "mm")
-    base = float(nonnegative_array("base_clamp", base_clamp, "mm"))
-    tip = float(nonnegative_array("platform_clamp", platform_clamp, "mm"))
-    kappa = positive_scalar("stiffness_ratio", stiffness_ratio)
+    width, base, tip, kappa = single_numbers(geometry, L_d)
     M = int(np.prod(shape, dtype=int))
     lam = np.empty((M, 2))
     lam[:, 0] = np.broadcast_to(L_a, shape).reshape(M)
@@ -674,8 +672,7 @@ def _physical(phi_nodes, L_a, L_b, L_d, platform_width, base_clamp, platform_cla
     return shape, phi, lam, geo, clamps, globals_, chebyshev_grid(n)
 
 
-def stability(phi_nodes, force, L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0,
-              stiffness_ratio=1.0, margin=False, n_modes=1):
+def stability(phi_nodes, force, L_a, L_b, *, L_d, geometry=None, margin=False, n_modes=1):
     """Second-order stability of solved equilibria: the second variation on the constraints' tangent space.
 
     An equilibrium is a strict local minimum of the bending energy
@@ -708,8 +705,10 @@ def stability(phi_nodes, force, L_a, L_b, *, L_d, platform_width=None, base_clam
         ``ForwardResult.force``, 1/mm^2 per unit EI_A.
     L_a, L_b : float or array_like
         The panel lengths solved for, mm (clamps included); broadcast to the poses.
-    L_d, platform_width, base_clamp, platform_clamp, stiffness_ratio
-        The geometry, single numbers, as for :func:`flexpanel.forward_kinematics`.
+    L_d : float
+        mm, as for :func:`flexpanel.forward_kinematics`.
+    geometry : Geometry, optional
+        The geometry solved for (:class:`flexpanel.Geometry`, single numbers).
     margin : bool
         Also return ``mu``.
     n_modes : int
@@ -732,8 +731,7 @@ def stability(phi_nodes, force, L_a, L_b, *, L_d, platform_width=None, base_clam
     >>> print(bool(s["stable"]), int(s["index"]), f"{s['mu'][0] / np.pi**2:.8f}")
     True 0 1.00000000
     """
-    shape, phi, lam, geo, _, globals_, grid = _physical(phi_nodes, L_a, L_b, L_d, platform_width, base_clamp,
-                                                        platform_clamp, stiffness_ratio, force)
+    shape, phi, lam, geo, _, globals_, grid = _physical(phi_nodes, L_a, L_b, L_d, geometry, force)
     index, mu, gradient = stability_index(phi, globals_, lam, geo, grid, margin=margin, n_modes=n_modes)
     out = {"stable": (index == 0).reshape(shape), "index": index.reshape(shape)}
     if margin:
@@ -741,8 +739,7 @@ def stability(phi_nodes, force, L_a, L_b, *, L_d, platform_width=None, base_clam
     return {key: (value[()] if value.ndim == 0 else value) for key, value in out.items()}
 
 
-def contact(phi_nodes, L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, platform_clamp=0.0,
-            n_points=CONTACT_POINTS):
+def contact(phi_nodes, L_a, L_b, *, L_d, geometry=None, n_points=CONTACT_POINTS):
     """Crossings of solved shapes (the model has no contact, so a crossing is not physical).
 
     Classes, each (...) bool, True where the shapes cross:
@@ -773,8 +770,10 @@ def contact(phi_nodes, L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, pl
         ``ForwardResult.phi_nodes``.
     L_a, L_b : float or array_like
         The panel lengths solved for, mm (clamps included).
-    L_d, platform_width, base_clamp, platform_clamp
-        The geometry, single numbers, as for :func:`flexpanel.forward_kinematics`.
+    L_d : float
+        mm, as for :func:`flexpanel.forward_kinematics`.
+    geometry : Geometry, optional
+        The geometry solved for (:class:`flexpanel.Geometry`, single numbers).
     n_points : int
         Samples per panel's elastic part.
 
@@ -783,8 +782,7 @@ def contact(phi_nodes, L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, pl
     dict with ``self``, ``panels``, ``platform`` and ``any``, (...) bool each, and
     ``segment_tests`` (int): how many segment tests (pose x class) ran.
     """
-    shape, phi, lam, _, clamps, _, grid = _physical(phi_nodes, L_a, L_b, L_d, platform_width, base_clamp,
-                                                    platform_clamp, 1.0)
+    shape, phi, lam, _, clamps, _, grid = _physical(phi_nodes, L_a, L_b, L_d, geometry)
     selfc, panels, platform, full = contact_flags(phi, lam, clamps, grid, n_points)
     out = {"self": selfc, "panels": panels, "platform": platform, "any": selfc | panels | platform}
     out = {key: (value.reshape(shape)[()] if not shape else value.reshape(shape)) for key, value in out.items()}
@@ -792,29 +790,27 @@ def contact(phi_nodes, L_a, L_b, *, L_d, platform_width=None, base_clamp=0.0, pl
     return out
 
 
-def panel_polylines(phi_nodes, L_a, L_b, *, L_d, base_clamp=0.0, platform_clamp=0.0, n_points=CONTACT_POINTS):
+def panel_polylines(phi_nodes, L_a, L_b, *, L_d, geometry=None, n_points=CONTACT_POINTS):
     """The panels as :func:`contact` samples them: (..., 2 panels, n_points + 2, 2 = (x, z)), mm.
 
     Point 0 is the roller, point 1 the start of the elastic part, the last point the
     panel's end on the platform (A or B); a zero clamp repeats a point.
     """
-    shape, phi, lam, _, clamps, _, grid = _physical(phi_nodes, L_a, L_b, L_d, None, base_clamp, platform_clamp,
-                                                    1.0)
+    shape, phi, lam, _, clamps, _, grid = _physical(phi_nodes, L_a, L_b, L_d, geometry)
     return (L_d * polylines(phi, lam, clamps, grid, n_points)).reshape(shape + (2, n_points + 2, 2))
 
 
-def bending_energy(phi_nodes, L_a, L_b, *, L_d, base_clamp=0.0, platform_clamp=0.0, stiffness_ratio=1.0):
+def bending_energy(phi_nodes, L_a, L_b, *, L_d, geometry=None):
     """Bending energy of each panel per unit EI_A, E_p = (k_p / 2) int_0^{l_p} phi_p'^2 ds, 1/mm, shape (..., 2).
 
     Exact for the nodal interpolant (Gauss-Legendre quadrature of its derivative squared);
-    k = (1, stiffness_ratio). Multiply by EI_A for the energy.
+    k = (1, geometry.stiffness_ratio). Multiply by EI_A for the energy.
 
     >>> phi = -0.7 * np.broadcast_to(chebyshev_grid(21).nodes, (2, 21))   # constant curvature 0.7 / L
     >>> print(np.round(bending_energy(phi, 300.0, 200.0, L_d=210.0), 8))
     [0.00081667 0.001225  ]
     """
-    shape, phi, lam, geo, _, _, grid = _physical(phi_nodes, L_a, L_b, L_d, None, base_clamp, platform_clamp,
-                                                 stiffness_ratio)
+    shape, phi, lam, geo, _, _, grid = _physical(phi_nodes, L_a, L_b, L_d, geometry)
     Q = _gauss_matrices(grid.n_nodes)[2]
     derivative = phi @ Q.T
     k = np.stack([np.ones(lam.shape[0]), geo[:, 2]], axis=1)
@@ -872,14 +868,16 @@ def fold_partner_start(lam, det, band=PARTNER_BAND):
     return search, start
 
 
-def range_is_unique(L_a_range, L_b_range, *, L_d, base_clamp=0.0, platform_clamp=0.0, band=PARTNER_BAND):
-    """Whether position-only IK is unique on the primary branch for lengths in a box (platform width L_d).
+def range_is_unique(L_a_range, L_b_range, *, L_d, geometry=None, band=PARTNER_BAND):
+    """Whether position-only IK is unique on the primary branch for lengths in a box (the fold table's geometry).
 
     The fold |theta| = theta_f(lambda_s) rises with lambda_s, so over a box
     [a0, a1] x [b0, b1] the largest |theta| / theta_f is at a corner (a1, b0) or (a0, b1).
     The box is free of the fold and of its partner band if |theta| <= band theta_f at both
     corners (every two-solution target of [50, 800]^2 mm had |theta| >= 0.71 theta_f on the
-    near side). False when a corner is outside the fold table (not verified).
+    near side). False when a corner is outside the fold table (not verified). Of the
+    ``geometry`` (:class:`flexpanel.Geometry`) only the clamps enter: the table is that of
+    platform width L_d and equal stiffnesses.
 
     >>> range_is_unique((150.0, 400.0), (150.0, 400.0), L_d=210.0)       # the paper's range
     True
@@ -888,8 +886,8 @@ def range_is_unique(L_a_range, L_b_range, *, L_d, base_clamp=0.0, platform_clamp
     """
     L_d = positive_scalar("L_d", L_d, "mm")
     (a0, a1), (b0, b1) = (positive_array("L_a_range", L_a_range, "mm"), positive_array("L_b_range", L_b_range, "mm"))
-    clamps = float(nonnegative_array("base_clamp", base_clamp, "mm")) + float(
-        nonnegative_array("platform_clamp", platform_clamp, "mm"))
+    _, base, tip, _ = single_numbers(geometry, L_d)
+    clamps = base + tip
     corners = (np.array([[a1, b0], [a0, b1]], dtype=float) - clamps) / L_d
     theta = np.abs(corners[:, 0] - corners[:, 1])
     fold = position_fold_theta(corners.min(axis=1))

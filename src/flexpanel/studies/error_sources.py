@@ -23,7 +23,7 @@ from ..equilibrium.forward import forward_kinematics
 __all__ = ["ik_error_sources"]
 
 
-def ik_error_sources(table1, *, k, L_d, **geometry):
+def ik_error_sources(table1, *, k, L_d, geometry=None):
     """Per Table 1 pose: IK vs measurement, IK vs model, and model vs measurement.
 
     Parameters
@@ -35,9 +35,8 @@ def ik_error_sources(table1, *, k, L_d, **geometry):
     L_d : float, keyword-only
         Panel separation (mm), > 0.
 
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -67,7 +66,7 @@ def ik_error_sources(table1, *, k, L_d, **geometry):
     -1.60 = -2.02 + +0.42 %
     """
     L_a, L_b, x_M, z_M, beta = pose_arrays(table1)
-    model = forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
+    model = forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
     if not np.all(model.success):
         raise ValueError(f"forward_kinematics failed for Table 1 inputs: {model.message}")
     measured_a, measured_b = ik_percent_errors(x_M, z_M, beta, L_a, L_b, k=k, L_d=L_d)

@@ -20,12 +20,13 @@ says whether k is a constant and what it depends on:
 - :func:`k_model_table`: the result table (``figures/k_model.csv``), rows labelled by
   the ``K_*`` constants below.
 
-EI itself cancels from the model's equations; only the ratio EI_B / EI_A and the
-geometry (``platform_width``, ``base_clamp``, ``platform_clamp``) enter. k is in mm/rad.
+EI itself cancels from the model's equations; only the ratio EI_B / EI_A and the rest of
+the geometry (:class:`flexpanel.Geometry`: platform width, clamps) enter. k is in mm/rad.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,8 @@ from .._checks import (broadcast_shape, count, flag, one_dimensional, positive_a
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.k import MM_PER_RAD_TO_MM_PER_DEG, fit_k, k_by_series, k_standard_error
 from ..data import pose_arrays
-from ..equilibrium.forward import GEOMETRY_PARAMETERS, forward_kinematics
+from ..equilibrium.forward import forward_kinematics
+from ..equilibrium.geometry import IDEALISED, Geometry, as_geometry
 from .model_ik import fit_k_beta
 
 __all__ = [
@@ -72,19 +74,18 @@ STRAIGHT_BETA = 1e-10
 
 
 def _geometry(geometry, *, varied=()):
-    """The geometry keywords of :func:`flexpanel.forward_kinematics`; TypeError naming any other (or a varied one)."""
-    unknown = sorted(set(geometry) - set(GEOMETRY_PARAMETERS))
-    if unknown:
-        raise TypeError(f"unknown geometry parameter(s) {unknown}; known: {list(GEOMETRY_PARAMETERS)}")
-    fixed = sorted(set(geometry) & set(varied))
-    if fixed:
-        raise TypeError(f"{fixed[0]} is varied by this function and cannot be given as a geometry parameter")
+    """The ``geometry`` argument as a Geometry; TypeError if it sets a parameter this function varies."""
+    geometry = as_geometry(geometry)
+    for name in varied:
+        if not np.array_equal(getattr(geometry, name), getattr(IDEALISED, name)):
+            raise TypeError(f"{name} is varied by this function and cannot be given in the geometry; got "
+                            f"{name} = {getattr(geometry, name)!r}")
     return geometry
 
 
 def _solve(L_a, L_b, L_d, geometry, *, jacobian=False):
     """The forward model at (L_a, L_b); ValueError naming the first pose that is not a physical one (status != 0)."""
-    pose = forward_kinematics(L_a, L_b, L_d=L_d, jacobian=jacobian, **geometry)
+    pose = forward_kinematics(L_a, L_b, L_d=L_d, jacobian=jacobian, geometry=geometry)
     refuse_where("the forward model has no physical pose (see forward_kinematics' status)", ~np.asarray(pose.success),
                  L_a=L_a, L_b=L_b)
     return pose
@@ -105,7 +106,7 @@ def _slope(L, L_d, geometry):
 
 # ---- ΔL / β of the model (Eq 20 with the pose of Eqs 1-10) ----------------------------------------------
 
-def small_bend_k(L, *, L_d, **geometry):
+def small_bend_k(L, *, L_d, geometry=None):
     """The small-bend limit of the model's ΔL/β at L_a = L_b = L: the slope dΔL/dβ there (Eq 20).
 
     Along L_a = L + δ/2, L_b = L - δ/2 the limit of δ / β(δ) at δ = 0 is
@@ -120,9 +121,8 @@ def small_bend_k(L, *, L_d, **geometry):
         The common panel length, mm, > 0.
     L_d : float, keyword-only
         Roller separation C-D, mm.
-    **geometry
-        ``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio`` of
-        :func:`flexpanel.forward_kinematics`.
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`); default the paper's robot.
 
     Returns
     -------
@@ -134,7 +134,9 @@ def small_bend_k(L, *, L_d, **geometry):
     With the platform as wide as the rollers' separation the limit is L_d, for panels
     of any stiffness ratio:
 
-    >>> print(" ".join(f"{k:.6f}" for k in small_bend_k([150.0, 400.0], L_d=210.0, stiffness_ratio=2.0)))
+    >>> from flexpanel import Geometry
+    >>> stiffer_b = Geometry(stiffness_ratio=2.0)
+    >>> print(" ".join(f"{k:.6f}" for k in small_bend_k([150.0, 400.0], L_d=210.0, geometry=stiffer_b)))
     210.000000 210.000000
     """
     L = positive_array("L", L, "mm")
@@ -144,7 +146,8 @@ def small_bend_k(L, *, L_d, **geometry):
 
 def _model_ratio(L_a, L_b, L_d, geometry):
     """β (rad) and ΔL/β (mm/rad) of the model, broadcast; the small-bend limit where L_a = L_b."""
-    shape = broadcast_shape(L_a=L_a, L_b=L_b, **geometry)
+    shape = broadcast_shape(L_a=L_a, L_b=L_b, **{name: value for name, value in geometry.as_dict().items()
+                                                 if value is not None})
     L_a, L_b = np.broadcast_to(L_a, shape), np.broadcast_to(L_b, shape)
     beta = np.array(_solve(L_a, L_b, L_d, geometry).beta, dtype=float, ndmin=1).reshape(shape)
     delta_L = L_a - L_b
@@ -154,7 +157,8 @@ def _model_ratio(L_a, L_b, L_d, geometry):
         k[~equal] = delta_L[~equal] / beta[~equal]  # Eq 20 read as k = ΔL / β
     refuse_where("the model's β is 0 at ΔL != 0 (ΔL/β is infinite)", ~equal & (beta == 0), L_a=L_a, L_b=L_b)
     if equal.any():
-        local = {name: np.broadcast_to(value, shape)[equal] for name, value in geometry.items()}
+        local = Geometry(**{name: value if value is None else np.broadcast_to(value, shape)[equal]
+                            for name, value in geometry.as_dict().items()})
         slope, beta_equal = _slope(L_a[equal], L_d, local)
         refuse_where("ΔL/β has no limit at L_a = L_b: the equal-length pose is tilted (beta != 0; unequal "
                      "stiffnesses with platform_width != L_d), so Eq 20 needs an intercept",
@@ -163,7 +167,7 @@ def _model_ratio(L_a, L_b, L_d, geometry):
     return beta, k
 
 
-def model_k(L_a, L_b, *, L_d, **geometry):
+def model_k(L_a, L_b, *, L_d, geometry=None):
     """ΔL/β of the equilibrium model: the k of Eq 20 that each pair of lengths implies.
 
     Parameters
@@ -173,10 +177,10 @@ def model_k(L_a, L_b, *, L_d, **geometry):
         Where L_a = L_b the ratio is 0/0 and :func:`small_bend_k` is returned.
     L_d : float, keyword-only
         Roller separation C-D, mm.
-    **geometry
-        ``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``
-        (EI_B / EI_A) of :func:`flexpanel.forward_kinematics`; the defaults are the
-        paper's robot (equal panels, no clamps, platform width L_d).
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`, its values numbers or arrays
+        broadcast with the lengths); default the paper's robot (equal panels, no clamps,
+        platform width L_d).
 
     Returns
     -------
@@ -186,7 +190,7 @@ def model_k(L_a, L_b, *, L_d, **geometry):
     Raises
     ------
     TypeError
-        For a geometry keyword the forward model does not know.
+        For a ``geometry`` that is not a :class:`flexpanel.Geometry`.
     ValueError
         Naming the input: a length or parameter out of its range, a pose that does
         not converge, or L_a = L_b where the equal-length pose is tilted.
@@ -234,7 +238,7 @@ def _curve_frame(short, direction, L_a, L_b, beta, k):
                          "delta_L": L_a - L_b, "beta_deg": np.degrees(beta), "k_mm_per_rad": k})
 
 
-def k_over_workspace(L_short, *, L_max, L_d, n_points=26, both_directions=True, **geometry):
+def k_over_workspace(L_short, *, L_max, L_d, n_points=26, both_directions=True, geometry=None):
     """The model's ΔL/β against β along lines of constant shorter panel, up to the longest length (one batch).
 
     For each value s of ``L_short`` the longer panel runs from s to ``L_max``: with
@@ -254,8 +258,8 @@ def k_over_workspace(L_short, *, L_max, L_d, n_points=26, both_directions=True, 
         Lengths per line (the first is L_a = L_b: the small-bend limit).
     both_directions : bool
         Also the mirror images (direction -1).
-    **geometry
-        As :func:`model_k`.
+    geometry : Geometry, optional
+        As :func:`model_k`, single numbers (one geometry per sweep).
 
     Returns
     -------
@@ -276,14 +280,14 @@ def k_over_workspace(L_short, *, L_max, L_d, n_points=26, both_directions=True, 
     """
     L_d = positive_scalar("L_d", L_d, "mm")
     geometry = _geometry(geometry)
-    for name, value in geometry.items():
+    for name, value in geometry.as_dict().items():
         if np.ndim(value):
             raise TypeError(f"{name} must be a single number here (one geometry per sweep)")
     short, direction, L_a, L_b = _sweep(L_short, L_max, n_points, both_directions)
     return _curve_frame(short, direction, L_a, L_b, *_model_ratio(L_a, L_b, L_d, geometry))
 
 
-def k_vs_stiffness_ratio(ratios, L_short, *, L_max, L_d, n_points=26, **geometry):
+def k_vs_stiffness_ratio(ratios, L_short, *, L_max, L_d, n_points=26, geometry=None):
     """:func:`k_over_workspace` (both directions) for each stiffness ratio EI_B / EI_A, in one batch.
 
     Exchanging the panels and inverting the ratio is the mirror image: (L_a, L_b, r)
@@ -295,8 +299,9 @@ def k_vs_stiffness_ratio(ratios, L_short, *, L_max, L_d, n_points=26, **geometry
         EI_B / EI_A values, > 0.
     L_short, L_max, L_d, n_points
         As :func:`k_over_workspace`.
-    **geometry
-        ``platform_width``, ``base_clamp``, ``platform_clamp`` (not ``stiffness_ratio``).
+    geometry : Geometry, optional
+        The platform width and the clamps (:class:`flexpanel.Geometry`; its stiffness
+        ratio must be the default, 1: the ratios are varied here).
 
     Returns
     -------
@@ -322,14 +327,14 @@ def k_vs_stiffness_ratio(ratios, L_short, *, L_max, L_d, n_points=26, **geometry
     short, direction, L_a, L_b = _sweep(L_short, L_max, n_points, True)
     ratio = np.repeat(ratios, short.size)
     short, direction, L_a, L_b = (np.tile(part, ratios.size) for part in (short, direction, L_a, L_b))
-    beta, k = _model_ratio(L_a, L_b, L_d, {**geometry, "stiffness_ratio": ratio})
+    beta, k = _model_ratio(L_a, L_b, L_d, dataclasses.replace(geometry, stiffness_ratio=ratio))
     return pd.concat([pd.DataFrame({"stiffness_ratio": ratio}), _curve_frame(short, direction, L_a, L_b, beta, k)],
                      axis=1)
 
 
 # ---- the model at Table 1's commanded lengths -------------------------------------------------------------
 
-def model_k_at_poses(poses, *, L_d, **geometry):
+def model_k_at_poses(poses, *, L_d, geometry=None):
     """The measured ΔL/β of each pose next to the model's at the same commanded lengths.
 
     Parameters
@@ -337,7 +342,7 @@ def model_k_at_poses(poses, *, L_d, **geometry):
     poses : pandas.DataFrame
         ``series``, ``L_a``, ``L_b`` (mm) and ``beta_deg``, as :func:`flexpanel.load_table1`.
     L_d : float, keyword-only
-    **geometry
+    geometry : Geometry, optional
         As :func:`model_k`.
 
     Returns
@@ -366,7 +371,7 @@ def model_k_at_poses(poses, *, L_d, **geometry):
     })
 
 
-def model_k_fit(poses, *, L_d, **geometry):
+def model_k_fit(poses, *, L_d, geometry=None):
     """The model's k of Eq 20 fitted through the origin at the poses' commanded lengths (as fit_k on the data).
 
     :func:`flexpanel.fit_k` on the model's (ΔL, β) at the poses' (L_a, L_b): the k a
@@ -383,7 +388,7 @@ def model_k_fit(poses, *, L_d, **geometry):
     return fit_k(L_a - L_b, beta)
 
 
-def model_k_by_series(poses, *, L_d, **geometry):
+def model_k_by_series(poses, *, L_d, geometry=None):
     """:func:`flexpanel.backbone.k.k_by_series` of the data next to the model's fit per series.
 
     The standard error of a series' k uses the residual scatter of all poses about
@@ -497,7 +502,7 @@ def fit_k_growth(delta_L, beta):
 
 # ---- the result table ------------------------------------------------------------------------------------
 
-def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
+def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, geometry=None):
     """The data's k, the constant-curvature k and the model's k at Table 1's inputs (``figures/k_model.csv``).
 
     Parameters
@@ -509,8 +514,9 @@ def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
     stiffness_ratios : sequence of float
         EI_B / EI_A of the stiffness rows (default :data:`STIFFNESS_RATIOS`), each
         labelled by :data:`K_STIFFNESS` (or the same text for another ratio).
-    **geometry
-        ``platform_width``, ``base_clamp``, ``platform_clamp`` for every model row.
+    geometry : Geometry, optional
+        The platform width and the clamps for every model row (its stiffness ratio
+        must be the default, 1: the rows set their own).
 
     Returns
     -------
@@ -564,7 +570,7 @@ def k_model_table(poses, *, L_d, stiffness_ratios=STIFFNESS_RATIOS, **geometry):
     rows += [(label, nan, nan, nan if label == K_DATA_GROWTH else 1.0, nan, fit.k0) for label, fit in growth.items()]
     largest = int(np.argmax(np.abs(delta_L)))
     beta_r, k_r = _model_ratio(np.full(ratios.size, L_a[largest]), np.full(ratios.size, L_b[largest]), L_d,
-                               {**geometry, "stiffness_ratio": ratios})
+                               dataclasses.replace(geometry, stiffness_ratio=ratios))
     for ratio, beta_i, k_i in zip(ratios, beta_r, k_r):
         rows.append((_stiffness_label(float(ratio)),
                      L_a[largest], L_b[largest], float(ratio), np.degrees(beta_i), k_i))

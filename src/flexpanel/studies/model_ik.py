@@ -20,7 +20,7 @@ the leave-one-out length error of the model's exact IK.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -71,7 +71,7 @@ def loo_model_ik(poses, fit, *, L_d, objective, start=None):
         others = calibrate(poses.drop(index=poses.index[i]), L_d=L_d, fit=fit, objective=objective,
                            leave_one_out=False, start=start)
         parameters.append({name: float(others.parameters[name]) for name in fit})
-        errors[i] = ik_length_errors(poses.iloc[[i]], others.parameters, L_d=L_d)[0]
+        errors[i] = ik_length_errors(poses.iloc[[i]], others.geometry, L_d=L_d)[0]
     return errors, parameters
 
 
@@ -126,7 +126,7 @@ def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES,
         if objective == "pose":
             row["fit_max"], row["fit_rms"] = _pose_score(result.residuals, L_d / 2)
         else:
-            row["fit_max"], row["fit_rms"] = _score(ik_length_errors(poses, result.parameters, L_d=L_d))
+            row["fit_max"], row["fit_rms"] = _score(ik_length_errors(poses, result.geometry, L_d=L_d))
         row["loo_max"] = row["loo_rms"] = np.nan
         if identifiable:
             start = {name: result.parameters[name] for name in fit}
@@ -135,7 +135,7 @@ def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES,
                 row["loo_max"], row["loo_rms"] = _pose_score(loo, L_d / 2)
                 if details:
                     refits = [{name: float(loo.loc[i, name]) for name in fit} for i in loo.index]
-                    ik_errors = np.concatenate([ik_length_errors(poses.iloc[[i]], {**result.parameters, **refit},
+                    ik_errors = np.concatenate([ik_length_errors(poses.iloc[[i]], replace(result.geometry, **refit),
                                                                  L_d=L_d) for i, refit in enumerate(refits)])
                     kept[row["parameters"]] = (result, ik_errors, refits)
             else:
@@ -326,7 +326,7 @@ def calibration_table(poses, *, L_d, pose_fit, ik_fit, refits=None):
     for objective, fit in (("pose", pose_fit), ("ik_lengths", ik_fit)):
         result, _, parameters = refits[objective]
         # Leave-one-out: each pose by the forward model with the geometry fitted to the other poses.
-        predicted = np.concatenate([pose_errors(poses.iloc[[i]], {**result.parameters, **refit}, L_d=L_d)[0]
+        predicted = np.concatenate([pose_errors(poses.iloc[[i]], replace(result.geometry, **refit), L_d=L_d)[0]
                                     for i, refit in enumerate(parameters)])
         summary = pd.concat([result.summary, pose_error_summary({"leave-one-out": predicted})])
         described = ", ".join(f"{name} {result.parameters[name]:.4g} +- {result.standard_errors[name]:.2g}"

@@ -91,7 +91,7 @@ def line_points(start, end, n_points):
     return start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1])
 
 
-def track_path(exact_L_a, exact_L_b, *, k, L_d, shapes=False, **geometry):
+def track_path(exact_L_a, exact_L_b, *, k, L_d, shapes=False, geometry=None):
     """Target poses from exact lengths, closed-form IK lengths for them, and the poses those reach.
 
     Parameters
@@ -107,9 +107,8 @@ def track_path(exact_L_a, exact_L_b, *, k, L_d, shapes=False, **geometry):
         Passed to :func:`flexpanel.forward_kinematics` for the reached poses (for
         drawing the panels).
 
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -131,11 +130,11 @@ def track_path(exact_L_a, exact_L_b, *, k, L_d, shapes=False, **geometry):
     exact_L_a, exact_L_b = positive_array("exact_L_a", exact_L_a, "mm"), positive_array("exact_L_b", exact_L_b, "mm")
     if exact_L_a.ndim != 1 or exact_L_a.shape != exact_L_b.shape:
         raise ValueError(f"exact_L_a and exact_L_b must be 1-d of one length; got shapes {exact_L_a.shape} and {exact_L_b.shape}")
-    target = forward_kinematics(exact_L_a, exact_L_b, L_d=L_d, **geometry)
+    target = forward_kinematics(exact_L_a, exact_L_b, L_d=L_d, geometry=geometry)
     if not target.success.all():
         raise ValueError(f"forward_kinematics failed on the exact lengths: {target.message}")
     ik_L_a, ik_L_b = inverse_kinematics(target.x_M, target.z_M, target.beta, k=k, L_d=L_d)  # Eqs 18-22
-    reached = forward_kinematics(ik_L_a, ik_L_b, L_d=L_d, shapes=shapes, **geometry)
+    reached = forward_kinematics(ik_L_a, ik_L_b, L_d=L_d, shapes=shapes, geometry=geometry)
     if not reached.success.all():
         raise ValueError(f"forward_kinematics failed on the IK lengths: {reached.message}")
     return TrackedPath(
@@ -147,7 +146,7 @@ def track_path(exact_L_a, exact_L_b, *, k, L_d, shapes=False, **geometry):
     )
 
 
-def straight_midpoint_path(start_lengths, end_lengths, n_points, *, k, L_d, shapes=True, **geometry):
+def straight_midpoint_path(start_lengths, end_lengths, n_points, *, k, L_d, shapes=True, geometry=None):
     """A straight line of the midpoint between the model's poses at two pairs of lengths, tracked by the closed form.
 
     The line's ends are the forward model's midpoints for ``start_lengths`` and
@@ -157,9 +156,8 @@ def straight_midpoint_path(start_lengths, end_lengths, n_points, *, k, L_d, shap
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -175,9 +173,9 @@ def straight_midpoint_path(start_lengths, end_lengths, n_points, *, k, L_d, shap
     ValueError
         If the numerical IK fails at a point of the line.
     """
-    ends = forward_kinematics(*np.transpose([start_lengths, end_lengths]), L_d=L_d, **geometry)
+    ends = forward_kinematics(*np.transpose([start_lengths, end_lengths]), L_d=L_d, geometry=geometry)
     line_x, line_z = line_points((ends.x_M[0], ends.z_M[0]), (ends.x_M[1], ends.z_M[1]), n_points)
-    solved = inverse_kinematics_numerical(line_x, line_z, None, L_d=L_d, **geometry)
+    solved = inverse_kinematics_numerical(line_x, line_z, None, L_d=L_d, geometry=geometry)
     if not np.all(solved.success):
         raise ValueError(f"the numerical IK failed on the line: {solved.message}")
     path = track_path(solved.L_a, solved.L_b, k=k, L_d=L_d, shapes=shapes)

@@ -22,7 +22,7 @@ from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 __all__ = ["reachable_surface", "off_surface", "ik_requests"]
 
 
-def reachable_surface(lengths_a, lengths_b, *, L_d, **geometry):
+def reachable_surface(lengths_a, lengths_b, *, L_d, geometry=None):
     """The equilibrium poses over a grid of panel lengths (one batched forward solve).
 
     Parameters
@@ -32,9 +32,8 @@ def reachable_surface(lengths_a, lengths_b, *, L_d, **geometry):
     L_d : float
         Distance C–D (mm).
 
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -52,11 +51,11 @@ def reachable_surface(lengths_a, lengths_b, *, L_d, **geometry):
     lines = [one_dimensional(name, positive_array(name, v, "mm"))
              for name, v in (("lengths_a", lengths_a), ("lengths_b", lengths_b))]
     L_a, L_b = np.meshgrid(*lines, indexing="ij")
-    r = forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
+    r = forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
     return {"L_a": L_a, "L_b": L_b, "x_M": r.x_M, "z_M": r.z_M, "beta": r.beta, "success": r.success}
 
 
-def off_surface(poses, *, L_d, **geometry):
+def off_surface(poses, *, L_d, geometry=None):
     """How far each measured pose lies off the reachable surface, along beta.
 
     The position-only numerical IK finds the lengths whose equilibrium puts the midpoint
@@ -64,9 +63,8 @@ def off_surface(poses, *, L_d, **geometry):
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -79,7 +77,7 @@ def off_surface(poses, *, L_d, **geometry):
         the numerical IK's result.
     """
     p = pose_arrays(poses)
-    fit = inverse_kinematics_numerical(p.x_M, p.z_M, None, L_d=L_d, **geometry)
+    fit = inverse_kinematics_numerical(p.x_M, p.z_M, None, L_d=L_d, geometry=geometry)
     table = pd.DataFrame({
         "L_a": p.L_a, "L_b": p.L_b, "L_a_fit": fit.L_a, "L_b_fit": fit.L_b,
         "beta_meas_deg": poses["beta_deg"].to_numpy(float), "beta_surface_deg": np.degrees(fit.beta), "fit_ok": fit.success,
@@ -90,7 +88,7 @@ def off_surface(poses, *, L_d, **geometry):
     return table, fit
 
 
-def ik_requests(poses, off, *, k, L_d, **geometry):
+def ik_requests(poses, off, *, k, L_d, geometry=None):
     """Two inverse kinematics handed the measured poses as requests, judged by the equilibrium model.
 
     The paper's simplified IK (Eqs 18-22, with ``k``) and the model's position-only IK
@@ -99,9 +97,8 @@ def ik_requests(poses, off, *, k, L_d, **geometry):
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -113,7 +110,7 @@ def ik_requests(poses, off, *, k, L_d, **geometry):
     """
     p = pose_arrays(poses)
     L_a_ik, L_b_ik = inverse_kinematics(p.x_M, p.z_M, p.beta, k=k, L_d=L_d)
-    reached = forward_kinematics(L_a_ik, L_b_ik, L_d=L_d, **geometry)
+    reached = forward_kinematics(L_a_ik, L_b_ik, L_d=L_d, geometry=geometry)
     return pd.DataFrame({
         "L_a": p.L_a, "L_b": p.L_b,
         "paper_IK_dpos_mm": np.hypot(reached.x_M - p.x_M, reached.z_M - p.z_M),

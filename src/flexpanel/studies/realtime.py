@@ -81,14 +81,13 @@ def sample_poses(n, *, L_d, seed=6):
     return constant_curvature_pose(lengths[0], lengths[1], L_d=L_d)
 
 
-def model_grid(*, L_d, step=10.0, **geometry):
+def model_grid(*, L_d, step=10.0, geometry=None):
     """Poses of the forward model on a grid of lengths in [150, 400] mm (both bending directions).
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -101,7 +100,7 @@ def model_grid(*, L_d, step=10.0, **geometry):
     step = positive_scalar("step", step, "mm")
     lengths = np.arange(150.0, 400.0 + step / 2, step)
     L_a, L_b = np.meshgrid(lengths, lengths, indexing="ij")
-    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
 
 
 def line_in_lengths(L_a):
@@ -113,16 +112,15 @@ def line_in_lengths(L_a):
     return 200.0 + (np.asarray(L_a, dtype=float) - 250.0) / 3
 
 
-def model_path(*, L_d, step=0.1, **geometry):
+def model_path(*, L_d, step=0.1, geometry=None):
     """Model poses along a straight path in (L_a, L_b), from (250, 200) to (300, 216.7) mm, ``step`` mm of L_a apart.
 
     A 1 kHz loop moving a panel at 100 mm/s advances 0.1 mm per cycle.
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -134,10 +132,10 @@ def model_path(*, L_d, step=0.1, **geometry):
     """
     L_a = np.arange(250.0, 300.0, positive_scalar("step", step, "mm"))
     L_b = line_in_lengths(L_a)
-    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
 
 
-def model_trajectory(*, L_d, step=1.0, **geometry):
+def model_trajectory(*, L_d, step=1.0, geometry=None):
     """Model poses along a path in lengths, (250, 200) to (350, 233.3) mm, whose midpoint moves ``step`` mm per pose.
 
     The lengths move along a straight line; the path is resampled so that the target
@@ -146,9 +144,8 @@ def model_trajectory(*, L_d, step=1.0, **geometry):
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -161,11 +158,11 @@ def model_trajectory(*, L_d, step=1.0, **geometry):
     step = positive_scalar("step", step, "mm")
     L_a = np.linspace(250.0, 350.0, 2001)
     L_b = line_in_lengths(L_a)
-    fine = forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
+    fine = forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
     travelled = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(fine.x_M), np.diff(fine.z_M)))])
     at = np.arange(0.0, travelled[-1], step)
     L_a, L_b = np.interp(at, travelled, L_a), np.interp(at, travelled, L_b)
-    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, **geometry)
+    return L_a, L_b, forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
 
 
 def midpoint_line(n, *, step=1.0, start=(220.0, -140.0), direction=(0.8, -0.6)):
@@ -181,7 +178,7 @@ def midpoint_line(n, *, step=1.0, start=(220.0, -140.0), direction=(0.8, -0.6)):
     return (start[0] + along * unit[0]).tolist(), (start[1] + along * unit[1]).tolist()
 
 
-def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9, **geometry):
+def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9, geometry=None):
     """The numerical IK pose after pose, each started from the previous solution (as a controller would).
 
     ``beta`` None fits the position only. Give Python floats (``.tolist()``) for a
@@ -189,9 +186,8 @@ def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9, **geometry):
 
     Parameters
     ----------
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -201,12 +197,12 @@ def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9, **geometry):
     results, previous = [], None
     for i, target in enumerate(zip(x_M, z_M)):
         angle = None if beta is None else beta[i]
-        previous = inverse_kinematics_numerical(*target, angle, L_d=L_d, initial=previous, xtol=xtol, **geometry)
+        previous = inverse_kinematics_numerical(*target, angle, L_d=L_d, initial=previous, xtol=xtol, geometry=geometry)
         results.append(previous)
     return results
 
 
-def closed_form_vs_numerical(x_M, z_M, beta, *, k, L_d, **geometry):
+def closed_form_vs_numerical(x_M, z_M, beta, *, k, L_d, geometry=None):
     """Lengths from the closed form and from the numerical IK for each target pose, and their gaps.
 
     Parameters
@@ -218,9 +214,8 @@ def closed_form_vs_numerical(x_M, z_M, beta, *, k, L_d, **geometry):
     L_d : float
         Panel separation (mm).
 
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -234,7 +229,7 @@ def closed_form_vs_numerical(x_M, z_M, beta, *, k, L_d, **geometry):
     """
     x_M, z_M, beta = (real_array(name, value) for name, value in (("x_M", x_M), ("z_M", z_M), ("beta", beta)))
     closed_a, closed_b = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
-    numerical = inverse_kinematics_numerical(x_M, z_M, beta, L_d=L_d, **geometry)
+    numerical = inverse_kinematics_numerical(x_M, z_M, beta, L_d=L_d, geometry=geometry)
     return pd.DataFrame({
         "L_a_closed": closed_a, "L_b_closed": closed_b,
         "L_a_numerical": numerical.L_a, "L_b_numerical": numerical.L_b,

@@ -112,7 +112,7 @@ def convergence_study(L_a, L_b, *, L_d, node_counts=tuple(range(5, 34, 2)), refe
     return pd.DataFrame(rows).set_index("nodes")
 
 
-def fk_vs_table1(poses, *, L_d, forward=None, **geometry):
+def fk_vs_table1(poses, *, L_d, forward=None, geometry=None):
     """The 15 measured poses against the equilibrium model and the constant-curvature model (``figures/fk_vs_table1.csv``).
 
     Parameters
@@ -123,9 +123,8 @@ def fk_vs_table1(poses, *, L_d, forward=None, **geometry):
     forward : ForwardResult, optional
         The model at the poses' lengths, if already solved.
 
-    **geometry
-        The robot's geometry, passed on to :func:`flexpanel.forward_kinematics`
-        (``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``);
+    geometry : Geometry, optional
+        The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
 
     Returns
@@ -137,7 +136,7 @@ def fk_vs_table1(poses, *, L_d, forward=None, **geometry):
         ``cc_*`` for the constant-curvature model; ``fk_minus_cc_position`` (mm).
     """
     p = pose_arrays(poses)
-    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, **geometry) if forward is None else forward
+    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, geometry=geometry) if forward is None else forward
     cc_x, cc_z, cc_beta = constant_curvature_pose(p.L_a, p.L_b, L_d=L_d)
     beta_deg = np.degrees(p.beta)
     return pd.DataFrame({

@@ -102,11 +102,12 @@ def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
     ----------
     forward : ForwardResult
         Solved with shapes and the given geometry (arrays of poses; ``i`` picks one).
-    geometry : dict
-        ``platform_width``, ``base_clamp``, ``platform_clamp``, ``stiffness_ratio``.
+    geometry : Geometry
+        The geometry solved for (:class:`flexpanel.Geometry`, single numbers).
     """
     draw_pose(ax, forward, i, color)
-    base, tip = geometry["base_clamp"], geometry["platform_clamp"]
+    geometry = geometry.resolved(L_d)
+    base, tip = geometry.base_clamp, geometry.platform_clamp
     beta = float(np.ravel(forward.beta)[i])
     A, B = forward.A[i], forward.B[i]
     M = (A + B) / 2
@@ -132,11 +133,11 @@ def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
     ax.annotate("$M = (x_M, z_M)$", M, xytext=(-8, -4), ha="right", **small)
     ax.plot([M[0], M[0]], [M[1], M[1] + 70], ":", color="0.35", lw=0.8)  # the z direction through M
     ax.annotate(r"$\beta$", M + 55 * np.array([np.sin(beta / 2), np.cos(beta / 2)]), xytext=(3, 0), **small)
-    ax.annotate(f"platform width $|AB|$ = {geometry['platform_width']:.0f} mm", (M + A) / 2, xytext=(10, 0),
+    ax.annotate(f"platform width $|AB|$ = {geometry.platform_width:.0f} mm", (M + A) / 2, xytext=(10, 0),
                 va="center", **small)
     ax.annotate(f"clamp at the rollers, {base:.0f} mm", (base / 2, 0.0), xytext=(2, 10), **small)
     ax.annotate(f"clamp at the platform, {tip:.0f} mm", tuple(A), xytext=(-20, 16), ha="right", **small)
-    ax.text(0.0, 0.0, f"stiffness ratio $EI_B/EI_A$ = {geometry['stiffness_ratio']:g}\n"
+    ax.text(0.0, 0.0, f"stiffness ratio $EI_B/EI_A$ = {geometry.stiffness_ratio:g}\n"
             "panel A solid, panel B dashed", transform=ax.transAxes, fontsize=8, va="bottom")
     ends = np.array([A, B])
     ax.set(xlim=(-75, ends[:, 0].max() + 150), ylim=(min(ends[:, 1].min(), -L_d) - 35, 75), aspect="equal")
