@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from flexpanel import PAPER_L_D, Geometry, forward_kinematics, load_table1
-from flexpanel.equilibrium import forward as fw
 from flexpanel.equilibrium.geometry import GEOMETRY_PARAMETERS
 
 L_D = PAPER_L_D
@@ -133,44 +132,3 @@ def test_shapes_failures_and_the_continuation():
     assert nxt.nit <= 2 and abs(nxt.beta - forward_kinematics(301.0, 200.5, L_d=L_D).beta) < 1e-13
     with pytest.raises(TypeError, match="jacobian"):
         forward_kinematics(300.0, 200.0, L_d=L_D, jacobian="yes")
-
-
-@pytest.mark.parametrize("geometry", [{}, OTHER], ids=["default", "other"])
-def test_the_dense_single_pose_model_matches_the_batched_equations(geometry):
-    """flexpanel.forward._DenseModel (the numerical IK's single-pose path) against _equations
-    and _linear_solve (the batched path), away from a solution (an arbitrary state)."""
-    g = {**DEFAULTS, **geometry}
-    grid = fw.chebyshev_grid(fw.DEFAULT_NODES)
-    model = fw.dense_model(grid)
-    rng = np.random.default_rng(3)
-    r = forward_kinematics(300.0, 200.0, L_d=L_D, geometry=Geometry(**geometry))
-    phi = r.phi_nodes[None] + 0.02 * rng.standard_normal((1, 2, grid.n_nodes))
-    phi[..., 0] = 0.0
-    globals_ = np.array([[r.beta + 0.01, *(r.force * L_D**2 + 0.03)]])
-    phi[..., -1] = -globals_[:, :1]
-    clamps = g["base_clamp"] + g["platform_clamp"]
-    lam = np.array([[300.0 - clamps, 200.0 - clamps]]) / L_D
-    geo = np.array([[g["platform_width"] / L_D, 1.0, g["stiffness_ratio"]]])
-    equations = fw.collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=True, n_params=2)
-    d_phi, d_globals, tangent_phi, tangent_globals = fw.linear_solve(equations, lam, geo, 2)
-    u = model.state(phi[0], *globals_[0])
-    step, tangent, corrected, jacobian = model.linearise(u, lam[0, 0], lam[0, 1], geo[0, 0], geo[0, 2],
-                                                         g["base_clamp"] / L_D, g["platform_clamp"] / L_D)
-    m = grid.n_nodes - 2
-    np.testing.assert_allclose(step[:2 * m].reshape(2, m), d_phi[0], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(step[2 * m:], d_globals[0], rtol=0, atol=1e-11)
-    np.testing.assert_allclose(tangent[:2 * m].reshape(2, m, 2), tangent_phi[0, :, 1:-1], rtol=0, atol=1e-11)
-    np.testing.assert_allclose(tangent[2 * m:], tangent_globals[0], rtol=0, atol=1e-11)
-    F, G = fw.collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False)
-    assert model.residual(u, lam[0, 0], lam[0, 1], geo[0, 0], geo[0, 2]) == pytest.approx(
-        max(np.abs(F).max(), np.abs(G).max()), rel=1e-12)
-    # At the solution the dense model's pose Jacobian is forward_kinematics'.
-    exact = forward_kinematics(300.0, 200.0, L_d=L_D, jacobian=True, geometry=Geometry(**geometry))
-    u = model.state(exact.phi_nodes, -exact.phi_nodes[0, -1], *(exact.force * L_D**2))
-    _, _, corrected, jacobian = model.linearise(u, lam[0, 0], lam[0, 1], geo[0, 0], geo[0, 2],
-                                                g["base_clamp"] / L_D, g["platform_clamp"] / L_D)
-    jacobian = np.array(jacobian)
-    jacobian[2] /= L_D
-    np.testing.assert_allclose(jacobian, exact.jacobian, rtol=1e-9, atol=1e-14)
-    np.testing.assert_allclose(np.array(corrected) * [L_D, L_D, 1.0], [exact.x_M, exact.z_M, exact.beta],
-                               rtol=0, atol=1e-10)

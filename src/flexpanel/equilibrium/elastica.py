@@ -45,8 +45,8 @@ __all__ = [
 ]
 
 
-def elastica_rows(phi, load_x, load_z, grid, sin=None, cos=None):
-    """Collocation residual of phi'' = p_x sin(phi) - p_z cos(phi) at the interior nodes.
+def elastica_rows(second_derivative, load_x, load_z, sin, cos):
+    """Collocation residual of Eq 1, phi'' = p_x sin(phi) - p_z cos(phi), at the interior nodes.
 
     The beam is parametrised by sigma = s / L in [0, 1], so that the equation reads
     phi_sigma_sigma = L^2 (p_x sin(phi) - p_z cos(phi)); the loads passed here are
@@ -54,13 +54,12 @@ def elastica_rows(phi, load_x, load_z, grid, sin=None, cos=None):
 
     Parameters
     ----------
-    phi : ndarray, shape (..., n_nodes)
-        Tangent angle at the nodes, radians.
-    load_x, load_z : ndarray, shape (...) or (..., 1)
+    second_derivative : ndarray, shape (..., n_nodes - 2)
+        phi_sigma_sigma at the interior nodes, ``phi @ grid.D2[1:-1].T``.
+    load_x, load_z : ndarray, shape (...) or broadcasting with it
         L^2 p_x and L^2 p_z.
-    grid : ChebyshevGrid
-    sin, cos : ndarray, shape (..., n_nodes - 2), optional
-        sin(phi) and cos(phi) at the interior nodes, if already computed.
+    sin, cos : ndarray, shape (..., n_nodes - 2)
+        sin(phi) and cos(phi) at the interior nodes.
 
     Returns
     -------
@@ -68,18 +67,22 @@ def elastica_rows(phi, load_x, load_z, grid, sin=None, cos=None):
         The equation at the interior nodes 1 .. n_nodes - 2.
     d_phi : ndarray, shape (..., n_nodes - 2)
         Derivative of each row with respect to phi at its own node, beyond the D2 part
-        (the Jacobian is ``grid.D2[1:-1] + diag(d_phi)`` on the interior columns).
-    d_load_x, d_load_z : ndarray, shape (..., n_nodes - 2)
-        Derivatives of each row with respect to ``load_x`` and ``load_z``.
+        (the Jacobian is ``grid.D2[1:-1] + diag(d_phi)`` on the interior columns); the
+        rows' derivatives with respect to ``load_x`` and ``load_z`` are -sin and cos.
+
+    Examples
+    --------
+    A circular arc, phi = -c sigma, satisfies the unloaded equation (to round-off):
+
+    >>> grid = chebyshev_grid(9)
+    >>> phi = -0.7 * grid.nodes
+    >>> residual, _ = elastica_rows(phi @ grid.D2[1:-1].T, 0.0, 0.0, np.sin(phi[1:-1]), np.cos(phi[1:-1]))
+    >>> bool(np.abs(residual).max() < 1e-12)
+    True
     """
-    if sin is None:
-        sin, cos = np.sin(phi[..., 1:-1]), np.cos(phi[..., 1:-1])
-    load_x, load_z = np.asarray(load_x), np.asarray(load_z)
-    if load_x.ndim < phi.ndim:
-        load_x, load_z = load_x[..., None], load_z[..., None]
-    residual = phi @ grid.D2[1:-1].T - (load_x * sin - load_z * cos)
+    residual = second_derivative - (load_x * sin - load_z * cos)
     d_phi = -(load_x * cos + load_z * sin)
-    return residual, d_phi, -sin, cos
+    return residual, d_phi
 
 
 @dataclass(frozen=True)
@@ -184,7 +187,9 @@ def _newton_cantilever(phi, load_x, load_z, end_slope, grid, tol, max_iter):
     jacobian[0, 0] = 1.0                      # phi(0) = 0: clamped at the rollers
     jacobian[-1] = grid.D[-1]                 # phi_sigma(1) = L m: the tip moment
     for iteration in range(1, max_iter + 1):
-        residual_int, d_phi, _, _ = elastica_rows(phi, load_x, load_z, grid)
+        interior = phi[1:-1]
+        residual_int, d_phi = elastica_rows(phi @ grid.D2[1:-1].T, load_x, load_z, np.sin(interior),
+                                            np.cos(interior))
         residual = np.concatenate(([phi[0]], residual_int, [grid.D[-1] @ phi - end_slope]))
         jacobian[1:-1] = grid.D2[1:-1]
         jacobian[np.arange(1, n - 1), np.arange(1, n - 1)] += d_phi

@@ -11,21 +11,24 @@ Internal API (for the modules of :mod:`flexpanel.equilibrium`):
 - :func:`as_geometry`: a function's ``geometry`` argument (None: the idealised robot) checked to be a Geometry;
 - :func:`resolved_geometry`: :meth:`Geometry.resolved`, cached (for the single-pose paths);
 - :func:`check_scale`: the geometry against the scales a model in units of L_d is solved for;
-- :func:`single_numbers`: the four values as floats, for the functions that take one geometry.
+- :func:`single_numbers`: the four values as floats, for the functions that take one geometry;
+- :func:`model_inputs`: panel lengths, L_d and a geometry checked and flattened to the model's batch.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
-from .._checks import broadcast_shape, nonnegative_array, positive_array, within_scale
+from .._checks import SCALE_RANGE, broadcast_shape, nonnegative_array, positive_array, within_scale
 
 __all__ = ["Geometry", "GEOMETRY_PARAMETERS", "IDEALISED", "as_geometry", "resolved_geometry", "check_scale",
-           "single_numbers"]
+           "single_numbers", "model_inputs", "ModelInputs"]
 
 #: The names of the geometry parameters, in the order of ``ForwardResult.geometry_jacobian``'s last axis.
 GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
@@ -176,3 +179,76 @@ def single_numbers(geometry, L_d):
         if np.size(value) != 1:
             raise TypeError(f"{name} must be a single number; got an array of shape {np.shape(value)}")
     return tuple(float(np.reshape(value, -1)[0]) for value in values)
+
+
+class ModelInputs(NamedTuple):
+    """A batch of M poses in the model's units (:func:`model_inputs`; the layout of :mod:`.solver`)."""
+
+    shape: tuple        #: the broadcast shape of the inputs (M = its size)
+    L_d: np.ndarray     #: (M,) mm
+    lam: np.ndarray     #: (M, 2) elastic lengths (L - c_0 - c_1) / L_d
+    geo: np.ndarray     #: (M, 3) (w / L_d, 1, kappa)
+    geometry: np.ndarray    #: (M, 4) (w, c_0, c_1, kappa), mm and the ratio
+
+
+def model_inputs(L_a, L_b, L_d, geometry, names=("L_a", "L_b")):
+    """Panel lengths (clamps included) and L_d checked, the geometry checked against L_d; flattened to a batch.
+
+    The lengths must be real, finite and positive, within the scales of a model in units
+    of L_d (:data:`flexpanel._checks.SCALE_RANGE`), and longer than the clamps (each
+    panel's elastic part L - c_0 - c_1 > 0); everything broadcasts together. A ValueError
+    or TypeError names the failing input (``names`` for the two lengths). Single numbers
+    take a short way through the same checks. Returns :class:`ModelInputs`.
+    """
+    if (isinstance(L_a, float) and isinstance(L_b, float) and isinstance(L_d, float) and geometry.shape == ()
+            and 0.0 < L_d < math.inf):
+        L_a, L_b, L_d = float(L_a), float(L_b), float(L_d)
+        width, base, tip, ratio = geometry.values(L_d)
+        low, high = SCALE_RANGE[0] * L_d, SCALE_RANGE[1] * L_d
+        elastic_a, elastic_b = L_a - (base + tip), L_b - (base + tip)
+        if (low <= L_a <= high and low <= L_b <= high and low <= width <= high and base <= high and tip <= high
+                and elastic_a > 0.0 and elastic_b > 0.0):
+            return ModelInputs((), np.array([L_d]), np.array([[elastic_a / L_d, elastic_b / L_d]]),
+                               np.array([[width / L_d, 1.0, ratio]]), np.array([[width, base, tip, ratio]]))
+    L_a, L_b = positive_array(names[0], L_a, "mm"), positive_array(names[1], L_b, "mm")
+    L_d = positive_array("L_d", L_d, "mm")
+    width, base, tip, ratio = (np.asarray(value, dtype=float) for value in geometry.values(L_d))
+    for name, value in zip(names, (L_a, L_b)):
+        within_scale(name, value, L_d, "L_d")
+    check_scale(geometry, L_d)
+    clamps = base + tip
+    if np.any(clamps):
+        _check_elastic_parts(dict(zip(names, (L_a, L_b))), clamps)
+    shape = broadcast_shape(**{names[0]: L_a, names[1]: L_b}, L_d=L_d, platform_width=width, base_clamp=base,
+                            platform_clamp=tip, stiffness_ratio=ratio)
+    size = math.prod(shape)
+    L_d = np.broadcast_to(L_d, shape).reshape(size)
+    batch = np.empty((size, 4))
+    for column, value in enumerate((width, base, tip, ratio)):
+        batch[:, column] = np.broadcast_to(value, shape).reshape(size)
+    lam = np.empty((size, 2))
+    lam[:, 0] = np.broadcast_to(L_a, shape).reshape(size)
+    lam[:, 1] = np.broadcast_to(L_b, shape).reshape(size)
+    if np.any(clamps):
+        lam -= (batch[:, 1] + batch[:, 2])[:, None]
+    lam /= L_d[:, None]
+    geo = np.empty((size, 3))
+    geo[:, 0] = batch[:, 0] / L_d
+    geo[:, 1] = 1.0
+    geo[:, 2] = batch[:, 3]
+    return ModelInputs(shape, L_d, lam, geo, batch)
+
+
+def _check_elastic_parts(lengths, clamps):
+    """Refuse panel lengths that leave no elastic part: L - base_clamp - platform_clamp must be > 0."""
+    for name, length in lengths.items():
+        bad = ~(length - clamps > 0)
+        if bad.any():
+            first = tuple(np.argwhere(bad)[0]) if bad.ndim else ()
+            L = np.broadcast_to(length, bad.shape)[first]
+            c = np.broadcast_to(clamps, bad.shape)[first]
+            raise ValueError(
+                f"{name} must be longer than base_clamp + platform_clamp (the elastic part, {name} - base_clamp - "
+                f"platform_clamp, must have a positive length), got {name} = {float(L)!r} with "
+                f"base_clamp + platform_clamp = {float(c)!r}"
+            )
