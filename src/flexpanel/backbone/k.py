@@ -72,7 +72,8 @@ def _scaled(delta_L, beta):
 
 def _in_range(name, scaled, factor):
     """``scaled * factor`` as a float; ValueError if it overflows, or underflows to 0 from a non-zero ``scaled``."""
-    value = scaled * factor
+    with np.errstate(all="ignore"):  # an overflow (or 0 x inf) is refused by name, below
+        value = scaled * factor
     if not np.isfinite(value) or (value == 0 and scaled != 0):
         raise ValueError(f"{name} = {float(scaled)!r} x {float(factor)!r} is out of the range of double precision (overflow "
                          "or underflow): rescale delta_L or beta")
