@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import math
 import numbers
 
 import numpy as np
@@ -122,6 +123,8 @@ def real_array(name, value):
     ...
     ValueError: z_M must be finite; got z_M[1] = nan
     """
+    if type(value) is float and -math.inf < value < math.inf:     # the common single number, without array checks
+        return np.asarray(value)
     array = _as_float_array(name, value)
     # min and max are finite exactly when every entry is (nan propagates): two passes, no temporaries.
     if array.size and not (np.isfinite(array.min()) and np.isfinite(array.max())):
@@ -137,6 +140,8 @@ def positive_array(name, value, unit=""):
     ...
     ValueError: L_a must be > 0 (mm); got L_a[1] = -1.0
     """
+    if type(value) is float and 0.0 < value < math.inf:
+        return np.asarray(value)
     array = real_array(name, value)
     if array.size and not array.min() > 0:
         units = f" ({unit})" if unit else ""
@@ -146,6 +151,8 @@ def positive_array(name, value, unit=""):
 
 def nonnegative_array(name, value, unit=""):
     """As :func:`real_array`, and every entry must be >= 0."""
+    if type(value) is float and 0.0 <= value < math.inf:
+        return np.asarray(value)
     array = real_array(name, value)
     bad = ~(array >= 0)
     if bad.any():
@@ -162,6 +169,8 @@ def real_scalar(name, value):
     ...
     TypeError: k must be a single number; got an array of shape (2,)
     """
+    if type(value) is float and -math.inf < value < math.inf:
+        return value
     array = real_array(name, value)
     if array.size != 1:
         raise TypeError(f"{name} must be a single number; got an array of shape {array.shape}")
@@ -170,6 +179,8 @@ def real_scalar(name, value):
 
 def positive_scalar(name, value, unit=""):
     """As :func:`real_scalar`, and > 0."""
+    if type(value) is float and 0.0 < value < math.inf:
+        return value
     number = real_scalar(name, value)
     if not number > 0:
         units = f" ({unit})" if unit else ""
@@ -309,6 +320,9 @@ def within_scale(name, value, reference, reference_name, *, low=SCALE_RANGE[0], 
     ...
     ValueError: L_a / L_d = 14285.714285714286 is outside [0.001, 1000.0], the scales this model is solved for
     """
+    if np.ndim(value) == 0 and np.ndim(reference) == 0 and float(reference) > 0:   # single numbers: in floats
+        if low <= abs(float(value)) / float(reference) <= high:
+            return
     with np.errstate(all="ignore"):
         ratio = np.abs(np.asarray(value, dtype=float)) / np.asarray(reference, dtype=float)
     bad = ~((ratio >= low) & (ratio <= high))

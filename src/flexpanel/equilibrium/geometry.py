@@ -175,6 +175,8 @@ def check_scale(geometry, L_d):
 def single_numbers(geometry, L_d):
     """(platform_width, base_clamp, platform_clamp, stiffness_ratio) as floats; TypeError naming an array value."""
     values = as_geometry(geometry).values(L_d)
+    if all(type(value) is float for value in values):
+        return values
     for name, value in zip(GEOMETRY_PARAMETERS, values):
         if np.size(value) != 1:
             raise TypeError(f"{name} must be a single number; got an array of shape {np.shape(value)}")

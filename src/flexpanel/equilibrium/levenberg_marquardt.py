@@ -56,8 +56,9 @@ _RELAX = 0.1
 # A length step is limited to this (units of L_d), and no step shortens an elastic
 # part by more than half: a crude trust region for far starts.
 _MAX_LENGTH_STEP = 0.25
-# Per-pose arrays of the iteration, compacted together as poses finish.
-_BASE_KEYS = ("phi", "globals", "lam", "d_phi", "d_globals", "tangent_phi", "tangent_globals", "pose", "jacobian")
+# Per-pose arrays of the iteration, compacted together as poses finish (newton: the size of the Newton step).
+_BASE_KEYS = ("phi", "globals", "lam", "d_phi", "d_globals", "tangent_phi", "tangent_globals", "pose", "jacobian",
+              "newton")
 
 
 class Solution:
@@ -88,8 +89,9 @@ def lm_step(jacobian, residual, damping):
     ``damping`` (M,). Returns the step (M, 2) and the reduction of |r|^2 the linear model
     predicts. A singular system gives a non-finite step (reported as stalled), not an exception.
     """
-    normal = np.einsum("nmi,nmj->nij", jacobian, jacobian)
-    gradient = np.einsum("nmi,nm->ni", jacobian, residual)
+    transposed = jacobian.transpose(0, 2, 1)
+    normal = transposed @ jacobian                              # J^T J (M, 2, 2)
+    gradient = (transposed @ residual[..., None])[..., 0]       # J^T r (M, 2)
     a = normal[:, 0, 0] * (1 + damping)
     d = normal[:, 1, 1] * (1 + damping)
     b = normal[:, 0, 1]
@@ -98,9 +100,19 @@ def lm_step(jacobian, residual, damping):
         step = np.empty(gradient.shape)
         step[:, 0] = (b * gradient[:, 1] - d * gradient[:, 0]) / determinant
         step[:, 1] = (b * gradient[:, 0] - a * gradient[:, 1]) / determinant
-        predicted = np.sum(residual**2, axis=1) - np.sum((residual + np.einsum("nmi,ni->nm", jacobian, step)) ** 2,
-                                                         axis=1)
+        after = residual + (jacobian @ step[..., None])[..., 0]
+        predicted = _add(residual * residual, axis=1) - _add(after * after, axis=1)
     return step, predicted
+
+
+# numpy's reductions called directly: the ndarray methods add a Python layer, which a batch of one feels.
+_add, _max = np.add.reduce, np.maximum.reduce
+_all = np.logical_and.reduce
+
+
+def _largest(a, b):
+    """max |a|, |b| per pose over all other axes (a (M, ...), b (M, k))."""
+    return np.maximum(_max(np.abs(a).reshape(a.shape[0], -1), axis=1), _max(np.abs(b), axis=1))
 
 
 def _converged(size_state, size_length, previous_step, predicted, squared_error, length_tol, ftol):
@@ -166,9 +178,11 @@ def _solve_chunk(out, part, lam, geo, clamps, target, scale, grid, warm, start, 
     status, nit = out.status[part], out.nit[part]
     nfev = 0
     if warm:
-        it.state = dict(start, lam=lam, d_phi=np.zeros_like(start["phi"]), d_globals=np.zeros_like(start["globals"]))
+        it.state = dict(start, lam=lam, d_phi=np.zeros_like(start["phi"]), d_globals=np.zeros_like(start["globals"]),
+                        newton=np.zeros(n_poses))
         it.free[:] = True
-        it.merit = np.sum(((it.state["pose"][:, :it.m] - target) * scale) ** 2, axis=1)
+        error = (it.state["pose"][:, :it.m] - target) * scale
+        it.merit = _add(error * error, axis=1)
         trial = None
     else:
         trial = (start["phi"].copy(), start["globals"].copy(), lam.copy())
@@ -214,11 +228,12 @@ class _Iteration:
         """
         t_phi, t_globals, t_lam = trial
         linear = linearise(t_phi, t_globals, t_lam, self.geo, self.clamps, grid)
-        new = dict(zip(_BASE_KEYS, (t_phi, t_globals, t_lam) + linear))
-        t_merit = np.sum(((linear[4][:, :self.m] - self.target) * self.scale) ** 2, axis=1)
-        finite = np.isfinite(t_merit) & np.isfinite(linear[3]).all(axis=(1, 2))
-        newton_step = np.maximum(np.abs(linear[0]).max(axis=(1, 2)), np.abs(linear[1]).max(axis=1))
-        finite &= np.maximum(newton_step, np.abs(t_globals).max(axis=1)) < RUNAWAY
+        newton_step = _largest(linear[0], linear[1])
+        new = dict(zip(_BASE_KEYS, (t_phi, t_globals, t_lam) + linear + (newton_step,)))
+        error = (linear[4][:, :self.m] - self.target) * self.scale
+        t_merit = _add(error * error, axis=1)
+        finite = np.isfinite(t_merit + _add(linear[3].reshape(linear[3].shape[0], -1), axis=1))
+        finite &= np.maximum(newton_step, _max(np.abs(t_globals), axis=1)) < RUNAWAY
         if self.state is None:
             self.state = {key: value.copy() for key, value in new.items()}
         # Phase 1: Newton at the starting lengths until in the quadratic basin.
@@ -227,7 +242,7 @@ class _Iteration:
         failed = starting & ~switch & (~finite | (nit >= _START_ITERATIONS))
         # Phase 2: accept a better trial; a phase-1 pose always moves to its new point.
         state = self.state
-        base_newton = np.maximum(np.abs(state["d_phi"]).max(axis=(1, 2)), np.abs(state["d_globals"]).max(axis=1))
+        base_newton = state["newton"]
         closer = (t_merit <= self.merit * (1 + _TIE) + _TIE_FLOOR) | (
             (newton_step < _RELAX * base_newton) & (t_merit <= self.merit * (1 + base_newton)))
         better = (self.free & finite & closer) | starting
@@ -252,14 +267,14 @@ class _Iteration:
         step, predicted = lm_step(state["jacobian"][:, :m] * self.scale[:, None], residual, self.damping)
         step[~self.free] = 0.0
         limit = np.minimum(_MAX_LENGTH_STEP, 0.5 * state["lam"])
-        shrink = np.minimum(1.0, (limit / np.abs(step)).min(axis=1))
+        shrink = np.minimum(1.0, np.minimum.reduce(limit / np.abs(step), axis=1))
         step *= shrink[:, None]
         step_phi = state["d_phi"] + (state["tangent_phi"] @ step[:, None, :, None])[..., 0]
         step_globals = state["d_globals"] + (state["tangent_globals"] @ step[:, :, None])[..., 0]
-        size_state = np.maximum(np.abs(step_phi).max(axis=(1, 2)), np.abs(step_globals).max(axis=1))
-        size_length = np.abs(step).max(axis=1)
+        size_state = _largest(step_phi, step_globals)
+        size_length = _max(np.abs(step), axis=1)
         converged = self.free & _converged(size_state, size_length, self.previous_step, predicted,
-                                           np.sum(residual**2, axis=1), length_tol, ftol)
+                                           _add(residual * residual, axis=1), length_tol, ftol)
         stalled = self.free & ~converged & ((self.damping > _DAMPING_LIMIT) | ~np.isfinite(size_state + size_length))
         stalled |= self.free & ~converged & (self.trials >= max_iter)       # out of iterations: status 1
         return dict(step=step, step_phi=step_phi, step_globals=step_globals, size_state=size_state,
