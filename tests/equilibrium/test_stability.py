@@ -157,3 +157,32 @@ def _dense_jacobian(u, lam, grid, h=1e-7):
              phi[0] @ slope / lam[0] + phi[1] @ slope / lam[1] + np.sin(beta) * pz - np.cos(beta) * px]
         return np.r_[F.ravel(), G]
     return np.stack([(residual(u + h * e) - residual(u - h * e)) / (2 * h) for e in np.eye(u.size)], axis=1)
+
+
+# ----------------------------------------------------------------------------- the 3 x 3 inertia
+def test_descartes_rule_counts_what_eigvalsh_counts():
+    """negative_eigenvalues (Descartes' rule of signs on the characteristic polynomial) against
+    numpy.linalg.eigvalsh on symmetric 3 x 3 matrices of every inertia, scaled over many decades;
+    a near-singular matrix is flagged uncertain rather than counted (the kernel's floor is absolute
+    below unit scale: the matrices it decides are dimensionless, O(1))."""
+    rng = np.random.default_rng(11)
+    matrices, expected, scales = [], [], []
+    for negative in range(4):
+        for scale in (1e-6, 1e-2, 1.0, 1e3, 1e6):
+            for _ in range(25):
+                q, _ = np.linalg.qr(rng.standard_normal((3, 3)))
+                values = np.abs(rng.uniform(0.1, 10.0, 3)) * scale
+                values[:negative] *= -1.0
+                matrices.append(q @ np.diag(values) @ q.T)
+                expected.append(negative)
+                scales.append(scale)
+    S = np.array(matrices)
+    S = 0.5 * (S + np.swapaxes(S, 1, 2))
+    count, uncertain = stability.negative_eigenvalues(S)
+    reference = (np.linalg.eigvalsh(S) < 0).sum(axis=1)
+    np.testing.assert_array_equal(reference, expected)
+    np.testing.assert_array_equal(count[~uncertain], reference[~uncertain])
+    assert not uncertain[np.array(scales) >= 1e-2].any()
+    near = np.diag([1.0, -2.0, 1e-14])[None]
+    assert stability.negative_eigenvalues(near)[1][0]
+    assert stability.negative_eigenvalues(np.full((1, 3, 3), np.nan))[1][0]
