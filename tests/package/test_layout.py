@@ -1,6 +1,8 @@
-"""The package's shape: rooms by model, what each may import, no cycles, no private names across modules."""
+"""The package's shape: rooms by model, what each may import, no cycles, no private names across modules,
+and no name imported from a module unless that module exports it."""
 
 import ast
+import importlib
 from pathlib import Path
 
 import pytest
@@ -100,3 +102,26 @@ def test_the_import_graph_has_no_cycles():
 def test_every_room_says_what_it_is_and_what_it_may_import(room):
     doc = ast.get_docstring(ast.parse((PACKAGE / room / "__init__.py").read_text()))
     assert doc and "May import" in doc
+
+
+def test_every_imported_name_is_exported_by_its_module():
+    """A name imported from a module of the package is in that module's ``__all__``: its public API or, for the
+    modules of a room, the internal API its docstring lists (a module without ``__all__`` exports nothing)."""
+    offenders = []
+    for name, path in MODULES.items():
+        for target, names in imports(path):
+            if target not in MODULES:
+                continue
+            exported = getattr(importlib.import_module(target), "__all__", ())
+            offenders += [(name, target, imported) for imported in names
+                          if f"{target}.{imported}" not in MODULES and imported not in exported]
+    assert offenders == []
+
+
+def test_every_module_of_the_equilibrium_room_lists_its_api():
+    for name, path in MODULES.items():
+        if name.startswith("flexpanel.equilibrium.") and path.name != "__init__.py":
+            module = importlib.import_module(name)
+            assert getattr(module, "__all__", None), name
+            doc = ast.get_docstring(ast.parse(path.read_text()))
+            assert doc, name

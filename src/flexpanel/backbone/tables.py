@@ -27,10 +27,11 @@ from .printed import backbone_length_eq18_printed, centre_offset_eq12, centre_of
 
 __all__ = ["table1_ratio_check", "TABLES2_6_VALUES", "recompute_tables2_6", "check_tables2_6", "tables2_6_results",
            "theta_vs_beta", "classify_cells", "SOURCE_TABLE1", "SOURCE_OWN_INPUTS", "SOURCE_FOLLOWS", "SOURCE_MISPRINT",
-           "SOURCES", "CANDIDATE_INPUTS", "L_m_reproducing_interval", "arc_forms_by_pose"]
+           "SOURCES", "CANDIDATE_INPUTS", "L_m_reproducing_interval", "arc_forms_by_pose", "MM_PER_M"]
 
 #: The printed value columns of Tables 2-6 (all in metres).
 TABLES2_6_VALUES = ("delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
+#: Millimetres per metre, the one conversion of the tables printed in metres.
 MM_PER_M = 1000.0
 
 #: Where a printed cell of Tables 2-6 comes from (column ``source`` of :func:`classify_cells`): it rounds from
