@@ -66,9 +66,11 @@ def verified_theta(lam_short, omega=1.0, kappa=1.0):
     lam_short, omega, kappa = (np.asarray(a, dtype=float) for a in (lam_short, omega, kappa))
     equal = kappa == 1.0
     out = np.zeros(np.broadcast_shapes(lam_short.shape, omega.shape, kappa.shape))
-    for table, use in ((VERIFIED_THETA, equal), (VERIFIED_THETA_STIFFNESS, ~equal)):
+    tables = [(table, use) for table, use in ((VERIFIED_THETA, equal), (VERIFIED_THETA_STIFFNESS, ~equal)) if use.any()]
+    for table, use in tables:
         for low, high, theta in table[::-1]:
-            out = np.where(use & (lam_short >= low) & (lam_short <= high), theta, out)
+            hit = (lam_short >= low) & (lam_short <= high)
+            out = np.where(hit & use if len(tables) > 1 else hit, theta, out)
     inside = (omega >= VERIFIED_WIDTH[0]) & (omega <= VERIFIED_WIDTH[1])
     inside &= (kappa >= VERIFIED_STIFFNESS[0]) & (kappa <= VERIFIED_STIFFNESS[1])
     return np.where(inside, out, 0.0)

@@ -558,13 +558,13 @@ def _result(out, primary, inputs, target, grid, problem):
     false = np.zeros(lam.shape[0], dtype=bool)
     checks = (false, false, false, forward_ok, np.where(forward_ok, 0, -1), false, np.zeros(lam.shape[0], dtype=int),
               forward_ok & primary)
-    forward = fk.forward_result(phi, globals_, lam, L_d, geometry, grid, forward_ok, forward_status, residual, out.nit,
-                                shape, False, checks=checks)
     jacobian = out.jacobian.copy()
     jacobian[:, 2] /= L_d[:, None]                             # d beta / d L (rad/mm)
     jacobian[~forward_ok] = np.nan
     continuation = fk.continuation_data(L_d, lam, out.tangent_phi, out.tangent_globals, geometry, forward_ok, shape)
-    forward = replace(forward, continuation=continuation, jacobian=fk.shaped(jacobian, shape))
+    forward = fk.forward_result(phi, globals_, lam, L_d, geometry, grid, forward_ok, forward_status, residual, out.nit,
+                                shape, False, checks=checks,
+                                extra={"continuation": continuation, "jacobian": fk.shaped(jacobian, shape)})
 
     status = out.status
     lengths = lam * L_d[:, None] + (geometry[:, 1] + geometry[:, 2])[:, None]
