@@ -186,8 +186,8 @@ def test_warm_starts_along_a_path_predict_to_first_order():
 
 def test_failure_is_reported_not_hidden():
     # L_a = 15 L_b, far outside the paper. The raw Newton iteration from the constant-curvature
-    # start (branch="nearest") diverges there; this test expected that of the default before the
-    # default continued to such poses from the verified region (tests/equilibrium/test_branches.py).
+    # start (branch="nearest") diverges there, and says so; the default continues to such poses from
+    # the verified region (tests/equilibrium/test_branches.py).
     far = forward_kinematics(1500.0, 100.0, L_d=L_D, branch="nearest")
     assert not far.success and far.status == 2 and not far.converged
     assert np.isnan([far.x_M, far.z_M, far.beta]).all() and np.isnan(far.force).all()

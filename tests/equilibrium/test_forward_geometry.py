@@ -16,8 +16,8 @@ L_D = PAPER_L_D
 TABLE1 = load_table1()
 TABLE1_L_A, TABLE1_L_B = TABLE1.L_a.to_numpy(float), TABLE1.L_b.to_numpy(float)
 
-# (x_M, z_M, beta) of Table 1's 15 inputs, computed by forward_kinematics before the geometry options
-# (commit 6bc37a1, n_nodes = 21).
+# (x_M, z_M, beta) of Table 1's 15 inputs by the model without geometry parameters, 21 nodes
+# (provenance: docs/verification.md, "Reference values").
 TABLE1_REFERENCE = np.array([
     [173.34954189369407, -125.72987702927058, 0.23803813898619056],
     [192.50042726569765, -151.64600255661207, 0.47546805885592913],
@@ -109,10 +109,9 @@ def test_defaults_reproduce_table1():
 
 
 def test_defaults_reproduce_a_wide_grid():
-    """60-800 mm, both bending directions. The model before the geometry options failed (nan) at
-    (800, 60), (800, 120) and their mirrors; the raw cold solve still does (branch="nearest"), and
-    the default reaches them by continuation from the verified region, on the primary branch
-    (against fine steps from equal lengths)."""
+    """60-800 mm, both bending directions. The raw cold solve (branch="nearest") fails (nan) at
+    (800, 60), (800, 120) and their mirrors, as the reference did; the default reaches them by
+    continuation from the verified region, on the primary branch (against fine steps from equal lengths)."""
     nearest = forward_kinematics(WIDE_REFERENCE[:, 0], WIDE_REFERENCE[:, 1], L_d=L_D, branch="nearest")
     failed = np.isnan(WIDE_REFERENCE[:, 2])
     np.testing.assert_array_equal(nearest.converged, ~failed)

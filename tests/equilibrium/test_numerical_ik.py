@@ -98,8 +98,7 @@ def test_failures_are_reported():
     assert one_step.message == "not converged: maximum number of iterations reached"
     assert np.isfinite(one_step.L_a)  # the last iterate
     # A start where the forward model itself fails (L_b = 1 mm: its continuation from equal lengths
-    # does not converge; a start at (1500, 100), which this test used before, is now reached by
-    # continuation); the other pose of the batch is unaffected.
+    # does not converge); the other pose of the batch is unaffected.
     batch = inverse_kinematics_numerical(
         np.full(2, pose.x_M), np.full(2, pose.z_M), np.full(2, pose.beta), L_d=L_D,
         initial=(np.array([60.0, 340.0]), np.array([1.0, 190.0])),

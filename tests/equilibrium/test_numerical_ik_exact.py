@@ -1,10 +1,9 @@
 """inverse_kinematics_numerical with the exact Jacobian: exactness, the least-squares optimum, warm starts, batches, geometry.
 
 The model's own poses must come back to their lengths to ~1e-9 mm; measured (unreachable)
-poses give the least-squares lengths, as the previous implementation did (central
-differences, to 1e-6 mm) but at a stationary point of the exact objective; along a
-trajectory each pose costs two evaluations of the model's equations; the single-pose
-(dense) path and the batched path give the same answers.
+poses give the least-squares lengths of the reference values (central differences, to 1e-6
+mm), at a stationary point of the exact objective; along a trajectory each pose costs two
+evaluations of the model's equations; one target at a time and a batch give the same answers.
 """
 
 import math
@@ -25,8 +24,8 @@ GEOMETRIES = {
     "wide-soft": Geometry(platform_width=235.0, base_clamp=3.0, platform_clamp=20.0, stiffness_ratio=0.6),
 }
 
-# (L_a, L_b) of the 15 Table 1 poses by inverse_kinematics_numerical before the exact Jacobian
-# (commit 6bc37a1: Levenberg-Marquardt on central differences), full pose then position only.
+# (L_a, L_b) of the 15 Table 1 poses by Levenberg-Marquardt on central differences of the forward model, full
+# pose then position only (provenance: docs/verification.md, "Reference values").
 PREVIOUS_FULL_POSE = np.array([
     [197.3478301935122, 152.8180087583943],
     [247.14329413265472, 152.65280557845435],
@@ -125,7 +124,7 @@ def test_round_trip_on_model_poses(name, position_only):
     exact = forward_kinematics(batch.L_a, batch.L_b, L_d=L_D, jacobian=True, geometry=geometry)
     row_size = np.abs(exact.jacobian).max(axis=-1, keepdims=True)
     assert (np.abs(batch.jacobian - exact.jacobian) <= 2e-8 * row_size).all()
-    # One target at a time (the dense single-pose path) gives the same.
+    # One target at a time (a batch of one) gives the same.
     for i, j in [(0, 0), (3, 7), (10, 2), (6, 6)]:
         single = inverse_kinematics_numerical(float(pose.x_M[i, j]), float(pose.z_M[i, j]),
                                               None if position_only else float(pose.beta[i, j]), L_d=L_D,
@@ -262,7 +261,7 @@ def test_a_geometry_that_is_not_a_geometry_is_refused():
 
 def test_a_start_at_the_solution_converges_at_once():
     # Started at its own answer (a calibration re-solving with a slightly changed geometry does this), the IK
-    # once rejected every trial against the base's predicted merit and ran out of damping (status 3).
+    # converges at once: a trial within the base's own linearisation error is accepted (docs/verification.md).
     from flexpanel import PAPER_L_D, inverse_kinematics_numerical, load_table1
     from flexpanel.data import pose_arrays
 

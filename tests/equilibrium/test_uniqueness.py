@@ -83,8 +83,8 @@ def test_position_fold_table():
 
 
 def test_ik_starts_beyond_the_region_from_the_primary_branch():
-    """A start at (1500, 100) mm (theta = 6.7) failed before (the cold forward solve diverges): it now
-    starts from the primary branch there and reaches a nearby target."""
+    """A start at (1500, 100) mm (theta = 6.7), where the cold forward solve diverges, starts from the
+    primary branch there and reaches a nearby target."""
     target = forward_kinematics(1450.0, 110.0, L_d=L_D)
     for start in ((1500.0, 100.0), (np.array([1500.0]), np.array([100.0]))):
         r = inverse_kinematics_numerical(np.atleast_1d(target.x_M) if isinstance(start[0], np.ndarray)

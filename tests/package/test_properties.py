@@ -130,6 +130,8 @@ API = {
         ik_with_geometry, dict(x_M=240.0, z_M=-160.0, beta=0.45, L_d=210.0, base_clamp=5.0)),
     "paper_forward_kinematics": (flexpanel.paper_forward_kinematics, dict(L_a=300.0, L_b=200.0, L_d=210.0)),
 }
+#: Results whose radius and centre are infinite at the straight pose (curvature 0), as their docstrings say.
+STRAIGHT_INFINITE = {"backbone_arc"}
 #: Solvers report a pose they could not find with ``success`` False (and nan in its place), not by raising.
 SOLVERS = {"forward_kinematics", "forward_kinematics with its geometry's values", "inverse_kinematics_numerical",
            "inverse_kinematics_numerical with its geometry's values", "paper_forward_kinematics"}
@@ -167,4 +169,8 @@ def test_bad_input_is_refused_or_the_result_is_finite(name, argument, value):
         if success.any():
             assert all(finite(pose[success] if pose.shape == success.shape else pose) for pose in poses)
         return
+    if name in STRAIGHT_INFINITE:  # r = inf and z_o = -inf at the exactly straight arc, as documented
+        bent = np.asarray(result.curvature) != 0
+        result = [np.asarray(getattr(result, field))[bent] if field in ("r", "z_o") else getattr(result, field)
+                  for field in result.__dataclass_fields__]
     assert finite(result), f"{name}({argument}={value!r}) returned a non-finite result: {result!r}"

@@ -9,7 +9,7 @@ one :class:`Geometry`. L_d stays a keyword of its own wherever it is a model par
 Internal API (for the modules of :mod:`flexpanel.equilibrium`):
 
 - :func:`as_geometry`: a function's ``geometry`` argument (None: the idealised robot) checked to be a Geometry;
-- :func:`resolved_geometry`: :meth:`Geometry.resolved`, cached (for the single-pose paths);
+- :func:`resolved_geometry`: :meth:`Geometry.resolved`, cached (a controller resolves the same one each call);
 - :func:`check_scale`: the geometry against the scales a model in units of L_d is solved for;
 - :func:`single_numbers`: the four values as floats, for the functions that take one geometry;
 - :func:`model_inputs`: panel lengths, L_d and a geometry checked and flattened to the model's batch.

@@ -182,7 +182,8 @@ def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9, geometry=None):
     """The numerical IK pose after pose, each started from the previous solution (as a controller would).
 
     ``beta`` None fits the position only. Give Python floats (``.tolist()``) for a
-    controller's cost: each pose is then one call of the single-pose path.
+    controller's cost: each pose is then one call with single numbers (a batch of one, whose
+    input checks take their short way).
 
     Parameters
     ----------
