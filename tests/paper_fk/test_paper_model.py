@@ -20,12 +20,12 @@ from flexpanel.paper_fk.model import (
     panel2_length,
     panel2_x,
     panel2_z,
-    paper_forward_kinematics,
     platform_pose,
     tip_slope_closure,
     tip_slope_sweep,
 )
 from flexpanel.paper_fk import model as paper_model
+from flexpanel.paper_fk.eq4 import paper_forward_kinematics
 
 F = 2e-5  # F/EI in 1/mm^2, of the size found for Table 1
 L_D = 210.0  # mm
@@ -234,7 +234,7 @@ def test_eq4_state_is_the_public_functions_bit_for_bit(side):
     points += [(F * np.exp(rng.uniform(-2, 2)), *rng.uniform(0, 1.5, 2), 1 + rng.exponential(0.2), rng.uniform(-1, 3))
                for _ in range(40)]
     for f, th1, th2, lam1, lam2 in points:
-        A, B, beta, k1, k2, length_1, length_2 = paper_model._eq4_state(f, th1, th2, lam1, lam2, L_D, side)
+        A, B, beta, k1, k2, length_1, length_2 = paper_model.eq4_state(f, th1, th2, lam1, lam2, L_D, side)
         A_ref, B_ref = end_points.unchecked(f, th1, th2, lam1, lam2, L_d=L_D, side=side)
         with np.errstate(invalid="ignore"):
             expected = [*A_ref, *B_ref, platform_pose(A_ref, B_ref)[2], end_curvature.unchecked(f, lam1, th1, 1),

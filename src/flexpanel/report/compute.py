@@ -17,7 +17,7 @@ from ..backbone.printed import printed_forms as arc_printed_forms
 from ..backbone.tables import check_tables2_6, recompute_tables2_6, table1_ratio_check, tables2_6_results
 from ..backbone.tables import theta_vs_beta
 from ..data import BENCHMARKS_DIR, load_table1, load_tables2_6, paper_parameter, paper_value
-from ..paper_fk.model import paper_model_table
+from ..paper_fk.eq4 import paper_model_table
 from ..paper_fk.printed import printed_forms as paper_printed_forms
 from ..prbm.mobility import mobility_table
 from ..studies import noise

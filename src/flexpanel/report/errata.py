@@ -39,9 +39,7 @@ from .results import RESULTS, ResultMissing, labelled_row, tables2_6_frame
 
 __all__ = ["errata_table", "derived_evidence", "DECIDABLE_YES", "AMBIGUOUS", "NOT_DECIDABLE", "ERRATA_COLUMNS"]
 
-#: A stated tolerance (far above round-off) that a residual zero in theory is checked against in the
-#: evidence, not a result: the text says "below" it (:func:`flexpanel.formatting.below`).
-RESIDUAL_TOL = 1e-9
+RESIDUAL_TOL = 1e-9  #: a stated tolerance (far above round-off) that a residual zero in theory is checked against
 
 #: Values of the column ``decidable``.
 DECIDABLE_YES = "yes"
@@ -76,12 +74,9 @@ def _cells(results):
 
 def _long(results):
     """One row per printed cell of Tables 2-6: table, delta_L, column, source (from the results)."""
-    frame = _cells(results)
-    return pd.DataFrame([
-        {"table": int(row["table"]), "delta_L": float(row["delta_L_m"]), "column": column,
-         "source": row[f"{column}_source"]}
-        for _, row in frame.iterrows() for column in TABLES2_6_VALUES
-    ])
+    return pd.DataFrame([{"table": int(row["table"]), "delta_L": float(row["delta_L_m"]), "column": column,
+                          "source": row[f"{column}_source"]} for _, row in _cells(results).iterrows()
+                         for column in TABLES2_6_VALUES])
 
 
 def _at(frame, table, delta_L):
@@ -862,10 +857,9 @@ def _eq4_count(results, derived):
         "evidence": ("five unknowns against three constraints and a zero objective, a one-parameter family: for "
                      f"L_a = {family.L_a.iloc[0]:.0f}, L_b = {family.L_b.iloc[0]:.0f} (Table 1's first inputs), each "
                      f"of F_xL_d²/EI = {', '.join(f'{p:g}' for p in family.F_Ld2_per_EI)} gives a pose meeting both "
-                     f"lengths, |AB| = L_d and the moment balance (largest residual {below(family.residual, RESIDUAL_TOL)}): "
-                     f"x_M {family.x_M.max():.2f} to {family.x_M.min():.2f} mm, z_M {family.z_M.max():.2f} to "
-                     f"{family.z_M.min():.2f} mm, with end slopes that differ by {slopes.min():.2f} to "
-                     f"{slopes.max():.2f}°"),
+                     f"lengths, |AB| = L_d and the moment balance (largest residual {below(family.residual, RESIDUAL_TOL)}): x_M "
+                     f"{family.x_M.max():.2f} to {family.x_M.min():.2f} mm, z_M {family.z_M.max():.2f} to {family.z_M.min():.2f} mm, "
+                     f"with end slopes that differ by {slopes.min():.2f} to {slopes.max():.2f}°"),
         "decidable": DECIDABLE_YES,
         "notebook": "05b",
     }

@@ -29,7 +29,7 @@ def paper_model_vs_equilibrium(poses, paper, *, L_d):
     poses : pandas.DataFrame
         :func:`flexpanel.load_table1`.
     paper : pandas.DataFrame
-        :func:`flexpanel.paper_fk.model.paper_model_table` for the same inputs.
+        :func:`flexpanel.paper_fk.eq4.paper_model_table` for the same inputs.
     L_d : float, keyword-only
 
     Returns
