@@ -64,16 +64,44 @@ def verified_theta(lam_short, omega=1.0, kappa=1.0):
     array([0. , 0.9, 2. , 0.9])
     """
     lam_short, omega, kappa = (np.asarray(a, dtype=float) for a in (lam_short, omega, kappa))
+    shape = np.broadcast_shapes(lam_short.shape, omega.shape, kappa.shape)
+    return _verified_theta(*(np.broadcast_to(a, shape).reshape(-1) for a in (lam_short, omega, kappa))).reshape(shape)
+
+
+def _table_steps(table):
+    """A table of rows (low, high, theta) as a step function: edges and values for :func:`numpy.searchsorted`.
+
+    The first row that contains lambda_s (low <= lambda_s <= high) applies, else 0: each closed
+    interval is made half-open at the next float above ``high``.
+    """
+    edges = np.unique([edge for low, high, _ in table for edge in (low, np.nextafter(high, np.inf))])
+    values = np.zeros(edges.size + 1)
+    for i in range(1, edges.size):
+        inside = [theta for low, high, theta in table if low <= edges[i - 1] <= high]
+        values[i] = inside[0] if inside else 0.0
+    return edges, values
+
+
+_STEPS = {True: _table_steps(VERIFIED_THETA), False: _table_steps(VERIFIED_THETA_STIFFNESS)}
+
+
+def _verified_theta(lam_short, omega, kappa):
+    """:func:`verified_theta` on flat arrays of one shape: a step function of lambda_s per table (nan: 0)."""
     equal = kappa == 1.0
-    out = np.zeros(np.broadcast_shapes(lam_short.shape, omega.shape, kappa.shape))
-    tables = [(table, use) for table, use in ((VERIFIED_THETA, equal), (VERIFIED_THETA_STIFFNESS, ~equal)) if use.any()]
-    for table, use in tables:
-        for low, high, theta in table[::-1]:
-            hit = (lam_short >= low) & (lam_short <= high)
-            out = np.where(hit & use if len(tables) > 1 else hit, theta, out)
-    inside = (omega >= VERIFIED_WIDTH[0]) & (omega <= VERIFIED_WIDTH[1])
-    inside &= (kappa >= VERIFIED_STIFFNESS[0]) & (kappa <= VERIFIED_STIFFNESS[1])
-    return np.where(inside, out, 0.0)
+    theta = None
+    for table in (True, False):
+        use = equal if table else ~equal
+        if use.any():
+            edges, values = _STEPS[table]
+            found = values[np.searchsorted(edges, lam_short, side="right")]
+            theta = found if theta is None else np.where(use, found, theta)
+    ranges = np.empty((lam_short.size, 2))
+    ranges[:, 0], ranges[:, 1] = omega / VERIFIED_WIDTH[0], kappa / VERIFIED_STIFFNESS[0]
+    # Both tested ranges are [0.5, 2]: omega / 0.5 and kappa / 0.5 in [1, 4].
+    outside = ~((ranges >= 1.0) & (ranges <= 4.0)).all(axis=1)
+    if outside.any():
+        theta = np.where(outside, 0.0, theta)
+    return theta
 
 
 def min_bridge(omega):
@@ -90,13 +118,13 @@ def verified_limit(lam, geo):
     platform width other than L_d only for panels long enough to bridge it
     (lambda_s >= :func:`min_bridge` (omega)).
     """
-    omega, kappa = geo[:, 0], geo[:, 2]
-    unit = np.minimum(omega, 1.0)
+    omega = geo[:, 0]
     lam_short = np.minimum(lam[:, 0], lam[:, 1])
-    theta = verified_theta(lam_short / unit, omega, kappa) * unit
-    if np.any(omega != 1.0):
-        theta = np.where(lam_short >= min_bridge(omega), theta, 0.0)
-    return theta
+    if (omega == 1.0).all():
+        return _verified_theta(lam_short, omega, geo[:, 2])
+    unit = np.minimum(omega, 1.0)
+    theta = _verified_theta(lam_short / unit, omega, geo[:, 2]) * unit
+    return np.where(lam_short >= min_bridge(omega), theta, 0.0)
 
 
 def verified_nodes(n_nodes):

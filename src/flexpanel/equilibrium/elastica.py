@@ -10,8 +10,9 @@ per unit bending stiffness EI,
 where p = (p_x, p_z) is the force applied on the beam's tip (1/mm^2 per unit EI) and
 phi the tangent angle from +X, counter-clockwise. The paper's Eq 1 is the special case
 p = (-F_x, 0) (force along the X_1 axis). :func:`elastica_rows` holds the collocation form
-of this equation, shared by the single cantilever here and by the two-panel mechanism
-(:mod:`flexpanel.forward`).
+of this equation for the single cantilever here; the two-panel mechanism writes the same rows
+for both panels and both load components at once (:mod:`flexpanel.equilibrium.solver`, compared
+with the equations written out plainly in tests/equilibrium/test_solver.py).
 
 Exact solutions used as tests of the collocation:
 

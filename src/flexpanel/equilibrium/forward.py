@@ -43,7 +43,7 @@ from .branches import CONTINUATION_STEP, continue_lengths, verified_limit, verif
 from .collocation import chebyshev_grid
 from .contact import contact_flags
 from .geometry import GEOMETRY_PARAMETERS, as_geometry, model_inputs
-from .solver import (BASE_Z, constant_curvature, newton, physical_jacobians, residual_limit, residuals,
+from .solver import (BASE_Z, constant_curvature, newton, panel_sums, physical_jacobians, residual_limit, residuals,
                      sensitivities)
 from .stability import stability_index
 
@@ -391,16 +391,21 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
     unverified = cold & ~inside if branch == "nearest" else np.zeros(n_poses, dtype=bool)
     continued = np.flatnonzero(cold & ~inside) if branch == "primary" else np.zeros(0, dtype=int)
     solve_lam = _boundary_starts(phi, globals_, lam, geo, grid, continued, limit)
-    status, nit = newton(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents)
+    # The residuals of the states reached (those continued, solved first at the region's boundary, again below).
+    status, nit, residual, sums = newton(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents, True)
     steps = np.zeros(n_poses, dtype=int)
-    alive = continued[status[continued] == 0]
-    boundary = phi[alive], globals_[alive]                     # copies: the start of a refined retry
-    if alive.size:
-        _continue(phi, globals_, solve_lam, lam, geo, grid, tol, max_iter, alive, boundary, CONTINUATION_STEP,
-                  status, nit, steps, tangents)
+    if continued.size:
+        alive = continued[status[continued] == 0]
+        boundary = phi[alive], globals_[alive]                 # copies: the start of a refined retry
+        if alive.size:
+            _continue(phi, globals_, solve_lam, lam, geo, grid, tol, max_iter, alive, boundary, CONTINUATION_STEP,
+                      status, nit, steps, tangents)
+        residual[continued], sums[continued] = residuals(phi[continued], globals_[continued], lam[continued],
+                                                         geo[continued], grid, with_sums=True)
+    else:
+        alive = continued
     if check == "always" or not verified_nodes(grid.n_nodes):
         checked[:] = True
-    residual = residuals(phi, globals_, lam, geo, grid)
     status[(status == 0) & ~(residual <= residual_limit(grid))] = 3
     converged = status == 0
     primary &= converged
@@ -414,7 +419,7 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
         rows = alive[retry]
         redone = _continue(phi, globals_, solve_lam, lam, geo, grid, tol, max_iter, rows,
                            (boundary[0][retry], boundary[1][retry]), CONTINUATION_STEP / 4, None, nit, steps, tangents)
-        residual[redone] = residuals(phi[redone], globals_[redone], lam[redone], geo[redone], grid)
+        residual[redone], sums[redone] = residuals(phi[redone], globals_[redone], lam[redone], geo[redone], grid, True)
         again = physical_checks(phi[redone], globals_[redone], lam[redone], geo[redone], clamps[redone], grid,
                                 np.ones(redone.size, dtype=bool))
         for target, value in zip(checks, again):
@@ -430,7 +435,8 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
         status[failing & selfc] = 5                            # the first failing check names the status
     extra = _derivatives(phi, globals_, inputs, grid, converged, jacobian, tangents)
     return forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
-                          checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=extra)
+                          checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=extra,
+                          sums=sums)
 
 
 def _boundary_starts(phi, globals_, lam, geo, grid, continued, limit):
@@ -612,32 +618,36 @@ def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success,
 
 
 def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
-                   checks=None, extra=None):
+                   checks=None, extra=None, sums=None):
     """Turn the dimensionless solution into a ForwardResult in mm, nan where it did not converge.
 
     ``checks`` = (self contact, panel contact, platform contact, stable, stability index,
     checked, continuation steps, primary), (M,) arrays, or None (the fields are then None);
-    ``extra``: further fields (continuation, jacobian, ...) by name.
+    ``extra``: further fields (continuation, jacobian, ...) by name; ``sums`` the state's
+    :func:`.solver.panel_sums` if known.
     """
     success = status == 0
+    if sums is None:
+        sums = panel_sums(phi, grid)
     if not converged.all():
         phi = np.where(converged[:, None, None], phi, np.nan)
         globals_ = np.where(converged[:, None], globals_, np.nan)
+        sums = np.where(converged[:, None, None], sums, np.nan)
     base, tip = geometry[:, 1], geometry[:, 2]
-    clamped = bool(np.any(base) or np.any(tip))
+    clamped = bool(geometry[:, 1:3].any())
     length = lam * L_d[:, None]                               # elastic lengths (l_a, l_b) in mm
-    tips = np.empty(lam.shape + (2,))                         # (pose, panel, x/z)
-    tips[..., 0] = length * (np.cos(phi) @ grid.weights)
-    tips[..., 1] = length * (np.sin(phi) @ grid.weights) + BASE_Z * L_d[:, None]
+    tips = length[..., None] * sums[..., :2]                  # (pose, panel, x/z)
+    tips[..., 1] += BASE_Z * L_d[:, None]
     if clamped:
         end = -phi[:, 0, -1]                                   # beta: the clamps' direction is -beta
         tips[..., 0] += (base + tip * np.cos(end))[:, None]
         tips[..., 1] -= (tip * np.sin(end))[:, None]
     A, B = tips[:, 0], tips[:, 1]
-    x_M, z_M = (A[:, 0] + B[:, 0]) / 2, (A[:, 1] + B[:, 1]) / 2           # Eq 9
-    beta = np.arctan2(A[:, 0] - B[:, 0], A[:, 1] - B[:, 1])             # Eq 10
-    moments = (phi @ grid.D[-1]) / length                     # phi'(l) = phi_sigma(1) / l
-    force = globals_[:, 1:] / L_d[:, None] ** 2
+    midpoint = (A + B) / 2                                    # Eq 9
+    chord = A - B
+    beta = np.arctan2(chord[:, 0], chord[:, 1])               # Eq 10
+    moments = sums[..., 2] / length                           # phi'(l) = phi_sigma(1) / l
+    force = globals_[:, 1:] / (L_d * L_d)[:, None]
 
     shape_A = shape_B = None
     if shapes:
@@ -650,8 +660,8 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, r
 
     message = batch_message(status, STATUS_MESSAGES)
     return ForwardResult(
-        x_M=shaped(x_M, shape),
-        z_M=shaped(z_M, shape),
+        x_M=shaped(midpoint[:, 0], shape),
+        z_M=shaped(midpoint[:, 1], shape),
         beta=shaped(beta, shape),
         success=shaped(success, shape),
         status=shaped(status, shape),
@@ -737,5 +747,6 @@ def batch_message(status, messages):
 
 def shaped(values, shape):
     """Reshape a flat batch (with trailing axes) to the input shape; 0-d becomes a scalar."""
-    out = values.reshape(shape + values.shape[1:])
-    return out[()] if out.ndim == 0 else out
+    if shape == ():                                           # a single pose: its entry (a numpy scalar or a view)
+        return values[0]
+    return values.reshape(shape + values.shape[1:])

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .solver import RUNAWAY, chunks, linearise
+from .solver import RUNAWAY, as_state, chunks, linearise_state, state_parts, tangents_of
 
 __all__ = ["solve_lengths", "Solution", "lm_step", "STATE_TOL"]
 
@@ -56,67 +56,66 @@ _RELAX = 0.1
 # A length step is limited to this (units of L_d), and no step shortens an elastic
 # part by more than half: a crude trust region for far starts.
 _MAX_LENGTH_STEP = 0.25
-# Per-pose arrays of the iteration, compacted together as poses finish (newton: the size of the Newton step).
-_BASE_KEYS = ("phi", "globals", "lam", "d_phi", "d_globals", "tangent_phi", "tangent_globals", "pose", "jacobian",
-              "newton")
+# A base point: its state, lengths, directions (the Newton step, du/dlam), the pose's linearisation (h~, J),
+# [r | J] weighted, and the size of its Newton step; compacted together as poses finish.
+_BASE_KEYS = ("state", "lam", "directions", "pose", "weighted", "newton")
 
 
 class Solution:
     """Per-pose outputs of :func:`solve_lengths`: lengths, state, linearisation, status and iterations.
 
-    ``status``: 0 converged, 1 out of iterations, 2 the forward model failed at the start,
-    3 no step reduces the pose error; ``settle``: the state was left at a non-converged
-    iterate (the caller solves the forward model there); ``nfev``: batched evaluations.
+    ``state`` (M, 2 n + 3) as in :mod:`.solver` (``phi`` and ``globals`` are views of it),
+    ``directions`` (M, 2, 2 n + 3) du/dlam in the same layout (``tangent_phi`` and
+    ``tangent_globals`` views of it), ``jacobian`` (M, 3, 2) the pose's. ``status``: 0
+    converged, 1 out of iterations, 2 the forward model failed at the start, 3 no step reduces
+    the pose error; ``settle``: the state was left at a non-converged iterate (the caller solves
+    the forward model there); ``nfev``: batched evaluations.
     """
 
     def __init__(self, n_poses, n_nodes):
+        size = 2 * n_nodes + 3
         self.lam = np.full((n_poses, 2), np.nan)
-        self.phi = np.full((n_poses, 2, n_nodes), np.nan)
-        self.globals = np.full((n_poses, 3), np.nan)
+        self.state = np.full((n_poses, size), np.nan)
+        self.directions = np.full((n_poses, 2, size), np.nan)
         self.jacobian = np.full((n_poses, 3, 2), np.nan)
-        self.tangent_phi = np.full((n_poses, 2, n_nodes, 2), np.nan)
-        self.tangent_globals = np.full((n_poses, 3, 2), np.nan)
         self.status = np.ones(n_poses, dtype=int)
         self.nit = np.zeros(n_poses, dtype=int)
         self.settle = np.zeros(n_poses, dtype=bool)
         self.nfev = 0
+        self.phi, self.globals = state_parts(self.state)
+        self.tangent_phi, self.tangent_globals = tangents_of(self.directions)
 
 
-def lm_step(jacobian, residual, damping):
+def lm_step(jacobian, residual, damping, squared=None):
     """Levenberg–Marquardt step -(J^T J + damping diag(J^T J))^-1 J^T r, per pose (2 x 2, explicitly).
 
     ``jacobian`` (M, m, 2) and ``residual`` (M, m) are scaled (the weights applied),
-    ``damping`` (M,). Returns the step (M, 2) and the reduction of |r|^2 the linear model
-    predicts. A singular system gives a non-finite step (reported as stalled), not an exception.
+    ``damping`` (M,), ``squared`` |r|^2 if known. Returns the step (M, 2) and the reduction of
+    |r|^2 the linear model predicts. A singular system gives a non-finite step (reported as
+    stalled), not an exception.
     """
-    transposed = jacobian.transpose(0, 2, 1)
+    transposed = jacobian.swapaxes(1, 2)
     normal = transposed @ jacobian                              # J^T J (M, 2, 2)
     gradient = (transposed @ residual[..., None])[..., 0]       # J^T r (M, 2)
-    a = normal[:, 0, 0] * (1 + damping)
-    d = normal[:, 1, 1] * (1 + damping)
-    b = normal[:, 0, 1]
+    damped = normal.reshape(-1, 4)[:, ::3] * (1 + damping)[:, None]     # (a, d): the damped diagonal
+    b = normal[:, :1, 1]
     with np.errstate(all="ignore"):
-        determinant = a * d - b * b
-        step = np.empty(gradient.shape)
-        step[:, 0] = (b * gradient[:, 1] - d * gradient[:, 0]) / determinant
-        step[:, 1] = (b * gradient[:, 0] - a * gradient[:, 1]) / determinant
+        determinant = damped[:, :1] * damped[:, 1:] - b * b
+        # (b g_1 - d g_0, b g_0 - a g_1) / (a d - b^2)
+        step = (b * gradient[:, ::-1] - damped[:, ::-1] * gradient) / determinant
         after = residual + (jacobian @ step[..., None])[..., 0]
-        predicted = _add(residual * residual, axis=1) - _add(after * after, axis=1)
+        if squared is None:
+            squared = _add(residual * residual, axis=1)
+        predicted = squared - _add(after * after, axis=1)
     return step, predicted
 
 
 # numpy's reductions called directly: the ndarray methods add a Python layer, which a batch of one feels.
 _add, _max = np.add.reduce, np.maximum.reduce
-_all = np.logical_and.reduce
 
 
-def _largest(a, b):
-    """max |a|, |b| per pose over all other axes (a (M, ...), b (M, k))."""
-    return np.maximum(_max(np.abs(a).reshape(a.shape[0], -1), axis=1), _max(np.abs(b), axis=1))
-
-
-def _converged(size_state, size_length, previous_step, predicted, squared_error, length_tol, ftol):
-    """The convergence test on a proposed step.
+def _converged(size, size_length, previous_step, predicted, squared_error, length_tol, ftol):
+    """The convergence test on a proposed step (``size`` the larger of the state's and the lengths').
 
     The equilibrium: the joint step is a Newton step of R(u, lam) = 0, so R is O(size^2)
     after it: the error left is C size^2 with C = 1 (about 0.5 for this problem, as in
@@ -129,9 +128,7 @@ def _converged(size_state, size_length, previous_step, predicted, squared_error,
     the step would hardly reduce the squared pose error (ftol). Steps at round-off level
     always end the iteration.
     """
-    size = np.maximum(size_state, size_length)
-    with np.errstate(all="ignore"):
-        rate = size_length / previous_step
+    rate = size_length / previous_step
     left_length = np.where(rate <= 0.5, size_length * rate, size_length)
     return (size <= _FLOOR) | (
         (size * size <= STATE_TOL) & ((left_length <= length_tol) | (predicted <= ftol * squared_error))
@@ -146,17 +143,18 @@ def solve_lengths(lam, geo, clamps, target, scale, grid, length_tol, ftol, max_i
     ``geo`` (M, 3) and ``clamps`` (M, 2) as in :mod:`.solver`, ``target`` (M, m) the pose
     (x_M / L_d, z_M / L_d[, beta]) and ``scale`` (m,) the weights of its components.
     A cold start passes the starting state (``phi``, ``globals_``); a warm one ``base_point``,
-    a previous solution's state and linearisation by name (phi, globals, pose, jacobian,
-    tangent_phi, tangent_globals), whose lengths are ``lam``.
+    a previous solution's state (M, 2 n + 3), pose (M, 3), Jacobian (M, 3, 2) and du/dlam in the
+    layout of a state (M, 2, 2 n + 3) by name (state, pose, jacobian, directions), whose lengths are ``lam``.
     """
     out = Solution(lam.shape[0], grid.n_nodes)
-    for part in chunks(lam.shape[0]):
-        if base_point is not None:
-            start = {key: value[part] for key, value in base_point.items()}
-        else:
-            start = {"phi": phi[part], "globals": globals_[part]}
-        out.nfev += _solve_chunk(out, part, lam[part], geo[part], clamps[part], target[part], scale, grid,
-                                 base_point is not None, start, length_tol, ftol, max_iter)
+    with np.errstate(all="ignore"):
+        for part in chunks(lam.shape[0]):
+            if base_point is not None:
+                start = {key: value[part] for key, value in base_point.items()}
+            else:
+                start = {"state": as_state(phi[part], globals_[part])}
+            out.nfev += _solve_chunk(out, part, lam[part], geo[part], clamps[part], target[part], scale, grid,
+                                     base_point is not None, start, length_tol, ftol, max_iter)
     return out
 
 
@@ -180,31 +178,29 @@ def _solve_chunk(out, part, lam, geo, clamps, target, scale, grid, warm, start, 
     status, nit = out.status[part], out.nit[part]
     nfev = 0
     if warm:
-        it.state = dict(start, lam=lam, d_phi=np.zeros_like(start["phi"]), d_globals=np.zeros_like(start["globals"]),
-                        newton=np.zeros(n_poses))
-        it.free[:] = True
-        error = (it.state["pose"][:, :it.m] - target) * scale
-        it.merit = _add(error * error, axis=1)
+        it.start(start, lam)
         trial = None
     else:
-        trial = (start["phi"].copy(), start["globals"].copy(), lam.copy())
-    with np.errstate(all="ignore"):
-        while True:
-            failed = np.zeros(it.index.size, dtype=bool)
-            if trial is not None:
-                nfev += 1
-                nit[it.index] += 1
-                failed = it.evaluate(trial, grid, nit[it.index])
-                status[it.index[failed]] = 2
-            proposal = it.propose(length_tol, ftol, max_iter)
-            finished = proposal["converged"] | proposal["stalled"] | failed
-            if finished.any():
-                nfev += it.finish(out, finished & ~failed, proposal, grid, length_tol, status, nit)
-                if not it.keep(~finished, proposal):
-                    break
-            else:
-                it.previous_step = np.where(it.free, proposal["size_length"], it.previous_step)
-            trial = it.trial(proposal)
+        trial = (start["state"], lam.copy())
+    while True:
+        failed = None
+        if trial is not None:
+            nfev += 1
+            nit[it.index] += 1
+            failed = it.evaluate(trial, grid, nit[it.index])
+            status[it.index[failed]] = 2
+        proposal = it.propose(length_tol, ftol, max_iter)
+        finished = proposal["converged"] | proposal["stalled"]
+        if failed is not None:
+            finished |= failed
+        if finished.any():
+            nfev += it.finish(out, finished if failed is None else finished & ~failed, proposal, grid, length_tol,
+                              status, nit)
+            if not it.keep(~finished, proposal):
+                break
+        else:
+            it.previous_step = np.where(it.free, proposal["size_length"], it.previous_step)
+        trial = it.trial(proposal)
     return nfev
 
 
@@ -214,105 +210,122 @@ class _Iteration:
     def __init__(self, n_poses, where, geo, clamps, target, scale):
         self.index = np.arange(n_poses)
         self.where = where
-        self.geo, self.clamps, self.target, self.scale = geo, clamps, target, scale
+        self.geo, self.clamps = geo, clamps
         self.m = target.shape[1]
+        # The target as the first column of [h~ | J] (the pose's linearisation), and the weights of its rows.
+        self.target = np.zeros((n_poses, self.m, 3))
+        self.target[..., 0] = target
+        self.scale = np.asarray(scale, dtype=float)[:, None]
         self.damping = np.zeros(n_poses)
         self.previous_step = np.full(n_poses, np.inf)
         self.trials = np.zeros(n_poses, dtype=int)
         self.free = np.zeros(n_poses, dtype=bool)               # phase 2 (the lengths move)
         self.merit = np.full(n_poses, np.inf)
-        self.state = None
+        self.base = None
+
+    def start(self, start, lam):
+        """A warm start: a previous solution is the base point (no Newton step at a solution)."""
+        n_poses, size = start["state"].shape
+        directions = np.zeros((n_poses, 3, size))
+        directions[:, 1:] = start["directions"]
+        pose = np.empty((n_poses, 3, 3))
+        pose[..., 0] = start["pose"]
+        pose[..., 1:] = start["jacobian"]
+        weighted = (pose[:, :self.m] - self.target) * self.scale
+        self.base = [start["state"], lam, directions, pose, weighted, np.zeros(n_poses)]
+        self.free[:] = True
+        self.merit = _add(weighted[..., 0] * weighted[..., 0], axis=1)
 
     def evaluate(self, trial, grid, nit):
         """Evaluate a trial; phase 1 moves to it, phase 2 accepts it if closer. Returns the poses that failed.
 
         ``nit`` (the iterating poses') evaluations so far, this one included.
         """
-        t_phi, t_globals, t_lam = trial
-        linear = linearise(t_phi, t_globals, t_lam, self.geo, self.clamps, grid)
-        newton_step = _largest(linear[0], linear[1])
-        new = dict(zip(_BASE_KEYS, (t_phi, t_globals, t_lam) + linear + (newton_step,)))
-        error = (linear[4][:, :self.m] - self.target) * self.scale
-        t_merit = _add(error * error, axis=1)
-        finite = np.isfinite(t_merit + _add(linear[3].reshape(linear[3].shape[0], -1), axis=1))
-        finite &= np.maximum(newton_step, _max(np.abs(t_globals), axis=1)) < RUNAWAY
-        if self.state is None:
-            self.state = {key: value.copy() for key, value in new.items()}
+        t_state, t_lam = trial
+        directions, pose = linearise_state(t_state, t_lam, self.geo, self.clamps, grid)
+        n_poses, size = t_state.shape
+        newton_step = _max(np.abs(directions[:, 0]), axis=1)
+        weighted = (pose[:, :self.m] - self.target) * self.scale
+        t_merit = _add(weighted[..., 0] * weighted[..., 0], axis=1)
+        tangent_globals = directions[:, 1:, size - 3:].reshape(n_poses, -1)
+        finite = np.isfinite(t_merit + _add(tangent_globals, axis=1))
+        finite &= np.maximum(newton_step, _max(np.abs(t_state[:, size - 3:]), axis=1)) < RUNAWAY
+        new = [t_state, t_lam, directions, pose, weighted, newton_step]
+        if self.base is None:
+            self.base = new                                     # a cold start's first point (phase 1: taken)
         # Phase 1: Newton at the starting lengths until in the quadratic basin.
         starting = ~self.free
         switch = starting & finite & (newton_step <= _SWITCH)
         failed = starting & ~switch & (~finite | (nit >= _START_ITERATIONS))
         # Phase 2: accept a better trial; a phase-1 pose always moves to its new point.
-        state = self.state
-        base_newton = state["newton"]
+        base_newton = self.base[5]
         closer = (t_merit <= self.merit * (1 + _TIE) + _TIE_FLOOR) | (
             (newton_step < _RELAX * base_newton) & (t_merit <= self.merit * (1 + base_newton)))
         better = (self.free & finite & closer) | starting
         if better.all():
-            self.state = new
-        elif better.any():
-            for key in _BASE_KEYS:
-                state[key][better] = new[key][better]
-        self.merit = np.where(better, t_merit, self.merit)
-        self.damping = np.where(self.free, np.where(better, self.damping / 10,
-                                                    np.maximum(_DAMPING_START, self.damping * 10)), self.damping)
+            self.base = new
+            self.merit = t_merit
+            self.damping = np.where(self.free, self.damping / 10, self.damping)
+            self.previous_step = np.where(self.free, self.previous_step, np.inf)
+        else:
+            if better.any():
+                for value, update in zip(self.base, new):
+                    value[better] = update[better]
+            self.merit = np.where(better, t_merit, self.merit)
+            self.damping = np.where(self.free, np.where(better, self.damping / 10,
+                                                        np.maximum(_DAMPING_START, self.damping * 10)), self.damping)
+            self.previous_step = np.where(better & self.free, self.previous_step, np.inf)
         self.damping[self.damping < _DAMPING_START] = 0.0
-        self.previous_step = np.where(better & self.free, self.previous_step, np.inf)
         self.trials += self.free
         self.free |= switch
         return failed
 
     def propose(self, length_tol, ftol, max_iter):
         """The step from the base point: Newton at fixed lengths plus the Levenberg–Marquardt step of the lengths."""
-        state, m = self.state, self.m
-        residual = (state["pose"][:, :m] - self.target) * self.scale
-        step, predicted = lm_step(state["jacobian"][:, :m] * self.scale[:, None], residual, self.damping)
-        step[~self.free] = 0.0
-        limit = np.minimum(_MAX_LENGTH_STEP, 0.5 * state["lam"])
+        state, lam, directions, pose, weighted, _ = self.base
+        step, predicted = lm_step(weighted[..., 1:], weighted[..., 0], self.damping, self.merit)
+        limit = np.minimum(_MAX_LENGTH_STEP, 0.5 * lam)
         shrink = np.minimum(1.0, np.minimum.reduce(limit / np.abs(step), axis=1))
-        step *= shrink[:, None]
-        step_phi = state["d_phi"] + (state["tangent_phi"] @ step[:, None, :, None])[..., 0]
-        step_globals = state["d_globals"] + (state["tangent_globals"] @ step[:, :, None])[..., 0]
-        size_state = _largest(step_phi, step_globals)
+        step = np.where(self.free[:, None], step * shrink[:, None], 0.0)
+        combination = np.empty((step.shape[0], 1, 3))
+        combination[:, 0, 0] = 1.0
+        combination[:, 0, 1:] = step
+        step_state = (combination @ directions)[:, 0]
         size_length = _max(np.abs(step), axis=1)
-        converged = self.free & _converged(size_state, size_length, self.previous_step, predicted,
-                                           _add(residual * residual, axis=1), length_tol, ftol)
-        stalled = self.free & ~converged & ((self.damping > _DAMPING_LIMIT) | ~np.isfinite(size_state + size_length))
-        stalled |= self.free & ~converged & (self.trials >= max_iter)       # out of iterations: status 1
-        return dict(step=step, step_phi=step_phi, step_globals=step_globals, size_state=size_state,
-                    size_length=size_length, size=np.maximum(size_state, size_length), converged=converged,
+        size = np.maximum(_max(np.abs(step_state), axis=1), size_length)
+        converged = self.free & _converged(size, size_length, self.previous_step, predicted, self.merit, length_tol,
+                                           ftol)
+        stalled = self.free & ~converged & ((self.damping > _DAMPING_LIMIT) | ~np.isfinite(size)
+                                            | (self.trials >= max_iter))    # out of iterations: status 1
+        return dict(step=step, step_state=step_state, size_length=size_length, size=size, converged=converged,
                     stalled=stalled)
 
     def finish(self, out, done_mask, proposal, grid, length_tol, status, nit):
         """Write the finished poses into ``out``; converged ones take their last step. Returns evaluations made."""
-        done = np.flatnonzero(done_mask)
+        done = slice(None) if done_mask.all() else np.flatnonzero(done_mask)
         rows = self.index[done]
         good = proposal["converged"][done]
-        state = self.state
-        phi_final, globals_final = state["phi"][done].copy(), state["globals"][done].copy()
-        lam_final = state["lam"][done].copy()
-        phi_final[good] += proposal["step_phi"][done][good]
-        globals_final[good] += proposal["step_globals"][done][good]
-        lam_final[good] += proposal["step"][done][good]
+        state, lam, directions, pose = self.base[:4]
+        final_state, final_lam = state[done] + np.where(good[:, None], proposal["step_state"][done], 0.0), \
+            lam[done] + np.where(good[:, None], proposal["step"][done], 0.0)
         targets = self.where[rows]
-        out.phi[targets], out.globals[targets], out.lam[targets] = phi_final, globals_final, lam_final
-        out.jacobian[targets] = state["jacobian"][done]
-        out.tangent_phi[targets] = state["tangent_phi"][done]
-        out.tangent_globals[targets] = state["tangent_globals"][done]
+        out.state[targets], out.lam[targets] = final_state, final_lam
+        out.jacobian[targets] = pose[done, :, 1:]
+        out.directions[targets] = directions[done, 1:]
         # Where the last step was not tiny, the derivatives of its base point are not those of the
         # solution: one more evaluation there (the implicit-function theorem at the converged state;
         # its own Newton step is at round-off and not applied).
         stale = good & (proposal["size"][done] > max(_REFRESH, length_tol))
         evaluations = 0
         if stale.any():
-            linear = linearise(phi_final[stale], globals_final[stale], lam_final[stale], self.geo[done][stale],
-                               self.clamps[done][stale], grid)
+            fresh_directions, fresh_pose = linearise_state(final_state[stale], final_lam[stale],
+                                                           self.geo[done][stale], self.clamps[done][stale], grid)
             evaluations = 1
             nit[rows[stale]] += 1
             fresh = targets[stale]
-            out.tangent_phi[fresh], out.tangent_globals[fresh], out.jacobian[fresh] = linear[2], linear[3], linear[5]
+            out.directions[fresh], out.jacobian[fresh] = fresh_directions[:, 1:], fresh_pose[..., 1:]
         code = np.where(good, 0, np.where(self.damping[done] > _DAMPING_LIMIT, 3, 1))
-        code[~good & ~np.isfinite(proposal["size_state"][done] + proposal["size_length"][done])] = 3
+        code[~good & ~np.isfinite(proposal["size"][done])] = 3
         status[rows] = code
         out.settle[targets[~good]] = True
         return evaluations
@@ -323,17 +336,17 @@ class _Iteration:
             return False
         self.index, self.geo, self.clamps = self.index[keep], self.geo[keep], self.clamps[keep]
         self.target, self.free, self.trials = self.target[keep], self.free[keep], self.trials[keep]
-        self.state = {key: value[keep] for key, value in self.state.items()}
+        self.base = [value[keep] for value in self.base]
         self.damping, self.merit = self.damping[keep], self.merit[keep]
         self.previous_step = proposal["size_length"][keep]
-        for key in ("step", "step_phi", "step_globals"):
+        for key in ("step", "step_state"):
             proposal[key] = proposal[key][keep]
         return True
 
     def trial(self, proposal):
         """The next trial: the base point plus the step (phase 1: the Newton step alone)."""
-        state = self.state
-        t_phi = state["phi"] + proposal["step_phi"]
-        t_phi[..., 0] = 0.0
-        t_phi[..., -1] = -(state["globals"][:, :1] + proposal["step_globals"][:, :1])
-        return t_phi, state["globals"] + proposal["step_globals"], state["lam"] + proposal["step"]
+        state = self.base[0] + proposal["step_state"]
+        angles, globals_ = state_parts(state)
+        angles[..., 0] = 0.0
+        angles[..., -1] = -globals_[:, :1]
+        return state, self.base[1] + proposal["step"]

@@ -43,7 +43,7 @@ from .collocation import chebyshev_grid
 from .forward import DEFAULT_NODES, ForwardResult, batch_message
 from .geometry import Geometry, ModelInputs, as_geometry, resolved_geometry, single_numbers
 from .levenberg_marquardt import STATE_TOL, solve_lengths
-from .solver import newton, residual_limit, residuals
+from .solver import newton, residual_limit, residuals, state_parts
 from .uniqueness import REACH_TOL, fold_partner_start
 
 __all__ = ["NumericalIKResult", "inverse_kinematics_numerical", "NUMERICAL_IK_STATUS"]
@@ -517,7 +517,8 @@ def _warm_base(previous, old, shape, lam, L_d):
     """The base point of the iteration from a previous solution (flattened to the target's poses).
 
     Its state and lengths, its pose (dimensionless) as the Newton-corrected pose h~, its
-    Jacobian and du/dlam, and a zero Newton step: the first step needs no evaluation.
+    Jacobian and du/dlam (in the layout of a state, :mod:`.solver`); its Newton step is zero:
+    the first step needs no evaluation.
     """
     forward = previous.forward
     continuation = forward.continuation
@@ -525,19 +526,24 @@ def _warm_base(previous, old, shape, lam, L_d):
     def flat(value, trailing):
         return fk.as_batch(np.asarray(value, dtype=float), shape, trailing)
 
-    phi = flat(forward.phi_nodes, 2).copy()
-    globals_ = np.empty((lam.shape[0], 3))
+    phi = flat(forward.phi_nodes, 2)
+    n_poses, n = lam.shape[0], phi.shape[-1]
+    state = np.empty((n_poses, 2 * n + 3))
+    angles, globals_ = state_parts(state)
+    angles[...] = phi
     globals_[:, 0] = -phi[:, 0, -1]                            # the state's beta (the tips' -phi)
-    globals_[:, 1:] = flat(forward.force, 1) * L_d**2
+    np.multiply(flat(forward.force, 1), L_d**2, out=globals_[:, 1:])
     lam[:] = flat(continuation[1], 1)                         # the elastic lengths solved for, exactly
-    pose = np.empty((lam.shape[0], 3))
-    pose[:, 0], pose[:, 1], pose[:, 2] = flat(forward.x_M, 0) / L_d, flat(forward.z_M, 0) / L_d, flat(forward.beta, 0)
+    pose = np.empty((n_poses, 3))
+    pose[:, 0], pose[:, 1], pose[:, 2] = flat(forward.x_M, 0), flat(forward.z_M, 0), flat(forward.beta, 0)
+    pose[:, :2] /= L_d
     jacobian = flat(previous.jacobian, 2).copy()
     jacobian[:, 2] *= L_d                                      # d beta / d lam
-    return {
-        "phi": phi, "globals": globals_, "pose": pose, "jacobian": jacobian,
-        "tangent_phi": flat(continuation[2], 3), "tangent_globals": flat(continuation[3], 2),
-    }
+    directions = np.empty((n_poses, 2, 2 * n + 3))
+    angles, globals_ = state_parts(directions)
+    angles[...] = flat(continuation[2], 3).transpose(0, 3, 1, 2)
+    globals_[...] = flat(continuation[3], 2).swapaxes(1, 2)
+    return {"state": state, "pose": pose, "jacobian": jacobian, "directions": directions}
 
 
 def _result(out, primary, inputs, target, grid, problem):
@@ -552,7 +558,7 @@ def _result(out, primary, inputs, target, grid, problem):
         sub_phi, sub_globals = phi[rows], globals_[rows]
         newton(sub_phi, sub_globals, lam[rows], geo[rows], grid, STATE_TOL, 30)
         phi[rows], globals_[rows] = sub_phi, sub_globals
-    residual = residuals(phi, globals_, lam, geo, grid)
+    residual, sums = residuals(phi, globals_, lam, geo, grid, with_sums=True)
     forward_ok = started & (residual <= residual_limit(grid))
     forward_status = np.where(forward_ok, 0, np.where(started, 3, 2))
     false = np.zeros(lam.shape[0], dtype=bool)
@@ -564,7 +570,7 @@ def _result(out, primary, inputs, target, grid, problem):
     continuation = fk.continuation_data(L_d, lam, out.tangent_phi, out.tangent_globals, geometry, forward_ok, shape)
     forward = fk.forward_result(phi, globals_, lam, L_d, geometry, grid, forward_ok, forward_status, residual, out.nit,
                                 shape, False, checks=checks,
-                                extra={"continuation": continuation, "jacobian": fk.shaped(jacobian, shape)})
+                                extra={"continuation": continuation, "jacobian": fk.shaped(jacobian, shape)}, sums=sums)
 
     status = out.status
     lengths = lam * L_d[:, None] + (geometry[:, 1] + geometry[:, 2])[:, None]
