@@ -118,8 +118,11 @@ def verified_limit(lam, geo):
     platform width other than L_d only for panels long enough to bridge it
     (lambda_s >= :func:`min_bridge` (omega)).
     """
-    omega = geo[:, 0]
     lam_short = np.minimum(lam[:, 0], lam[:, 1])
+    if (geo[:, ::2] == 1.0).all():                           # w = L_d, equal stiffnesses: the first table
+        edges, values = _STEPS[True]
+        return values[np.searchsorted(edges, lam_short, side="right")]
+    omega = geo[:, 0]
     if (omega == 1.0).all():
         return _verified_theta(lam_short, omega, geo[:, 2])
     unit = np.minimum(omega, 1.0)

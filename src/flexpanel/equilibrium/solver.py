@@ -31,7 +31,7 @@ Internal API (for the modules of :mod:`flexpanel.equilibrium`):
 - :func:`collocation_equations`: R and, if asked, its Jacobian blocks (and dR/dtheta);
 - :func:`linear_solve`: the Newton step by block elimination of the panels, and du/dtheta
   by the implicit-function theorem;
-- :func:`newton`: Newton's method on a batch, each pose to its own tolerance;
+- :func:`newton`, :func:`newton_states`: Newton's method on a batch, each pose to its own tolerance;
 - :func:`residuals`, :func:`residual_limit`: the largest equation residual and what converged means;
   :func:`panel_sums`: the sums of the panels' angles the pose is made of;
 - :func:`pose_change`: the derivatives of the platform pose along directions of the state;
@@ -47,6 +47,8 @@ Internal API (for the modules of :mod:`flexpanel.equilibrium`):
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 from numpy.linalg import _umath_linalg
 
@@ -59,7 +61,7 @@ _solve = _umath_linalg.solve
 
 __all__ = [
     "RUNAWAY", "PANEL_SIGN", "BASE_Z", "CHUNK", "constant_curvature", "collocation_equations", "linear_solve",
-    "newton", "residuals", "residual_limit", "panel_sums", "pose_change", "linearise", "linearise_state",
+    "newton", "newton_states", "residuals", "residual_limit", "panel_sums", "pose_change", "linearise", "linearise_state",
     "sensitivities", "physical_jacobians", "stacked_solve", "chunks", "as_state", "state_parts", "tangents_of",
 ]
 
@@ -242,18 +244,23 @@ def _coefficients(lam, geo, ops, jacobian=True):
 # --------------------------------------------------------------------------------------
 # Eqs 1 and 10: the collocation equations and their Jacobian
 # --------------------------------------------------------------------------------------
-def constant_curvature(lam, geo, grid):
+def constant_curvature(lam, geo, grid, out=None):
     """Starting state: both panels bent uniformly by theta = (l_a - l_b) / L_d.
 
     The panels' end moments, -theta / l each (times each panel's stiffness), are balanced
     by a force perpendicular to AB (moment balance of the platform; in units of L_d).
-    Returns phi (M, 2, n) and globals_ (M, 3).
+    Returns phi (M, 2, n) and globals_ (M, 3), written into ``out`` = (phi, globals_) if given.
     """
-    theta = lam[:, 0] - lam[:, 1]
-    phi = np.empty(lam.shape + (grid.n_nodes,))
-    phi[...] = (-theta[:, None] * grid.nodes)[:, None, :]
-    couple = -theta * (geo[:, 1:] / lam).sum(axis=1) / geo[:, 0]
-    return phi, np.stack([theta, couple * np.cos(theta), -couple * np.sin(theta)], axis=1)
+    if out is None:
+        out = (np.empty(lam.shape + (grid.n_nodes,)), np.empty((lam.shape[0], 3)))
+    phi, globals_ = out
+    theta = np.subtract(lam[:, 0], lam[:, 1], out=globals_[:, 0])
+    np.multiply(-theta[:, None], grid.nodes, out=phi[:, 0])
+    phi[:, 1] = phi[:, 0]
+    couple = -theta * np.add.reduce(geo[:, 1:] / lam, axis=1) / geo[:, 0]
+    np.multiply(couple, np.cos(theta), out=globals_[:, 1])
+    np.multiply(-couple, np.sin(theta), out=globals_[:, 2])
+    return phi, globals_
 
 
 def collocation_equations(phi, globals_, lam, geo, grid, with_jacobian=False, n_params=0):
@@ -327,6 +334,25 @@ class _Workspace:
         """Set what depends on the lengths: the moment row of dG."""
         self.dG[:, :, 2] = coefficients.slope_rows
         return self
+
+
+#: Batches up to this size keep their workspace between calls (each thread its own): allocating it and
+#: setting its constants costs as much there as a Newton iteration's arithmetic. Larger ones make their own.
+_KEPT = 8
+_KEPT_WORKSPACES = threading.local()
+
+
+def _workspace(n_poses, ops, n_params, coefficients):
+    """The :class:`_Workspace` for an evaluation (reused for small batches), with the lengths of ``coefficients``."""
+    if n_poses > _KEPT:
+        return _Workspace(n_poses, ops, n_params, coefficients)
+    kept = getattr(_KEPT_WORKSPACES, "by_size", None)
+    if kept is None:
+        kept = _KEPT_WORKSPACES.by_size = {}
+    workspace = kept.get((ops.n, n_poses, n_params))
+    if workspace is None:
+        workspace = kept[ops.n, n_poses, n_params] = _Workspace(n_poses, ops, n_params)
+    return workspace.lengths(coefficients)
 
 
 def _terms(phi, ops, workspace=None):
@@ -531,21 +557,27 @@ def newton(phi, globals_, lam, geo, grid, tol, max_iter, tangents=None, with_res
     derivatives of the solution with respect to the elastic lengths, from the Jacobian of
     each pose's last iteration. Returns status (0 converged, 1 out of iterations, 2
     runaway) and the iteration count per pose, (M,) each; ``with_residuals`` also the
-    :func:`residuals` of the states reached and their panels' sums.
+    :func:`residuals` of the states reached and their panels' sums. :func:`newton_states`
+    is the same on states (M, 2 n + 3).
     """
+    state = as_state(phi, globals_)
+    out = newton_states(state, lam, geo, grid, tol, max_iter, tangents, with_residuals)
+    phi[...], globals_[...] = state_parts(state)
+    return out
+
+
+def newton_states(state, lam, geo, grid, tol, max_iter, tangents=None, with_residuals=False):
+    """:func:`newton` on states (M, 2 n + 3), updated in place."""
     ops = _operators(grid)
     n_poses = lam.shape[0]
     status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
     residual, sums = (np.empty(n_poses), np.empty((n_poses, 2, 3))) if with_residuals else (None, None)
     with np.errstate(all="ignore"):
         for part in chunks(n_poses) if n_poses > CHUNK else (slice(None),):
-            state = as_state(phi[part], globals_[part])
             sub_tangents = None if tangents is None else (tangents[0][part], tangents[1][part])
             results = None if residual is None else (residual[part], sums[part])
-            status[part], nit[part] = _newton_chunk(state, lam[part], geo[part], ops, tol, max_iter, sub_tangents,
-                                                    results)
-            phi[part] = _angles(state, ops)
-            globals_[part] = state[:, ops.nodes:]
+            status[part], nit[part] = _newton_chunk(state[part], lam[part], geo[part], ops, tol, max_iter,
+                                                    sub_tangents, results)
     return (status, nit) if residual is None else (status, nit, residual, sums)
 
 
@@ -562,7 +594,7 @@ def _newton_chunk(state, lam, geo, ops, tol, max_iter, tangents, results=None):
     index, current = np.arange(n_poses), state
     n_params = 0 if tangents is None else 2
     coefficients = _coefficients(lam, geo, ops)
-    workspace = _Workspace(n_poses, ops, n_params, coefficients)
+    workspace = _workspace(n_poses, ops, n_params, coefficients)
     directions = np.empty((n_poses, 1 + n_params, ops.size))
     previous = np.full(n_poses, np.inf)
     floor = max(tol, FLOOR)
@@ -600,7 +632,7 @@ def _newton_chunk(state, lam, geo, ops, tol, max_iter, tangents, results=None):
             keep = ~finished
             index, current, previous, directions = index[keep], current[keep], step[keep], directions[keep]
             coefficients = coefficients.subset(keep)
-            workspace = _Workspace(index.size, ops, n_params, coefficients)
+            workspace = _workspace(index.size, ops, n_params, coefficients)
         else:
             previous = step
     return status, nit
@@ -693,7 +725,7 @@ def linearise_state(state, lam, geo, clamps, grid):
     du/dlam_a, du/dlam_b, as a state) and the pose's linearisation (M, 3, 3): h~, then J."""
     ops = _operators(grid)
     coefficients = _coefficients(lam, geo, ops)
-    workspace = _Workspace(state.shape[0], ops, 2, coefficients)
+    workspace = _workspace(state.shape[0], ops, 2, coefficients)
     equations = _equations(_angles(state, ops), state[:, ops.nodes:], coefficients, ops, workspace, 2)
     directions = _eliminate(equations, ops, workspace)
     trig, sums = workspace.trig, _sums(workspace.terms)
