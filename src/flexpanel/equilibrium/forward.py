@@ -43,8 +43,8 @@ from .branches import CONTINUATION_STEP, continue_lengths, verified_limit, verif
 from .collocation import chebyshev_grid
 from .contact import contact_flags
 from .geometry import GEOMETRY_PARAMETERS, as_geometry, model_inputs
-from .solver import (BASE_Z, constant_curvature, newton, panel_sums, physical_jacobians, residual_limit, residuals,
-                     sensitivities)
+from .solver import (BASE_Z, constant_curvature, newton_states, panel_sums, physical_jacobians, residual_limit,
+                     residuals, sensitivities, state_parts)
 from .stability import stability_index
 
 __all__ = [
@@ -380,20 +380,23 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
     # solution's derivative with respect to the lengths, for the next step's predictor
     # (with ``jacobian`` the exact one at the solution replaces it below).
     path = initial is not None and not jacobian
-    phi, globals_, cold, tracked = initial_state(inputs, grid, initial)
-    tangents = (np.full(phi.shape + (2,), np.nan), np.full((n_poses, 3, 2), np.nan)) if path else None
+    state, cold, tracked = initial_state(inputs, grid, initial)
+    phi, globals_ = state_parts(state)
+    tangents = (np.empty(phi.shape + (2,)), np.empty((n_poses, 3, 2))) if path else None     # newton fills them
     # Cold poses: the region rule, and continuation beyond it (branch="primary"). Warm poses that
     # follow a primary-branch pose (tracked) stay on it; inside the region they are not checked.
     limit = verified_limit(lam, geo)
     inside = np.abs(lam[:, 0] - lam[:, 1]) <= limit * (1 + 1e-12)
-    primary = (cold & (inside | (branch == "primary"))) | tracked
+    beyond = cold & ~inside
+    primary = (cold | tracked) if branch == "primary" else ((cold & inside) | tracked)
     checked = ~(primary & inside)
-    unverified = cold & ~inside if branch == "nearest" else np.zeros(n_poses, dtype=bool)
-    continued = np.flatnonzero(cold & ~inside) if branch == "primary" else np.zeros(0, dtype=int)
+    unverified = beyond if branch == "nearest" else None
+    continued = np.flatnonzero(beyond) if branch == "primary" and beyond.any() else np.zeros(0, dtype=int)
     solve_lam = _boundary_starts(phi, globals_, lam, geo, grid, continued, limit)
     # The residuals of the states reached (those continued, solved first at the region's boundary, again below).
-    status, nit, residual, sums = newton(phi, globals_, solve_lam, geo, grid, tol, max_iter, tangents, True)
+    status, nit, residual, sums = newton_states(state, solve_lam, geo, grid, tol, max_iter, tangents, True)
     steps = np.zeros(n_poses, dtype=int)
+    alive = continued
     if continued.size:
         alive = continued[status[continued] == 0]
         boundary = phi[alive], globals_[alive]                 # copies: the start of a refined retry
@@ -402,33 +405,25 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
                       status, nit, steps, tangents)
         residual[continued], sums[continued] = residuals(phi[continued], globals_[continued], lam[continued],
                                                          geo[continued], grid, with_sums=True)
-    else:
-        alive = continued
     if check == "always" or not verified_nodes(grid.n_nodes):
         checked[:] = True
-    status[(status == 0) & ~(residual <= residual_limit(grid))] = 3
+    stalled = ~(residual <= residual_limit(grid))
+    if stalled.any():
+        status[(status == 0) & stalled] = 3
     converged = status == 0
     primary &= converged
     failing = converged & checked
-    clamps = geometry[:, 1:3] / L_d[:, None]
-    checks = physical_checks(phi, globals_, lam, geo, clamps, grid, failing)
+    checks = physical_checks(phi, globals_, lam, geo, geometry[:, 1:3] / L_d[:, None], grid, failing)
     if alive.size and not checks[3][alive].all():
-        # The primary branch was stable wherever it was explored: a continued pose that is not
-        # has jumped to another equilibrium on the way. Continue it again in steps 4x smaller.
-        retry = np.flatnonzero(~checks[3][alive])
-        rows = alive[retry]
-        redone = _continue(phi, globals_, solve_lam, lam, geo, grid, tol, max_iter, rows,
-                           (boundary[0][retry], boundary[1][retry]), CONTINUATION_STEP / 4, None, nit, steps, tangents)
-        residual[redone], sums[redone] = residuals(phi[redone], globals_[redone], lam[redone], geo[redone], grid, True)
-        again = physical_checks(phi[redone], globals_[redone], lam[redone], geo[redone], clamps[redone], grid,
-                                np.ones(redone.size, dtype=bool))
-        for target, value in zip(checks, again):
-            target[redone] = value
+        _retry_unstable(phi, globals_, inputs, solve_lam, grid, tol, max_iter, alive, boundary, checks, nit, steps,
+                        tangents, residual, sums)
     selfc, panels, platform, stable, index = checks
-    index[~converged] = -1
-    stable &= converged
-    if failing.any() or unverified.any():
-        status[converged & unverified] = 9
+    if not converged.all():
+        index[~converged] = -1
+        stable &= converged
+    if failing.any() or (unverified is not None and unverified.any()):
+        if unverified is not None:
+            status[converged & unverified] = 9
         status[failing & ~stable] = 8
         status[failing & platform] = 7
         status[failing & panels] = 6
@@ -437,6 +432,26 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
     return forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
                           checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=extra,
                           sums=sums)
+
+
+def _retry_unstable(phi, globals_, inputs, solve_lam, grid, tol, max_iter, alive, boundary, checks, nit, steps,
+                    tangents, residual, sums):
+    """Continued poses that came out unstable, continued again from the boundary in steps 4x smaller.
+
+    The primary branch was stable wherever it was explored: a continued pose that is not has
+    jumped to another equilibrium on the way. Updates the states, checks and residuals in place.
+    """
+    _, L_d, lam, geo, geometry = inputs
+    clamps = geometry[:, 1:3] / L_d[:, None]
+    retry = np.flatnonzero(~checks[3][alive])
+    rows = alive[retry]
+    redone = _continue(phi, globals_, solve_lam, lam, geo, grid, tol, max_iter, rows,
+                       (boundary[0][retry], boundary[1][retry]), CONTINUATION_STEP / 4, None, nit, steps, tangents)
+    residual[redone], sums[redone] = residuals(phi[redone], globals_[redone], lam[redone], geo[redone], grid, True)
+    again = physical_checks(phi[redone], globals_[redone], lam[redone], geo[redone], clamps[redone], grid,
+                            np.ones(redone.size, dtype=bool))
+    for target, value in zip(checks, again):
+        target[redone] = value
 
 
 def _boundary_starts(phi, globals_, lam, geo, grid, continued, limit):
@@ -498,44 +513,44 @@ def _derivatives(phi, globals_, inputs, grid, converged, jacobian, tangents):
     else:
         # A cold solve's result records the lengths it solved for (so that a warm start from it
         # knows how far it moves), without the derivative (nan: no predictor from it).
-        extra["continuation"] = (L_d.reshape(shape), lam.reshape(shape + (2,)),
-                                 np.full(shape + phi.shape[1:] + (2,), np.nan), np.full(shape + (3, 2), np.nan),
-                                 geometry.reshape(shape + (4,)))
+        extra["continuation"] = (shaped(L_d, shape), shaped(lam, shape), np.full(shape + phi.shape[1:] + (2,), np.nan),
+                                 np.full(shape + (3, 2), np.nan), shaped(geometry, shape))
     return extra
 
 
 def initial_state(inputs, grid, initial):
     """Constant-curvature guess, or the state of a previous result (warm start), for a batch of :class:`ModelInputs`.
 
-    Returns phi (M, 2, n), globals_ (M, 3), the mask (M,) bool of poses that start cold (all
+    Returns the states (M, 2 n + 3) (:mod:`.solver`), the mask (M,) bool of poses that start cold (all
     without ``initial``; with it, its failed poses, nan) and the mask of poses that follow a
     primary-branch pose of ``initial`` (``primary``) by at most a quarter of L_d in the
     lengths, with the same L_d and geometry. The tip angle of a previous state is its own
     (unwrapped, -phi at the tips), not the result's ``beta`` (wrapped by arctan2).
     """
     shape, L_d, lam, geo, geometry = inputs
+    n_poses = lam.shape[0]
+    state = np.empty((n_poses, 2 * grid.n_nodes + 3))
+    phi, globals_ = state_parts(state)
     if initial is None:
-        phi, globals_ = constant_curvature(lam, geo, grid)
-        return phi, globals_, np.ones(lam.shape[0], dtype=bool), np.zeros(lam.shape[0], dtype=bool)
+        constant_curvature(lam, geo, grid, out=(phi, globals_))
+        return state, np.ones(n_poses, dtype=bool), np.zeros(n_poses, dtype=bool)
     if not isinstance(initial, ForwardResult):
         raise ValueError(f"initial must be a ForwardResult, got initial={type(initial).__name__}")
-    n_poses = lam.shape[0]
     previous = np.asarray(initial.phi_nodes, dtype=float)
     n_previous = previous.shape[-1]
     if n_previous != grid.n_nodes:
         previous = previous @ chebyshev_grid(n_previous).interpolation(grid.nodes).T
     try:
-        phi = as_batch(previous, shape, 2).copy()
-        globals_ = np.empty((n_poses, 3))
-        globals_[:, 0] = -phi[:, 0, -1]
-        globals_[:, 1:] = as_batch(initial.force, shape, 1)
+        phi[...] = as_batch(previous, shape, 2)
+        force = as_batch(initial.force, shape, 1)
     except ValueError:
         raise ValueError(
             f"initial has pose shape {np.shape(initial.beta)}, which does not broadcast to the "
             f"input shape {shape}"
         ) from None
-    globals_[:, 1:] *= L_d[:, None] ** 2                      # to units of EI_A / L_d^2
-    near = np.zeros(n_poses, dtype=bool)
+    np.negative(phi[:, 0, -1], out=globals_[:, 0])
+    np.multiply(force, (L_d * L_d)[:, None], out=globals_[:, 1:])     # to units of EI_A / L_d^2
+    near = None
     if initial.continuation is not None and n_previous == grid.n_nodes:
         near = _predict(phi, globals_, lam, L_d, geometry, initial.continuation, shape)
     unusable = ~(np.isfinite(phi).all(axis=(1, 2)) & np.isfinite(globals_).all(axis=1))
@@ -545,12 +560,11 @@ def initial_state(inputs, grid, initial):
     # The boundary conditions hold exactly in every iterate.
     phi[..., 0] = 0.0
     phi[..., -1] = -globals_[:, :1]
+    if near is None or initial.primary is None:
+        return state, unusable, np.zeros(n_poses, dtype=bool)
     tracked = near & ~unusable
-    if initial.primary is None:
-        tracked[:] = False
-    else:
-        tracked &= as_batch(np.asarray(initial.primary, dtype=bool), shape, 0)
-    return phi, globals_, unusable, tracked
+    tracked &= as_batch(np.asarray(initial.primary, dtype=bool), shape, 0)
+    return state, unusable, tracked
 
 
 def as_batch(values, shape, trailing):
@@ -579,14 +593,21 @@ def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
     except ValueError:
         return near
     change = lam - previous_lam
-    with np.errstate(invalid="ignore"):
-        near = ((previous_L_d == L_d) & (np.abs(change).max(axis=1) <= 0.25)
-                & (previous_geometry == geometry).all(axis=1))
-    usable = near & np.isfinite(d_phi).all(axis=(1, 2, 3)) & np.isfinite(d_globals).all(axis=(1, 2))
-    if usable.any():
+    near = (_max(np.abs(change), axis=1) <= 0.25) & (previous_L_d == L_d)
+    near &= _all(previous_geometry == geometry, axis=1)
+    usable = near & _all(np.isfinite(d_globals).reshape(lam.shape[0], -1), axis=1)
+    usable &= _all(np.isfinite(d_phi).reshape(lam.shape[0], -1), axis=1)
+    if usable.all():
+        phi += (d_phi @ change[:, None, :, None])[..., 0]
+        globals_ += (d_globals @ change[:, :, None])[..., 0]
+    elif usable.any():
         phi[usable] += (d_phi[usable] @ change[usable, None, :, None])[..., 0]
         globals_[usable] += (d_globals[usable] @ change[usable, :, None])[..., 0]
     return near
+
+
+# numpy's reductions called directly: the ndarray methods add a Python layer, which a batch of one feels.
+_max, _all = np.maximum.reduce, np.logical_and.reduce
 
 
 def physical_checks(phi, globals_, lam, geo, clamps, grid, rows):
@@ -599,22 +620,21 @@ def physical_checks(phi, globals_, lam, geo, clamps, grid, rows):
     n_poses = lam.shape[0]
     selfc, panels, platform = (np.zeros(n_poses, dtype=bool) for _ in range(3))
     index = np.zeros(n_poses, dtype=int)
+    if not rows.any():
+        return selfc, panels, platform, np.ones(n_poses, dtype=bool), index
     where = np.flatnonzero(rows)
-    if where.size:
-        selfc[where], panels[where], platform[where], _ = contact_flags(phi[where], lam[where], clamps[where], grid)
-        index[where] = stability_index(phi[where], globals_[where], lam[where], geo[where], grid)[0]
+    selfc[where], panels[where], platform[where], _ = contact_flags(phi[where], lam[where], clamps[where], grid)
+    index[where] = stability_index(phi[where], globals_[where], lam[where], geo[where], grid)[0]
     return selfc, panels, platform, index == 0, index
 
 
 def continuation_data(L_d, lam, tangent_phi, tangent_globals, geometry, success, shape):
     """The warm-start data of a ForwardResult: L_d, lam, d phi/d lam, d globals/d lam, geometry (nan where failed)."""
-    ok = success[:, None, None]
-    return (
-        L_d.reshape(shape), lam.reshape(shape + (2,)),
-        np.where(ok[..., None], tangent_phi, np.nan).reshape(shape + tangent_phi.shape[1:]),
-        np.where(ok, tangent_globals, np.nan).reshape(shape + (3, 2)),
-        geometry.reshape(shape + (4,)),
-    )
+    if not success.all():
+        ok = success[:, None, None]
+        tangent_phi, tangent_globals = np.where(ok[..., None], tangent_phi, np.nan), np.where(ok, tangent_globals, np.nan)
+    return (shaped(L_d, shape), shaped(lam, shape), shaped(tangent_phi, shape), shaped(tangent_globals, shape),
+            shaped(geometry, shape))
 
 
 def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,

@@ -461,8 +461,9 @@ def _solve(problem):
                             problem.max_iter, base_point=base_point)
     else:
         try:
-            phi, globals_, cold, _ = fk.initial_state(inputs._replace(shape=problem.shape), grid,
-                                                      None if previous is None else previous.forward)
+            state, cold, _ = fk.initial_state(inputs._replace(shape=problem.shape), grid,
+                                              None if previous is None else previous.forward)
+            phi, globals_ = state_parts(state)
         except ValueError:
             raise ValueError(f"initial of shape {np.shape(previous.L_a)} does not broadcast to the target shape "
                              f"{problem.shape}") from None
