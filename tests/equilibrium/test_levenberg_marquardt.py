@@ -26,7 +26,8 @@ def test_one_step_is_the_damped_least_squares_solution(m, damping):
     rng = np.random.default_rng(m * 100 + int(damping * 10))
     jacobian = rng.standard_normal((20, m, 2))
     residual = rng.standard_normal((20, m))
-    step, predicted = lm_step(jacobian, residual, np.full(20, damping))
+    weighted = np.concatenate([residual[..., None], jacobian], axis=2)
+    step, predicted, squared = lm_step(weighted, np.full(20, damping))
     for pose in range(20):
         J, r = jacobian[pose], residual[pose]
         augmented = np.vstack([J, np.sqrt(damping) * np.diag(np.sqrt(np.diag(J.T @ J)))])
@@ -34,8 +35,9 @@ def test_one_step_is_the_damped_least_squares_solution(m, damping):
         np.testing.assert_allclose(step[pose], reference, rtol=1e-10, atol=1e-12)
         expected = r @ r - (r + J @ reference) @ (r + J @ reference)
         assert predicted[pose] == pytest.approx(expected, rel=1e-9, abs=1e-12)
+        assert squared[pose] == pytest.approx(r @ r, rel=1e-14)
     # A singular system: a non-finite step, no exception.
-    singular, _ = lm_step(np.zeros((1, m, 2)), np.ones((1, m)), np.zeros(1))
+    singular = lm_step(np.concatenate([np.ones((1, m, 1)), np.zeros((1, m, 2))], axis=2), np.zeros(1))[0]
     assert not np.isfinite(singular).all()
 
 

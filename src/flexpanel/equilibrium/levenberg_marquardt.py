@@ -86,28 +86,26 @@ class Solution:
         self.tangent_phi, self.tangent_globals = tangents_of(self.directions)
 
 
-def lm_step(jacobian, residual, damping, squared=None):
+def lm_step(weighted, damping):
     """Levenberg–Marquardt step -(J^T J + damping diag(J^T J))^-1 J^T r, per pose (2 x 2, explicitly).
 
-    ``jacobian`` (M, m, 2) and ``residual`` (M, m) are scaled (the weights applied),
-    ``damping`` (M,), ``squared`` |r|^2 if known. Returns the step (M, 2) and the reduction of
-    |r|^2 the linear model predicts. A singular system gives a non-finite step (reported as
-    stalled), not an exception.
+    ``weighted`` (M, m, 3) is [r | J] with the weights applied, ``damping`` (M,). Returns the
+    step (M, 2), the reduction of |r|^2 the linear model predicts, and |r|^2. One product
+    [r | J]^T [r | J] gives |r|^2, J^T r and J^T J together. A singular system gives a
+    non-finite step (reported as stalled), not an exception.
     """
-    transposed = jacobian.swapaxes(1, 2)
-    normal = transposed @ jacobian                              # J^T J (M, 2, 2)
-    gradient = (transposed @ residual[..., None])[..., 0]       # J^T r (M, 2)
-    damped = normal.reshape(-1, 4)[:, ::3] * (1 + damping)[:, None]     # (a, d): the damped diagonal
-    b = normal[:, :1, 1]
+    normal = weighted.swapaxes(1, 2) @ weighted                 # [[r.r, r.J], [J.r, J^T J]] (M, 3, 3)
+    flat = normal.reshape(-1, 9)
+    squared, gradient = flat[:, 0], flat[:, 3:7:3]              # |r|^2 and J^T r (M, 2)
+    damped = flat[:, 4::4] * (1 + damping)[:, None]             # (a, d): the damped diagonal of J^T J
+    b = flat[:, 5:6]
     with np.errstate(all="ignore"):
         determinant = damped[:, :1] * damped[:, 1:] - b * b
         # (b g_1 - d g_0, b g_0 - a g_1) / (a d - b^2)
         step = (b * gradient[:, ::-1] - damped[:, ::-1] * gradient) / determinant
-        after = residual + (jacobian @ step[..., None])[..., 0]
-        if squared is None:
-            squared = _add(residual * residual, axis=1)
+        after = weighted[..., 0] + (weighted[..., 1:] @ step[..., None])[..., 0]
         predicted = squared - _add(after * after, axis=1)
-    return step, predicted
+    return step, predicted, squared
 
 
 # numpy's reductions called directly: the ndarray methods add a Python layer, which a batch of one feels.
@@ -283,7 +281,7 @@ class _Iteration:
     def propose(self, length_tol, ftol, max_iter):
         """The step from the base point: Newton at fixed lengths plus the Levenberg–Marquardt step of the lengths."""
         state, lam, directions, pose, weighted, _ = self.base
-        step, predicted = lm_step(weighted[..., 1:], weighted[..., 0], self.damping, self.merit)
+        step, predicted, _ = lm_step(weighted, self.damping)
         limit = np.minimum(_MAX_LENGTH_STEP, 0.5 * lam)
         shrink = np.minimum(1.0, np.minimum.reduce(limit / np.abs(step), axis=1))
         step = np.where(self.free[:, None], step * shrink[:, None], 0.0)
