@@ -13,7 +13,9 @@ import pandas as pd
 import pytest
 
 from flexpanel import PAPER_L_D, Geometry, calibrate, forward_kinematics, load_table1
-from flexpanel.equilibrium.calibration import identifiability, ik_length_errors, pose_errors
+from flexpanel.data import pose_arrays
+from flexpanel.equilibrium.calibration import (ELASTIC_FRACTION, fit_bounds, geometry_ranges, identifiability,
+                                               ik_length_errors, linearised_leave_one_out, pose_errors)
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
@@ -116,5 +118,112 @@ def test_bad_arguments_are_refused_by_name(kwargs, message):
 
 
 def test_a_pose_table_without_a_column_is_refused_by_name():
-    with pytest.raises((KeyError, ValueError), match="beta_deg"):
+    with pytest.raises(ValueError, match="no column 'beta_deg'"):
         calibrate(TABLE1.drop(columns="beta_deg"), L_d=L_D, fit=("base_clamp",), leave_one_out=False)
+
+
+def with_value(column, row, value):
+    table = TABLE1.copy()
+    table[column] = table[column].astype(object if isinstance(value, str) else float)
+    table.loc[row, column] = value
+    return table
+
+
+@pytest.mark.parametrize("poses, error, message", [
+    (TABLE1.to_numpy(), TypeError, "poses must be a pandas DataFrame"),
+    (TABLE1.to_dict(), TypeError, "poses must be a pandas DataFrame"),
+    (None, TypeError, "poses must be a pandas DataFrame"),
+    (TABLE1.iloc[:0], ValueError, "no row"),
+    (with_value("x_M", 4, np.nan), ValueError, r"column 'x_M', row 4 \(by position\): nan is not finite"),
+    (with_value("beta_deg", 2, np.inf), ValueError, r"column 'beta_deg', row 2"),
+    (with_value("L_b", 3, -150.0), ValueError, r"column 'L_b', row 3 .* not positive"),
+    (with_value("z_M", 0, "-120.79"), TypeError, "column 'z_M' holds object values, not numbers"),
+])
+def test_bad_poses_are_refused_by_name_before_any_solve(poses, error, message):
+    with pytest.raises(error, match=message):
+        calibrate(poses, L_d=L_D, fit=("base_clamp",), leave_one_out=False)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    ({"fit": None}, TypeError, "fit must be a sequence"),
+    ({"fit": "base_clamp"}, TypeError, "fit must be a sequence"),
+    ({"leave_one_out": 1}, TypeError, "leave_one_out"),
+    ({"start": {"base_clamp": "5"}}, TypeError, r"start\['base_clamp'\]"),
+    ({"start": {"base_clamp": -5.0}}, ValueError, r"start\['base_clamp'\] = -5.0 lies outside the fit's bounds"),
+    ({"start": {"base_clamp": 1e4}}, ValueError, "outside the fit's bounds"),
+    ({"start": [5.0]}, TypeError, "start must be a dict"),
+    ({"fixed": {"platform_clamp": "2"}}, TypeError, r"fixed\['platform_clamp'\]"),
+])
+def test_bad_arguments_are_refused_before_any_solve(kwargs, error, message):
+    with pytest.raises(error, match=message):
+        calibrate(TABLE1, L_d=L_D, **{"fit": ("base_clamp",), "leave_one_out": False, **kwargs})
+
+
+def test_leave_one_out_takes_rows_by_position_not_by_label():
+    # Two copies of a table, labels 0..14 twice: each pose is left out alone, the refit sees the other 29.
+    poses = made_poses({"base_clamp": 15.0})
+    doubled = pd.concat([poses, made_poses({"base_clamp": 15.0}, seed=9)])
+    result = calibrate(doubled, L_d=L_D, fit=("base_clamp",))
+    assert len(result.loo) == 30
+    alone = calibrate(doubled.iloc[1:], L_d=L_D, fit=("base_clamp",), leave_one_out=False)
+    assert result.loo["base_clamp"].iloc[0] == pytest.approx(alone.parameters["base_clamp"], abs=1e-9)
+
+
+def test_standard_errors_for_model_error_are_clustered_by_pose_and_jackknifed():
+    # Table 1's residuals are model error, correlated within a pose: the clustered and jackknife
+    # standard errors of the clamp exceed the textbook one, which assumes independent residuals.
+    result = calibrate(TABLE1, L_d=L_D, fit=("base_clamp",))
+    iid, clustered, jackknife = (e["base_clamp"] for e in (result.standard_errors, result.clustered_errors,
+                                                            result.jackknife_errors))
+    assert clustered > 1.2 * iid and jackknife > 1.2 * iid
+    refits = result.loo["base_clamp"].to_numpy()
+    n = refits.size
+    assert jackknife == pytest.approx(np.sqrt((n - 1) / n * np.sum((refits - refits.mean()) ** 2)))
+    # With independent tracker-sized noise the three agree (to a factor of about 2).
+    noisy = calibrate(made_poses({"base_clamp": 15.0}), L_d=L_D, fit=("base_clamp",))
+    ratios = [noisy.clustered_errors["base_clamp"] / noisy.standard_errors["base_clamp"],
+              noisy.jackknife_errors["base_clamp"] / noisy.standard_errors["base_clamp"]]
+    assert all(0.5 < r < 2.0 for r in ratios), ratios
+
+
+def test_a_parameter_on_its_bound_or_a_rank_deficient_fit_is_not_a_success():
+    on_bound = calibrate(TABLE1, L_d=L_D, fit=("platform_clamp",), leave_one_out=False)
+    assert not on_bound.success and on_bound.on_bound == ("platform_clamp",)
+    assert "on its bound: platform_clamp" in on_bound.message and np.isnan(on_bound.clustered_errors["platform_clamp"])
+    # Four parameters from five copies of one pose: the poses cannot tell them apart.
+    same = pd.concat([TABLE1.iloc[[6]]] * 5, ignore_index=True)
+    result = calibrate(same, L_d=L_D, fit=("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio"),
+                       leave_one_out=False)
+    assert not result.success and result.rank < 4 and "rank" in result.message
+    assert all(np.isnan(list(result.standard_errors.values())))
+
+
+def test_the_fit_bounds_keep_every_trial_physical():
+    arrays = pose_arrays(TABLE1)
+    bounds = fit_bounds(("base_clamp", "platform_clamp"), {}, arrays, L_D)
+    assert bounds[1].sum() == pytest.approx((1 - ELASTIC_FRACTION) * 150.0)  # both clamps share the room
+    assert fit_bounds(("base_clamp",), {"platform_clamp": 20.0}, arrays, L_D)[1, 0] == pytest.approx(0.9 * 150 - 20)
+    with pytest.raises(ValueError, match="no elastic length"):
+        fit_bounds(("base_clamp",), {"platform_clamp": 140.0}, arrays, L_D)
+    # Both clamps fitted to Table 1: whatever the trial steps, every model evaluation is physical.
+    result = calibrate(TABLE1, L_d=L_D, fit=("base_clamp", "platform_clamp"), leave_one_out=False)
+    assert result.geometry.base_clamp + result.geometry.platform_clamp <= bounds[1].sum() + 1e-9
+
+
+def test_the_linearised_leave_one_out_is_close_to_the_refits():
+    result = calibrate(TABLE1, L_d=L_D, fit=("base_clamp",))
+    linear = linearised_leave_one_out(result)  # weighted (x, z, w beta) per pose, mm
+    exact = result.loo[["dx_mm", "dz_mm"]].to_numpy()
+    np.testing.assert_allclose(linear[:, :2], exact, atol=0.02)
+
+
+def test_scale_free_identifiability_uses_the_plausible_ranges_at_any_geometry():
+    ranges = geometry_ranges()
+    assert list(ranges.index) == ["platform_width", "base_clamp", "platform_clamp", "stiffness_ratio"]
+    assert (ranges["low"] <= ranges["nominal"]).all() and (ranges["nominal"] <= ranges["high"]).all()
+    at_fit, _ = identifiability(TABLE1, L_d=L_D, geometry=Geometry(base_clamp=16.9))
+    doubled, _ = identifiability(TABLE1, L_d=L_D, geometry=Geometry(base_clamp=16.9),
+                                 scales=2 * (ranges["high"] - ranges["low"]).to_numpy())
+    np.testing.assert_allclose(doubled["singular_value"], 2 * at_fit["singular_value"])
+    with pytest.raises(ValueError, match="scales must be 4 positive numbers"):
+        identifiability(TABLE1, L_d=L_D, scales=[1.0, 2.0])

@@ -9,6 +9,15 @@ panels. :func:`calibrate` fits a chosen subset of them to measured poses by
 errors, the correlation of the parameters, the residuals per pose before and after,
 and leave-one-out predictions (each pose predicted by a fit to the others).
 
+The residuals of a real robot are model error, not tracker noise: correlated within a pose
+(x, z and beta share one misfit) and along a series. So besides the textbook standard
+errors, s^2 (J^T J)^-1 with s^2 = RSS / (m - p), which assume independent residuals, a
+calibration reports standard errors clustered by pose (the sandwich estimator, valid for
+any correlation within a pose and independent poses) and, with the leave-one-out refits,
+the jackknife over poses; a fit that ends on a bound of its parameters, or whose Jacobian
+does not have full rank, is not a success. Each parameter's nominal value and plausible
+range are data (``data/geometry_ranges.csv``, :func:`geometry_ranges`).
+
 The residual of a pose is (x_M, z_M, w beta) of the model at the commanded lengths minus
 the measured ones, in mm: the angle is weighted by a length w (default L_d/2, which
 makes the sum, to first order, the mean squared error of the platform's two end points,
@@ -25,14 +34,15 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import least_squares
 
-from .._checks import choice, positive_scalar, real_array
-from ..data import Poses, pose_arrays
+from .._checks import choice, flag, positive_scalar, real_array, real_scalar
+from ..data import DATA_DIR, Poses, pose_arrays, read_table
 from .forward import forward_kinematics
 from .geometry import GEOMETRY_PARAMETERS, IDEALISED, Geometry, as_geometry
 from .numerical_ik import inverse_kinematics_numerical
 
 __all__ = ["calibrate", "identifiability", "CalibrationResult", "PARAMETER_UNITS", "pose_errors", "ik_length_errors",
-           "OBJECTIVES", "pose_error_summary"]
+           "OBJECTIVES", "pose_error_summary", "checked_poses", "fit_bounds", "linearised_leave_one_out",
+           "geometry_ranges", "ELASTIC_FRACTION", "POSE_COLUMNS"]
 
 #: What a calibration minimises: the model's pose errors at the commanded lengths ("pose"), or the percent errors
 #: of the lengths the model's numerical IK returns for the measured poses ("ik_lengths", Figure 6's measure).
@@ -42,9 +52,6 @@ OBJECTIVES = ("pose", "ik_lengths")
 PARAMETER_UNITS = {"platform_width": "mm", "base_clamp": "mm", "platform_clamp": "mm", "stiffness_ratio": ""}
 #: Typical sizes used to scale the Jacobian's columns (mm, mm, mm, 1) for the singular values.
 _TYPICAL = {"platform_width": 10.0, "base_clamp": 10.0, "platform_clamp": 10.0, "stiffness_ratio": 0.1}
-#: Bounds of the fit: a positive width and ratio, clamps from zero.
-_BOUNDS = {"platform_width": (1e-3, np.inf), "base_clamp": (0.0, np.inf), "platform_clamp": (0.0, np.inf),
-           "stiffness_ratio": (1e-3, 1e3)}
 
 
 @dataclass(frozen=True)
@@ -62,9 +69,24 @@ class CalibrationResult:
         The names of the fitted parameters.
     standard_errors : dict
         Standard error of each fitted parameter, from s^2 (J^T J)^-1 with s^2 the residual
-        variance (RSS / (3n - p)).
+        variance (RSS / (m - p), m residuals): valid for independent residuals.
+    clustered_errors : dict
+        Standard errors clustered by pose: (J^T J)^-1 (sum_i J_i^T r_i r_i^T J_i) (J^T J)^-1
+        times n/(n - 1), valid for model error correlated within a pose (independent poses).
+    jackknife_errors : dict or None
+        With ``leave_one_out``: sqrt((n - 1)/n sum_i (theta_(i) - mean)^2) over the refits
+        without each pose (independent poses assumed too; no linearisation).
     correlation : pandas.DataFrame
-        Correlation matrix of the fitted parameters.
+        Correlation matrix of the fitted parameters (from the clustered covariance).
+    on_bound : tuple of str
+        Fitted parameters that ended on a bound of the fit (their standard errors are NaN).
+    rank : int
+        The numerical rank of the objective's Jacobian in the fitted parameters (fewer
+        than their number: the poses cannot tell them apart; standard errors NaN).
+    blocks : (ndarray, ndarray)
+        The objective's residuals per pose (n, m_i) and their Jacobian (n, m_i, p) at the
+        fit, in its unit (mm for "pose", percent for "ik_lengths"): what
+        :func:`linearised_leave_one_out` needs.
     residuals : pandas.DataFrame
         Per pose: ``dx_mm``, ``dz_mm``, ``dbeta_deg`` (model minus measured) and
         ``position_mm``, before (``*_before``) and after the fit.
@@ -75,8 +97,9 @@ class CalibrationResult:
         Per pose: the pose predicted by a fit to the other poses (``dx_mm`` ...), and each
         refit's parameters.
     cost : float
-        Half the sum of squared weighted residuals (mm^2).
+        Half the sum of squared weighted residuals (mm^2, or percent^2).
     success : bool
+        The optimiser converged, no fitted parameter is on a bound and the rank is full.
     message : str
     """
 
@@ -84,7 +107,12 @@ class CalibrationResult:
     parameters: dict
     fitted: tuple
     standard_errors: dict
+    clustered_errors: dict
+    jackknife_errors: dict | None
     correlation: pd.DataFrame
+    on_bound: tuple
+    rank: int
+    blocks: tuple
     residuals: pd.DataFrame
     summary: pd.DataFrame
     loo: pd.DataFrame | None
@@ -98,11 +126,6 @@ def _geometry(values, fitted, fixed, L_d):
     return Geometry(**{**IDEALISED.resolved(L_d).as_dict(), **fixed, **dict(zip(fitted, values))})
 
 
-def _arrays(poses):
-    """The poses' columns as arrays (:func:`flexpanel.data.pose_arrays`), once: a fit evaluates them many times."""
-    return poses if isinstance(poses, Poses) else pose_arrays(poses)
-
-
 def pose_errors(poses, geometry, *, L_d, jacobian=False):
     """The model at each pose's commanded lengths, minus the measured pose: (dx, dz, dbeta) in mm, mm, rad.
 
@@ -113,7 +136,7 @@ def pose_errors(poses, geometry, *, L_d, jacobian=False):
     -------
     (errors, forward) : (ndarray, shape (n, 3), ForwardResult)
     """
-    p = _arrays(poses)
+    p = checked_poses(poses)
     forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, jacobian=jacobian, geometry=geometry)
     if not np.all(forward.success):
         raise ValueError(f"the forward model fails at the poses' lengths with geometry {geometry}: {forward.message}")
@@ -141,7 +164,7 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
         first terms alone are Gauss-Newton's, exact only where the model reaches the pose: a
         few percent off at Table 1's poses, which lie off the reachable surface.)
     """
-    p = _arrays(poses)
+    p = checked_poses(poses)
     weights = _weights(weights, L_d)
     ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
                                       xtol=_IK_XTOL, ftol=_IK_FTOL, geometry=geometry)
@@ -191,10 +214,14 @@ def _weights(weights, L_d):
     return np.array(weights)
 
 
-def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
-    """least_squares on the objective's residuals, with the model's exact geometry Jacobian."""
+def _fit(poses, fitted, fixed, start, weights, L_d, objective, bounds):
+    """least_squares on the objective's residuals, with the model's exact geometry Jacobian, then polished.
+
+    ``poses`` are :class:`flexpanel.data.Poses` (checked); ``bounds`` the fit's (2, p) box.
+    Returns scipy's result with ``x``, ``fun``, ``jac`` and ``cost`` at the polished point and
+    ``blocks``, the residuals and Jacobian per pose there.
+    """
     columns = [GEOMETRY_PARAMETERS.index(name) for name in fitted]
-    poses = _arrays(poses)
     cache = {}
 
     def evaluate(values):
@@ -207,19 +234,21 @@ def _fit(poses, fitted, fixed, start, weights, L_d, objective="pose"):
                 residual, jacobian = errors * weights, forward.geometry_jacobian * weights[:, None]  # (n, 3, 4)
             else:
                 residual, jacobian = ik_length_errors(poses, geometry, L_d=L_d, weights=weights, jacobian=True)
-            cache[key] = (residual.ravel(), jacobian[..., columns].reshape(-1, len(fitted)))
-        return cache[key]
+            cache[key] = (residual, jacobian[..., columns])
+        residual, jacobian = cache[key]
+        return residual.ravel(), jacobian.reshape(-1, len(fitted))
 
-    bounds = np.array([_BOUNDS[name] for name in fitted]).T
     # A start on a bound (a clamp of 0) can end the trust-region iteration at once: start a tenth of a
     # typical size inside.
-    inside = np.array([0.1 * _TYPICAL[name] for name in fitted])
-    start = np.clip(start, bounds[0] + inside, bounds[1])
     scale = np.array([_TYPICAL[name] for name in fitted])
+    inside = np.minimum(0.1 * scale, 0.25 * (bounds[1] - bounds[0]))
+    start = np.clip(start, bounds[0] + inside, bounds[1] - inside)
     solution = least_squares(lambda v: evaluate(v)[0], start, jac=lambda v: evaluate(v)[1], bounds=bounds,
                              x_scale=scale, xtol=1e-10, ftol=1e-10, gtol=1e-10)
     solution.x, solution.fun, solution.jac = _polished(evaluate, solution.x, bounds, scale)
     solution.cost = 0.5 * float(solution.fun @ solution.fun)
+    n = len(poses.L_a)
+    solution.blocks = (solution.fun.reshape(n, -1), solution.jac.reshape(n, -1, len(fitted)))
     return solution
 
 
@@ -319,10 +348,16 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
         that the model's numerical IK returns for the measured poses (the model fitted
         for use as an IK, Figure 6's measure; :func:`ik_length_errors`).
     leave_one_out : bool
-        Also predict each pose with the parameters fitted to the other poses.
+        Also predict each pose with the parameters fitted to the other poses (the rows are
+        taken by position), and give the jackknife standard errors from those refits.
     start : dict, optional
         Starting values of fitted parameters (default: the idealised robot's, a clamp a
-        millimetre inside its bound); a good start saves iterations, not accuracy.
+        tenth of a typical size inside its bound); a good start saves iterations, not
+        accuracy. Each must lie within the fit's bounds.
+
+    The fit's bounds keep every trial physical: clamps from 0 up to what leaves each panel
+    an elastic part of at least :data:`ELASTIC_FRACTION` of the shortest commanded panel
+    (both clamps fitted share that length), a width and a stiffness ratio above zero.
 
     Returns
     -------
@@ -330,9 +365,12 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
 
     Raises
     ------
-    ValueError
-        For an unknown or repeated parameter, bad weights, or a forward model that fails
-        at a pose's lengths.
+    TypeError, ValueError
+        Before any solve, naming the argument: ``poses`` not a table, a column missing, a
+        value that is not a finite number (naming the column and the row), a length that
+        is not positive; an unknown or repeated parameter, bad weights, a start that is
+        not a number or lies outside the bounds, ``leave_one_out`` not a bool; and for a
+        forward model that fails at a pose's lengths.
 
     Examples
     --------
@@ -350,82 +388,269 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     15.000000 mm
     """
     L_d = positive_scalar("L_d", L_d, "mm")
+    arrays = checked_poses(poses)
+    fitted, fixed = _checked_parameters(fit, fixed)
+    weights = _weights(weights, L_d)
+    choice("objective", objective, OBJECTIVES)
+    flag("leave_one_out", leave_one_out)
+    bounds = fit_bounds(fitted, fixed, arrays, L_d)
+    start_geometry = _geometry([], (), fixed, L_d)
+    start = _checked_start(start, fitted, start_geometry, bounds)
+    before, _ = pose_errors(arrays, start_geometry, L_d=L_d)
+
+    solution = _fit(arrays, fitted, fixed, start, weights, L_d, objective, bounds)
+    geometry = _geometry(solution.x, fitted, fixed, L_d)
+    after, _ = pose_errors(arrays, geometry, L_d=L_d)
+    statistics = _statistics(solution, fitted, bounds)
+    rows = {"before": before, "after": after}
+    loo, jackknife = None, None
+    if leave_one_out:
+        predicted, refits = np.empty_like(after), []
+        for i in range(len(arrays.L_a)):
+            others = _rows(arrays, np.arange(len(arrays.L_a)) != i)
+            refit = _fit(others, fitted, fixed, solution.x, weights, L_d, objective, bounds)
+            refits.append(dict(zip(fitted, refit.x)))
+            predicted[i] = pose_errors(_rows(arrays, [i]), _geometry(refit.x, fitted, fixed, L_d), L_d=L_d)[0][0]
+        loo = pd.concat([_frame(predicted), pd.DataFrame(refits)], axis=1)
+        rows["leave-one-out"] = predicted
+        jackknife = _jackknife(np.array([[r[name] for name in fitted] for r in refits]), fitted,
+                               statistics["on_bound"] or statistics["rank"] < len(fitted))
+    residuals = pd.concat([_frame(after), _frame(before, "_before")], axis=1)
+    problems = ([f"on its bound: {', '.join(statistics['on_bound'])}"] if statistics["on_bound"] else []) + (
+        [f"the Jacobian has rank {statistics['rank']} in {len(fitted)} parameters: the poses cannot tell them apart"]
+        if statistics["rank"] < len(fitted) else [])
+    return CalibrationResult(
+        geometry=geometry, parameters=geometry.as_dict(), fitted=fitted, standard_errors=statistics["iid"],
+        clustered_errors=statistics["clustered"], jackknife_errors=jackknife, correlation=statistics["correlation"],
+        on_bound=statistics["on_bound"], rank=statistics["rank"], blocks=solution.blocks, residuals=residuals,
+        summary=pose_error_summary(rows), loo=loo, cost=float(solution.cost),
+        success=bool(solution.success) and not problems,
+        message="; ".join([str(solution.message), *problems]),
+    )
+
+
+#: The elastic part of each panel keeps at least this fraction of the shortest commanded panel: the fit's
+#: bound on the clamps, so that no trial step asks the model for a panel of zero length.
+ELASTIC_FRACTION = 0.1
+#: A fitted parameter this close to a bound of the fit (relative to its typical size) is on it.
+_ON_BOUND = 1e-6
+#: Singular values below this fraction of the largest (of the Jacobian scaled by typical sizes) count as zero.
+_RANK_RTOL = 1e-8
+#: The columns a table of poses needs, and those that must be positive.
+POSE_COLUMNS = ("L_a", "L_b", "x_M", "z_M", "beta_deg")
+
+
+def checked_poses(poses):
+    """A table of measured poses checked and turned into :class:`flexpanel.data.Poses` (mm, rad), rows by position.
+
+    Raises
+    ------
+    TypeError
+        If ``poses`` is not a pandas DataFrame (or already Poses), or a column is not numeric.
+    ValueError
+        For a missing column, no row, a value that is not finite (naming the column and the
+        row's position) or a commanded length that is not positive.
+    """
+    if isinstance(poses, Poses):
+        return poses
+    if not isinstance(poses, pd.DataFrame):
+        raise TypeError(f"poses must be a pandas DataFrame with columns {list(POSE_COLUMNS)} "
+                        f"(e.g. flexpanel.load_table1()); got {type(poses).__name__}")
+    missing = [c for c in POSE_COLUMNS if c not in poses.columns]
+    if missing:
+        raise ValueError(f"poses has no column {missing[0]!r} (needed: {list(POSE_COLUMNS)}; has {list(poses.columns)})")
+    if len(poses) == 0:
+        raise ValueError("poses has no row: a calibration needs measured poses")
+    for column in POSE_COLUMNS:
+        values = poses[column]
+        if values.dtype.kind not in "iuf":
+            raise TypeError(f"poses column {column!r} holds {values.dtype} values, not numbers (first: "
+                            f"{values.iloc[0]!r}); read the file with flexpanel.read_table, which converts them")
+        bad = ~np.isfinite(values.to_numpy(dtype=float))
+        if column in ("L_a", "L_b"):
+            bad |= ~(values.to_numpy(dtype=float) > 0)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            what = "positive" if column in ("L_a", "L_b") else "finite"
+            raise ValueError(f"poses column {column!r}, row {row} (by position): {values.iloc[row].item()!r} is not "
+                             f"{what}")
+    return pose_arrays(poses)
+
+
+def _rows(poses, which):
+    """The poses at positions ``which`` (a boolean mask or indices)."""
+    return Poses(*(np.asarray(column)[which] for column in poses))
+
+
+def _checked_parameters(fit, fixed):
+    if fit is None or isinstance(fit, str):
+        raise TypeError(f"fit must be a sequence of parameter names of {GEOMETRY_PARAMETERS}; got {fit!r}")
     fitted = tuple(fit)
     for name in fitted:
         choice("fit", name, GEOMETRY_PARAMETERS)
     if not fitted or len(set(fitted)) != len(fitted):
         raise ValueError(f"fit must name one or more different parameters of {GEOMETRY_PARAMETERS}; got {fitted}")
+    if fixed is not None and not isinstance(fixed, dict):
+        raise TypeError(f"fixed must be a dict of parameter values; got {type(fixed).__name__}")
     fixed = dict(fixed or {})
-    for name in fixed:
+    for name, value in fixed.items():
         choice("fixed", name, GEOMETRY_PARAMETERS)
         if name in fitted:
             raise ValueError(f"{name} is both fitted and fixed")
-    weights = _weights(weights, L_d)
-    choice("objective", objective, OBJECTIVES)
-    start_geometry = _geometry([], (), fixed, L_d)
-    before, _ = pose_errors(poses, start_geometry, L_d=L_d)
-    for name in dict(start or {}):
+        fixed[name] = real_scalar(f"fixed[{name!r}]", value)
+    return fitted, fixed
+
+
+def fit_bounds(fitted, fixed, poses, L_d):
+    """The fit's (2, p) bounds: every trial physical (clamps within :data:`ELASTIC_FRACTION` of the shortest panel)."""
+    shortest = float(min(np.min(poses.L_a), np.min(poses.L_b)))
+    clamps = [name for name in ("base_clamp", "platform_clamp") if name in fitted]
+    room = (1 - ELASTIC_FRACTION) * shortest - sum(float(fixed.get(name, 0.0))
+                                                   for name in ("base_clamp", "platform_clamp") if name not in fitted)
+    if clamps and room <= 0:
+        raise ValueError(f"the fixed clamps leave no elastic length in the shortest panel ({shortest:g} mm)")
+    limits = {"platform_width": (1e-3 * L_d, np.inf), "stiffness_ratio": (1e-3, 1e3),
+              **{name: (0.0, room / len(clamps)) for name in clamps}}
+    return np.array([limits[name] for name in fitted]).T
+
+
+def _checked_start(start, fitted, start_geometry, bounds):
+    """The start of the fitted parameters (the idealised values where not given), each within the fit's bounds."""
+    if start is not None and not isinstance(start, dict):
+        raise TypeError(f"start must be a dict of parameter values; got {type(start).__name__}")
+    given = {}
+    for name, value in dict(start or {}).items():
         if name not in fitted:
             raise ValueError(f"start names {name!r}, which is not fitted (fit = {fitted})")
-    start = np.array([{**start_geometry.as_dict(), **(start or {})}[name] for name in fitted], dtype=float)
+        given[name] = real_scalar(f"start[{name!r}]", value)
+    values = {**start_geometry.as_dict(), **given}
+    for name, (low, high) in zip(fitted, bounds.T):
+        if name in given and not low <= given[name] <= high:
+            raise ValueError(f"start[{name!r}] = {given[name]!r} lies outside the fit's bounds [{low:g}, {high:g}]")
+    return np.array([values[name] for name in fitted], dtype=float)
 
-    solution = _fit(poses, fitted, fixed, start, weights, L_d, objective)
-    geometry = _geometry(solution.x, fitted, fixed, L_d)
-    after, _ = pose_errors(poses, geometry, L_d=L_d)
-    n_residuals, n_parameters = solution.fun.size, len(fitted)
-    variance = 2 * solution.cost / max(n_residuals - n_parameters, 1)
-    jacobian = solution.jac
-    covariance = variance * np.linalg.pinv(jacobian.T @ jacobian)
-    errors = np.sqrt(np.diag(covariance))
+
+def _statistics(solution, fitted, bounds):
+    """Standard errors (independent residuals; clustered by pose), correlation, parameters on a bound, rank."""
+    residual, jacobian = solution.blocks
+    n, p = residual.shape[0], len(fitted)
+    scale = np.array([_TYPICAL[name] for name in fitted])
+    singular = np.linalg.svd(solution.jac * scale, compute_uv=False)
+    rank = int(np.sum(singular > _RANK_RTOL * singular.max())) if singular.size and singular.max() > 0 else 0
+    on_bound = tuple(name for name, value, low, high, size in zip(fitted, solution.x, bounds[0], bounds[1], scale)
+                     if value - low <= _ON_BOUND * size or high - value <= _ON_BOUND * size)
+    nan = {name: np.nan for name in fitted}
+    if rank < p:
+        return {"iid": nan, "clustered": nan, "correlation": pd.DataFrame(np.nan, index=list(fitted),
+                                                                          columns=list(fitted)),
+                "on_bound": on_bound, "rank": rank}
+    inverse = np.linalg.inv(solution.jac.T @ solution.jac)
+    variance = 2 * solution.cost / max(solution.fun.size - p, 1)
+    scores = np.einsum("nmp,nm->np", jacobian, residual)  # J_i^T r_i per pose
+    meat = scores.T @ scores * (n / max(n - 1, 1))
+    clustered = inverse @ meat @ inverse
+    spread = np.sqrt(np.diag(clustered))
     with np.errstate(invalid="ignore", divide="ignore"):
-        correlation = covariance / np.outer(errors, errors)
+        correlation = clustered / np.outer(spread, spread)
 
-    rows = {"before": before, "after": after}
-    loo = None
-    if leave_one_out:
-        predicted, refits = np.empty_like(after), []
-        for i in range(len(poses)):
-            others = poses.drop(index=poses.index[i])
-            refit = _fit(others, fitted, fixed, solution.x, weights, L_d, objective)
-            refits.append(dict(zip(fitted, refit.x)))
-            predicted[i] = pose_errors(poses.iloc[[i]], _geometry(refit.x, fitted, fixed, L_d), L_d=L_d)[0][0]
-        loo = pd.concat([_frame(predicted), pd.DataFrame(refits)], axis=1)
-        rows["leave-one-out"] = predicted
-    residuals = pd.concat([_frame(after), _frame(before, "_before")], axis=1)
-    return CalibrationResult(
-        geometry=geometry, parameters=geometry.as_dict(), fitted=fitted, standard_errors=dict(zip(fitted, errors)),
-        correlation=pd.DataFrame(correlation, index=list(fitted), columns=list(fitted)),
-        residuals=residuals, summary=pose_error_summary(rows), loo=loo, cost=float(solution.cost),
-        success=bool(solution.success), message=str(solution.message),
-    )
+    def errors(values):
+        return {name: (np.nan if name in on_bound else float(v)) for name, v in zip(fitted, values)}
+
+    return {"iid": errors(np.sqrt(np.diag(variance * inverse))), "clustered": errors(spread),
+            "correlation": pd.DataFrame(correlation, index=list(fitted), columns=list(fitted)),
+            "on_bound": on_bound, "rank": rank}
 
 
-def identifiability(poses, *, L_d, geometry=None, weights=None):
+def _jackknife(refits, fitted, undefined):
+    """sqrt((n - 1)/n sum (theta_(i) - mean)^2) per parameter over the leave-one-out refits (NaN where undefined)."""
+    n = refits.shape[0]
+    if undefined or n < 2:
+        return {name: np.nan for name in fitted}
+    spread = np.sqrt((n - 1) / n * np.sum((refits - refits.mean(axis=0)) ** 2, axis=0))
+    return dict(zip(fitted, map(float, spread)))
+
+
+def linearised_leave_one_out(result):
+    """Each pose's residuals predicted by the fit without it, to first order: one Gauss-Newton step from the fit.
+
+    Removing pose i moves the parameters by delta_i = (J^T J - J_i^T J_i)^-1 J_i^T r_i (J^T r
+    = 0 at the fit), and its residuals become r_i + J_i delta_i: exact for a model linear in
+    its parameters, and a refit's first step otherwise, with no model evaluation.
+
+    Returns
+    -------
+    ndarray, shape (n, m_i)
+        In the objective's unit (weighted mm for "pose", percent for "ik_lengths"); NaN where
+        the other poses cannot determine the parameters.
+    """
+    residual, jacobian = result.blocks
+    information = np.einsum("nmp,nmq->pq", jacobian, jacobian)
+    predicted = np.full_like(residual, np.nan)
+    for i in range(residual.shape[0]):
+        without = information - jacobian[i].T @ jacobian[i]
+        try:
+            delta = np.linalg.solve(without, jacobian[i].T @ residual[i])
+        except np.linalg.LinAlgError:
+            continue
+        predicted[i] = residual[i] + jacobian[i] @ delta
+    return predicted
+
+
+def geometry_ranges(path=None):
+    """The geometry parameters' nominal values and plausible ranges (``data/geometry_ranges.csv``), indexed by name.
+
+    >>> geometry_ranges().loc["stiffness_ratio", ["nominal", "low", "high"]].tolist()
+    [1.0, 0.5, 2.0]
+    """
+    path = DATA_DIR / "geometry_ranges.csv" if path is None else path
+    numbers = read_table(path, ["nominal", "low", "high"])
+    text = pd.read_csv(path, dtype=str, keep_default_na=False)
+    table = pd.concat([text[["name", "unit", "basis"]], numbers], axis=1).set_index("name")
+    unknown = sorted(set(GEOMETRY_PARAMETERS) - set(table.index))
+    if unknown:
+        raise ValueError(f"{path}: no row for {unknown}")
+    bad = table.index[~((table["low"] <= table["nominal"]) & (table["nominal"] <= table["high"]))]
+    if len(bad):
+        raise ValueError(f"{path}: {bad[0]}: nominal outside [low, high]")
+    return table
+
+
+def identifiability(poses, *, L_d, geometry=None, weights=None, scales=None):
     """Which geometry parameters a set of poses can tell apart: the scaled Jacobian's singular values.
 
     The weighted pose errors' Jacobian with respect to all four parameters, at ``geometry``
-    (a :class:`flexpanel.Geometry`; default the idealised robot), each column scaled by a typical size of its
-    parameter (10 mm for the lengths, 0.1 for the stiffness ratio). A singular value
-    near zero is a combination of parameters the poses cannot see; the correlation of
-    all four (from the same Jacobian) names which ones are confounded.
+    (a :class:`flexpanel.Geometry`; default the idealised robot; give the fitted one to see
+    the fit's own neighbourhood), each column scaled by its parameter's plausible range
+    (``scales``; default the width of the ranges of :func:`geometry_ranges`: 40 mm for the
+    width, 30 mm for each clamp, 1.5 for the stiffness ratio), so that the singular values
+    compare the parameters on the scale where they could physically differ, not on an
+    arbitrary step. A singular value near zero is a combination of parameters the poses
+    cannot see; the correlation of all four (from the same Jacobian) names which ones are
+    confounded.
 
     Returns
     -------
     (singular, correlation) : (pandas.DataFrame, pandas.DataFrame)
-        ``singular``: per singular value (largest first) its value (mm per typical step)
-        and the direction (the right singular vector, one column per parameter);
-        ``correlation``: the parameters' correlation matrix, were all four fitted.
+        ``singular``: per singular value (largest first) its value (mm of weighted pose
+        error per plausible range) and the direction (the right singular vector, one column
+        per parameter); ``correlation``: the parameters' correlation matrix, were all four
+        fitted.
     """
     L_d = positive_scalar("L_d", L_d, "mm")
     weights = _weights(weights, L_d)
+    if scales is None:
+        ranges = geometry_ranges()
+        scales = (ranges["high"] - ranges["low"]).loc[list(GEOMETRY_PARAMETERS)].to_numpy()
+    scales = real_array("scales", scales)
+    if scales.shape != (len(GEOMETRY_PARAMETERS),) or not np.all(scales > 0):
+        raise ValueError(f"scales must be {len(GEOMETRY_PARAMETERS)} positive numbers, one per parameter of "
+                         f"{GEOMETRY_PARAMETERS}; got {scales}")
     _, forward = pose_errors(poses, as_geometry(geometry).resolved(L_d), L_d=L_d, jacobian=True)
     jacobian = (forward.geometry_jacobian * weights[:, None]).reshape(-1, len(GEOMETRY_PARAMETERS))
-    scaled = jacobian * np.array([_TYPICAL[name] for name in GEOMETRY_PARAMETERS])
-    _, values, directions = np.linalg.svd(scaled, full_matrices=False)
+    _, values, directions = np.linalg.svd(jacobian * scales, full_matrices=False)
     singular = pd.DataFrame(directions, columns=list(GEOMETRY_PARAMETERS))
     singular.insert(0, "singular_value", values)
-    information = jacobian.T @ jacobian
-    covariance = np.linalg.pinv(information)
+    covariance = np.linalg.pinv(jacobian.T @ jacobian)
     spread = np.sqrt(np.diag(covariance))
     correlation = pd.DataFrame(covariance / np.outer(spread, spread), index=list(GEOMETRY_PARAMETERS),
                                columns=list(GEOMETRY_PARAMETERS))
