@@ -86,4 +86,6 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
     results["ik_model_vs_simplified"] = study.comparison
     results["calibration"] = study.calibration
     results["calibration_candidates"] = study.candidate_table
+    results["calibration_folds"] = study.folds
+    results["ik_paired_comparison"] = study.paired
     return {name: frame.reset_index() if frame.index.name is not None else frame for name, frame in results.items()}

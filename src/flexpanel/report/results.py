@@ -69,6 +69,8 @@ RESULTS = {
     "ik_model_vs_simplified": ResultTable("09_model_ik", "flexpanel.studies.model_ik.ik_comparison"),
     "calibration": ResultTable("09_model_ik", "flexpanel.studies.model_ik.calibration_table"),
     "calibration_candidates": ResultTable("09_model_ik", "flexpanel.studies.model_ik.candidate_table"),
+    "calibration_folds": ResultTable("09_model_ik", "flexpanel.studies.model_ik.fold_table"),
+    "ik_paired_comparison": ResultTable("09_model_ik", "flexpanel.studies.model_ik.paired_comparison"),
 }
 
 

@@ -1,175 +1,59 @@
-"""The model-based inverse kinematics on the paper's own data (notebook 09), against the simplified IK.
+"""The exact model with effective geometry parameters, calibrated on Table 1 and inverted (notebook 09), against the simplified IK.
 
 The paper trades accuracy for speed: its closed form (Eqs 18-22) instead of inverting a
 mechanics model, which it calls too slow for real time. Here the equilibrium model is
-calibrated on the measured poses (:func:`flexpanel.calibrate`) and inverted exactly
-(:func:`flexpanel.inverse_kinematics_numerical`), and every method predicts each Table 1
-pose's lengths from its measured (x_M, z_M, beta) with parameters fitted *without* that
-pose (leave-one-out), the honest measure of an IK calibrated once and used on poses it
-was not fitted to.
+given geometry parameters (platform width, clamps, stiffness ratio), some of them
+calibrated on the measured poses (:func:`flexpanel.calibrate`), and inverted exactly
+(:func:`flexpanel.inverse_kinematics_numerical`). The model misses the measured poses
+whatever its geometry (three measured numbers per pose against two inputs), so the fitted
+values are effective parameters of a misspecified model, not the robot's dimensions, and
+the two objectives (the poses, or the IK's lengths) choose differently.
 
-Which geometry parameters to fit is decided by this project's criterion, computed
-(:func:`candidate_fits`, :func:`select_fit`): a set of parameters is identifiable when
-every pair of them correlates by less than :data:`MAX_CORRELATION`, each has a relative
-standard error below :data:`MAX_RELATIVE_SE` and none sits on its bound; among the
-identifiable sets, the smallest whose leave-one-out error is within 5 % of the best
-(:data:`PARSIMONY`) is chosen: fewer parameters unless more clearly predict better.
-A calibration on the poses is scored by its leave-one-out pose error, one for the IK by
-the leave-one-out length error of the model's exact IK.
+Every method predicts each Table 1 pose's lengths from its measured (x_M, z_M, beta) with
+everything it fits determined *without* that pose. For the calibrated models that
+includes the choice of which parameters to fit: the rule of :mod:`.selection` is run on the
+other fourteen poses in every fold (a nested leave-one-out). The exact IK calibrated for
+the IK is then compared with the simplified IK pose by pose (:func:`paired_comparison`):
+differences per pose, a bootstrap over the poses, and the count of poses each predicts
+better, so that a difference is only called one where fifteen poses resolve it.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
 from ..backbone.ik import inverse_kinematics, leave_one_out_errors
 from ..data import pose_arrays
-from ..equilibrium.calibration import calibrate, ik_length_errors, pose_error_summary, pose_errors
+from ..equilibrium.calibration import calibrate, pose_error_summary, pose_errors
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
-from ..formatting import on_bound
+from .selection import CANDIDATES, candidate_fits, nested_leave_one_out, select_fit
 
-__all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "BOUND_TOLERANCE", "PARSIMONY", "candidate_fits", "select_fit", "loo_model_ik",
-           "fit_k_beta", "closed_form_k_beta", "ik_comparison", "METHODS", "calibration_table", "candidate_table",
-           "OBJECTIVE_LABELS", "STAGES", "loo_refits", "model_ik_study", "ModelIKStudy", "reading"]
+__all__ = ["fit_k_beta", "closed_form_k_beta", "ik_comparison", "paired_comparison", "METHODS", "COMPARED",
+           "VERDICTS", "calibration_table", "candidate_table", "fold_table", "OBJECTIVE_LABELS", "STAGES",
+           "BOOTSTRAP_SAMPLES", "BOOTSTRAP_SEED", "CONFIDENCE", "model_ik_study", "ModelIKStudy", "reading"]
 
-#: The parameter sets tried: each parameter alone and the pairs a reader might expect.
-CANDIDATES = (("platform_width",), ("base_clamp",), ("platform_clamp",), ("stiffness_ratio",),
-              ("base_clamp", "platform_width"), ("base_clamp", "stiffness_ratio"),
-              ("platform_width", "stiffness_ratio"))
-#: This project's criteria for a set of parameters the poses can identify.
-MAX_CORRELATION = 0.9
-MAX_RELATIVE_SE = 0.5
-#: A fitted parameter this close to its bound (mm, or for the ratio dimensionless) is on it: printed as the
-#: bound (:func:`flexpanel.formatting.on_bound`), not as where the fit stopped, and not identifiable.
-BOUND_TOLERANCE = 1e-6
-#: Parsimony: the smallest identifiable set whose leave-one-out rms is within this factor of the best one's.
-PARSIMONY = 1.05
 #: The methods of :func:`ik_comparison`, in order (row labels of ``figures/ik_model_vs_simplified.csv``).
 METHODS = {
     "simplified": "simplified IK (Eqs 18-22), k leave-one-out",
     "corrected": "closed form with k(beta) = k0 + k2 beta^2, leave-one-out",
     "idealised": "exact IK, idealised model (no parameter fitted)",
-    "pose_fit": "exact IK, model calibrated on the poses, leave-one-out",
-    "ik_fit": "exact IK, model calibrated for the IK, leave-one-out",
+    "pose_fit": "exact IK, model calibrated on the poses, nested leave-one-out",
+    "ik_fit": "exact IK, model calibrated for the IK, nested leave-one-out",
 }
-
-
+#: The pair :func:`paired_comparison` compares by default: the exact IK calibrated for the IK, the simplified IK.
+COMPARED = ("ik_fit", "simplified")
 #: Row labels of the calibration tables, per objective of :func:`flexpanel.calibrate`.
 OBJECTIVE_LABELS = {"pose": "calibrated on the poses", "ik_lengths": "calibrated for the IK"}
-#: The stages of :func:`calibration_table`: the idealised robot, the fit to all poses, each pose left out.
+#: The stages of :func:`calibration_table`: the idealised robot, the fit to all poses, each pose left out (nested).
 STAGES = ("before", "after", "leave-one-out")
-
-
-def loo_model_ik(poses, fit, *, L_d, objective, start=None):
-    """Percent length errors of the model's exact IK for each pose, the geometry fitted to the other poses.
-
-    Returns
-    -------
-    (errors, parameters) : (ndarray, shape (n, 2), list of dict)
-    """
-    errors, parameters = np.empty((len(poses), 2)), []
-    for i in range(len(poses)):
-        others = calibrate(poses.drop(index=poses.index[i]), L_d=L_d, fit=fit, objective=objective,
-                           leave_one_out=False, start=start)
-        parameters.append({name: float(others.parameters[name]) for name in fit})
-        errors[i] = ik_length_errors(poses.iloc[[i]], others.geometry, L_d=L_d)[0]
-    return errors, parameters
-
-
-def _score(errors):
-    return float(np.max(np.abs(errors))), float(np.sqrt(np.mean(errors**2)))
-
-
-def _pose_score(errors, weight):
-    """Largest and rms weighted pose error, sqrt(dx^2 + dz^2 + (w dbeta)^2), mm."""
-    size = np.sqrt(errors["dx_mm"] ** 2 + errors["dz_mm"] ** 2 + (weight * np.radians(errors["dbeta_deg"])) ** 2)
-    return float(size.max()), float(np.sqrt(np.mean(size**2)))
-
-
-def candidate_fits(poses, *, L_d, objective="ik_lengths", candidates=CANDIDATES, details=False):
-    """Each candidate set of parameters fitted to all poses, its identifiability, and (if identifiable) its LOO error.
-
-    Parameters
-    ----------
-    details : bool
-        Also return, per identifiable candidate, what :func:`loo_refits` gives for it
-        (the leave-one-out refits are the ones its score comes from).
-
-    Returns
-    -------
-    pandas.DataFrame, or (pandas.DataFrame, dict) with ``details``
-        One row per candidate (``parameters``, names joined by "+"): ``values`` and
-        ``standard_errors`` (text), ``max_correlation``, ``max_relative_se``,
-        ``at_bound`` (a parameter on its bound), ``identifiable`` (this project's
-        criterion), and the objective's error: ``fit_max``, ``fit_rms`` (all poses
-        fitted) and, for identifiable sets, ``loo_max``, ``loo_rms`` (leave-one-out), in
-        mm of weighted pose error (objective "pose") or in percent of length (objective
-        "ik_lengths"), as ``unit`` says. ``details``: "+"-joined names -> (all-pose
-        result, leave-one-out IK errors, refits' parameters).
-    """
-    rows, kept = [], {}
-    for fit in candidates:
-        result = calibrate(poses, L_d=L_d, fit=fit, objective=objective, leave_one_out=False)
-        values = np.array([result.parameters[name] for name in fit], dtype=float)
-        errors = np.array([result.standard_errors[name] for name in fit])
-        correlation = result.correlation.to_numpy()
-        off_diagonal = np.abs(correlation[~np.eye(len(fit), dtype=bool)]) if len(fit) > 1 else np.zeros(1)
-        lower = np.array([1e-3 if name == "stiffness_ratio" else 0.0 for name in fit])
-        at_bound = bool(np.any(values - lower <= BOUND_TOLERANCE))
-        with np.errstate(all="ignore"):
-            relative = np.where(values - lower > BOUND_TOLERANCE, errors / np.abs(values), np.inf)
-        identifiable = (off_diagonal.max() < MAX_CORRELATION) and (relative.max() < MAX_RELATIVE_SE) and not at_bound
-        row = {"parameters": "+".join(fit),
-               "values": ", ".join(on_bound(v, low, tolerance=BOUND_TOLERANCE) for v, low in zip(values, lower)),
-               "standard_errors": ", ".join(f"{e:.2g}" for e in errors),
-               "max_correlation": float(off_diagonal.max()), "max_relative_se": float(relative.max()),
-               "at_bound": at_bound, "identifiable": bool(identifiable),
-               "unit": "mm" if objective == "pose" else "%"}
-        if objective == "pose":
-            row["fit_max"], row["fit_rms"] = _pose_score(result.residuals, L_d / 2)
-        else:
-            row["fit_max"], row["fit_rms"] = _score(ik_length_errors(poses, result.geometry, L_d=L_d))
-        row["loo_max"] = row["loo_rms"] = np.nan
-        if identifiable:
-            start = {name: result.parameters[name] for name in fit}
-            if objective == "pose":
-                loo = calibrate(poses, L_d=L_d, fit=fit, objective="pose", start=start).loo
-                row["loo_max"], row["loo_rms"] = _pose_score(loo, L_d / 2)
-                if details:
-                    refits = [{name: float(loo.loc[i, name]) for name in fit} for i in loo.index]
-                    ik_errors = np.concatenate([ik_length_errors(poses.iloc[[i]], replace(result.geometry, **refit),
-                                                                 L_d=L_d) for i, refit in enumerate(refits)])
-                    kept[row["parameters"]] = (result, ik_errors, refits)
-            else:
-                ik_errors, refits = loo_model_ik(poses, fit, L_d=L_d, objective=objective, start=start)
-                row["loo_max"], row["loo_rms"] = _score(ik_errors)
-                kept[row["parameters"]] = (result, ik_errors, refits)
-        rows.append(row)
-    return (pd.DataFrame(rows), kept) if details else pd.DataFrame(rows)
-
-
-def select_fit(candidates):
-    """The smallest identifiable candidate whose leave-one-out rms is within :data:`PARSIMONY` of the best.
-
-    Returns
-    -------
-    tuple of str
-
-    Raises
-    ------
-    ValueError
-        If no candidate is identifiable.
-    """
-    identifiable = candidates[candidates["identifiable"]]
-    if identifiable.empty:
-        raise ValueError("no candidate set of parameters is identifiable by this project's criterion")
-    good = identifiable[identifiable["loo_rms"] <= PARSIMONY * identifiable["loo_rms"].min()]
-    size = good["parameters"].str.count(r"\+")
-    chosen = good[size == size.min()].sort_values("loo_rms").iloc[0]
-    return tuple(chosen["parameters"].split("+"))
+#: The bootstrap of :func:`paired_comparison`: resamples of the poses, its seed, and the interval's coverage.
+BOOTSTRAP_SAMPLES, BOOTSTRAP_SEED, CONFIDENCE = 10_000, 20230104, 0.95
+#: What :func:`paired_comparison` can say about a difference (first method minus second).
+VERDICTS = {"smaller": "smaller for the first", "larger": "larger for the first",
+            "unresolved": "not resolved by these poses"}
 
 
 def fit_k_beta(delta_L, beta):
@@ -201,26 +85,11 @@ def closed_form_k_beta(x_M, z_M, beta, *, k0, k2, L_d):
     return L_a + cubic, L_b - cubic
 
 
-def loo_refits(poses, *, L_d, pose_fit, ik_fit):
-    """Both chosen calibrations on all poses and refitted without each pose, with the exact IK's errors.
-
-    Returns
-    -------
-    dict
-        Objective ("pose", "ik_lengths") -> (all-pose :class:`~flexpanel.CalibrationResult`
-        (no leave-one-out inside), errors (n, 2) of the exact IK leave-one-out, list of
-        the refits' parameters), each refit started from the all-pose fit.
-    """
-    refits = {}
-    for objective, fit in (("pose", pose_fit), ("ik_lengths", ik_fit)):
-        result = calibrate(poses, L_d=L_d, fit=fit, objective=objective, leave_one_out=False)
-        errors, parameters = loo_model_ik(poses, fit, L_d=L_d, objective=objective,
-                                          start={name: result.parameters[name] for name in fit})
-        refits[objective] = (result, errors, parameters)
-    return refits
+def _percent(lengths, p):
+    return np.column_stack([100 * (lengths[0] - p.L_a) / p.L_a, 100 * (lengths[1] - p.L_b) / p.L_b])
 
 
-def ik_comparison(poses, *, L_d, pose_fit, ik_fit, refits=None):
+def ik_comparison(poses, *, L_d, nested):
     """Every method's percent errors of L_a and L_b on the measured poses, each fitted without the predicted pose.
 
     Parameters
@@ -228,11 +97,8 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit, refits=None):
     poses : pandas.DataFrame
         :func:`flexpanel.load_table1`.
     L_d : float, keyword-only
-    pose_fit, ik_fit : tuple of str
-        The parameters of the model calibrated on the poses and of the model calibrated
-        for the IK (from :func:`select_fit`).
-    refits : dict, optional
-        :func:`loo_refits` for these fits, if already computed.
+    nested : dict
+        Objective ("pose", "ik_lengths") -> :func:`flexpanel.studies.selection.nested_leave_one_out`.
 
     Returns
     -------
@@ -256,21 +122,19 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit, refits=None):
         corrected[i] = 100 * (a - p.L_a[i]) / p.L_a[i], 100 * (b - p.L_b[i]) / p.L_b[i]
     errors["corrected"] = corrected
     ideal = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d)
-    errors["idealised"] = np.column_stack([100 * (ideal.L_a - p.L_a) / p.L_a, 100 * (ideal.L_b - p.L_b) / p.L_b])
-    refits = refits or loo_refits(poses, L_d=L_d, pose_fit=pose_fit, ik_fit=ik_fit)
-    _, errors["pose_fit"], pose_parameters = refits["pose"]
-    _, errors["ik_fit"], ik_parameters = refits["ik_lengths"]
+    errors["idealised"] = _percent((ideal.L_a, ideal.L_b), p)
+    errors["pose_fit"], errors["ik_fit"] = nested["pose"].ik_errors, nested["ik_lengths"].ik_errors
     per_pose = pd.DataFrame({"L_a": p.L_a, "L_b": p.L_b})
     for key, values in errors.items():
         per_pose[f"{key}_a_pct"], per_pose[f"{key}_b_pct"] = values[:, 0], values[:, 1]
 
-    def spread(parameters, names):
-        return "; ".join(f"{name} {min(q[name] for q in parameters):.4g} to {max(q[name] for q in parameters):.4g}"
-                         for name in names)
+    def choices(folds):
+        counts = folds["chosen"].value_counts()
+        return "chosen per fold: " + ", ".join(f"{name} ({n} of {len(folds)})" for name, n in counts.items())
 
     described = {"simplified": f"k {k_loo.min():.2f} to {k_loo.max():.2f} mm/rad", "corrected": "k0, k2 per pose",
-                 "idealised": "none", "pose_fit": spread(pose_parameters, pose_fit),
-                 "ik_fit": spread(ik_parameters, ik_fit)}
+                 "idealised": "none", "pose_fit": choices(nested["pose"].folds),
+                 "ik_fit": choices(nested["ik_lengths"].folds)}
     rows = []
     for key, values in errors.items():
         worst = np.unravel_index(np.argmax(np.abs(values)), values.shape)
@@ -282,63 +146,131 @@ def ik_comparison(poses, *, L_d, pose_fit, ik_fit, refits=None):
     return per_pose, pd.DataFrame(rows)
 
 
-def candidate_table(candidates):
-    """Both objectives' candidate fits in one table (``figures/calibration_candidates.csv``).
+def paired_comparison(per_pose, methods=COMPARED, *, samples=BOOTSTRAP_SAMPLES, seed=BOOTSTRAP_SEED,
+                      confidence=CONFIDENCE):
+    """Two methods' errors compared pose by pose: the rms and max differences with bootstrap intervals, and who wins.
+
+    The poses are resampled with replacement (both lengths of a pose together: the unit of
+    the experiment is the pose), ``samples`` times from ``numpy.random.default_rng(seed)``;
+    the interval is the percentile interval of the resampled differences.
 
     Parameters
     ----------
-    candidates : dict
-        Objective ("pose", "ik_lengths") -> :func:`candidate_fits` for it.
+    per_pose : pandas.DataFrame
+        :func:`ik_comparison`'s per-pose errors.
+    methods : (str, str)
+        Method keys of :data:`METHODS`: the first minus the second.
 
     Returns
     -------
     pandas.DataFrame
-        The candidates' rows with an ``objective`` column (:data:`OBJECTIVE_LABELS`) first
-        and ``chosen`` (the set :func:`select_fit` picks) last.
+        ``figures/ik_paired_comparison.csv``: rows ``statistic`` = "rms difference" and
+        "max difference" (percentage points, first minus second, over the 30 lengths) with
+        ``estimate``, ``low``, ``high`` (the interval) and ``verdict`` (:data:`VERDICTS`:
+        the interval below zero, above it, or around it); and "poses where the first is
+        better" (by the rms of the pose's two errors) with ``estimate`` the count, out of
+        ``poses``.
+    """
+    first, second = (per_pose[[f"{key}_a_pct", f"{key}_b_pct"]].to_numpy(float) for key in methods)
+    n = first.shape[0]
+
+    def statistics(rows):
+        a, b = first[rows], second[rows]
+        return (np.sqrt(np.mean(a**2)) - np.sqrt(np.mean(b**2)), np.max(np.abs(a)) - np.max(np.abs(b)))
+
+    estimate = statistics(np.arange(n))
+    draws = np.random.default_rng(seed).integers(0, n, size=(samples, n))
+    resampled = np.array([statistics(rows) for rows in draws])
+    tail = 100 * (1 - confidence) / 2
+    low, high = np.percentile(resampled, [tail, 100 - tail], axis=0)
+    rows = []
+    for k, name in enumerate(("rms difference", "max difference")):
+        verdict = "smaller" if high[k] < 0 else "larger" if low[k] > 0 else "unresolved"
+        rows.append({"statistic": name, "first": METHODS[methods[0]], "second": METHODS[methods[1]],
+                     "estimate": float(estimate[k]), "low": float(low[k]), "high": float(high[k]),
+                     "poses": n, "verdict": VERDICTS[verdict]})
+    wins = int(np.sum(np.sqrt(np.mean(first**2, axis=1)) < np.sqrt(np.mean(second**2, axis=1))))
+    rows.append({"statistic": "poses where the first is better", "first": METHODS[methods[0]],
+                 "second": METHODS[methods[1]], "estimate": float(wins), "low": np.nan, "high": np.nan, "poses": n,
+                 "verdict": ""})
+    return pd.DataFrame(rows)
+
+
+def candidate_table(candidates, chosen):
+    """Both objectives' candidate fits to all poses in one table (``figures/calibration_candidates.csv``).
+
+    Parameters
+    ----------
+    candidates : dict
+        Objective -> :func:`flexpanel.studies.selection.candidate_fits`' table for it.
+    chosen : dict
+        Objective -> the set the rule chose on all poses.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The candidates' rows with an ``objective`` column (:data:`OBJECTIVE_LABELS`) first and
+        ``chosen`` last.
     """
     frames = []
     for objective, frame in candidates.items():
-        chosen = "+".join(select_fit(frame))
-        frames.append(pd.concat([pd.DataFrame({"objective": OBJECTIVE_LABELS[objective]}, index=frame.index),
-                                 frame.assign(chosen=frame["parameters"] == chosen)], axis=1))
+        frame = frame.assign(chosen=frame["parameters"] == "+".join(chosen[objective]))
+        frame.insert(0, "objective", OBJECTIVE_LABELS[objective])
+        frames.append(frame)
     return pd.concat(frames, ignore_index=True)
 
 
-def calibration_table(poses, *, L_d, pose_fit, ik_fit, refits=None):
-    """The chosen calibrations' parameters and the model's pose errors before, after and leave-one-out.
+def fold_table(nested):
+    """Which parameters each fold of the nested leave-one-out chose, and their values (``figures/calibration_folds.csv``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per objective (:data:`OBJECTIVE_LABELS`) and pose left out: ``fold``, ``L_a``,
+        ``L_b``, ``chosen``, the four geometry values of the chosen fit, and
+        ``chosen_without_ranges`` (the rule's choice without the plausible ranges).
+    """
+    columns = ["fold", "L_a", "L_b", "chosen", "platform_width", "base_clamp", "platform_clamp", "stiffness_ratio",
+               "chosen_without_ranges"]
+    return pd.concat([result.folds[columns].assign(objective=OBJECTIVE_LABELS[objective])[["objective", *columns]]
+                      for objective, result in nested.items()], ignore_index=True)
+
+
+def calibration_table(poses, *, L_d, fits, nested):
+    """The chosen calibrations' parameters and the model's pose errors before, after and leave-one-out (nested).
 
     Parameters
     ----------
     poses : pandas.DataFrame
         :func:`flexpanel.load_table1`.
     L_d : float, keyword-only
-    pose_fit, ik_fit : tuple of str
-        The parameter sets chosen for each objective (:func:`select_fit`).
-    refits : dict, optional
-        :func:`loo_refits` for these fits, if already computed.
+    fits : dict
+        Objective -> the CalibrationResult the rule chose on all poses (None: nothing chosen).
+    nested : dict
+        Objective -> its nested leave-one-out.
 
     Returns
     -------
     pandas.DataFrame
         ``figures/calibration.csv``: one row per objective (:data:`OBJECTIVE_LABELS`) and
-        stage (:data:`STAGES`): ``parameters`` (fitted values with their standard errors,
-        text), ``position_rms_mm``, ``position_max_mm``, ``beta_rms_deg``,
-        ``beta_max_deg``: the forward model at the commanded lengths against the measured
-        pose ("before" is the idealised robot, the same for both).
+        stage (:data:`STAGES`): ``parameters`` (fitted values with their standard errors
+        clustered by pose, text; for the leave-one-out the folds' choices),
+        ``position_rms_mm``, ``position_max_mm``, ``beta_rms_deg``, ``beta_max_deg``: the
+        forward model at the commanded lengths against the measured pose ("before" is the
+        idealised robot, the same for both).
     """
-    refits = refits or loo_refits(poses, L_d=L_d, pose_fit=pose_fit, ik_fit=ik_fit)
+    before, _ = pose_errors(poses, None, L_d=L_d)
     rows = []
-    for objective, fit in (("pose", pose_fit), ("ik_lengths", ik_fit)):
-        result, _, parameters = refits[objective]
-        # Leave-one-out: each pose by the forward model with the geometry fitted to the other poses.
-        predicted = np.concatenate([pose_errors(poses.iloc[[i]], replace(result.geometry, **refit), L_d=L_d)[0]
-                                    for i, refit in enumerate(parameters)])
-        summary = pd.concat([result.summary, pose_error_summary({"leave-one-out": predicted})])
-        described = ", ".join(f"{name} {result.parameters[name]:.4g} +- {result.standard_errors[name]:.2g}"
-                              for name in fit)
+    for objective, result in fits.items():
+        after = before if result is None else pose_errors(poses, result.geometry, L_d=L_d)[0]
+        summary = pose_error_summary({"before": before, "after": after, "leave-one-out": nested[objective].pose_errors})
+        described = "none (no set admissible)" if result is None else ", ".join(
+            f"{name} {result.parameters[name]:.4g} +- {result.clustered_errors[name]:.2g}" for name in result.fitted)
+        folds = nested[objective].folds["chosen"].value_counts()
+        texts = {"before": "none (idealised robot)", "after": described,
+                 "leave-one-out": "chosen per fold: " + ", ".join(f"{k} ({v})" for k, v in folds.items())}
         for stage in STAGES:
-            rows.append({"objective": OBJECTIVE_LABELS[objective], "stage": stage,
-                         "parameters": "none (idealised robot)" if stage == "before" else described,
+            rows.append({"objective": OBJECTIVE_LABELS[objective], "stage": stage, "parameters": texts[stage],
                          **summary.loc[stage].to_dict()})
     return pd.DataFrame(rows)
 
@@ -350,94 +282,115 @@ class ModelIKStudy:
     Attributes
     ----------
     candidates : dict
-        Objective -> :func:`candidate_fits`.
+        Objective -> :func:`flexpanel.studies.selection.candidate_fits`' table on all poses.
+    chosen : dict
+        Objective -> the set the rule chose on all poses.
     fits : dict
-        Objective -> the chosen parameter set (:func:`select_fit`).
-    refits : dict
-        :func:`loo_refits` for the chosen sets.
+        Objective -> the chosen set's CalibrationResult on all poses, with its leave-one-out
+        (so with jackknife standard errors; None where nothing was chosen).
+    nested : dict
+        Objective -> :func:`flexpanel.studies.selection.nested_leave_one_out`.
     per_pose, comparison : pandas.DataFrame
         :func:`ik_comparison` (``comparison`` is ``figures/ik_model_vs_simplified.csv``).
-    calibration : pandas.DataFrame
-        :func:`calibration_table` (``figures/calibration.csv``).
-    candidate_table : pandas.DataFrame
-        :func:`candidate_table` (``figures/calibration_candidates.csv``).
+    paired : pandas.DataFrame
+        :func:`paired_comparison` (``figures/ik_paired_comparison.csv``).
+    calibration, candidate_table, folds : pandas.DataFrame
+        :func:`calibration_table`, :func:`candidate_table`, :func:`fold_table`
+        (``figures/calibration.csv``, ``calibration_candidates.csv``, ``calibration_folds.csv``).
     """
 
     candidates: dict
+    chosen: dict
     fits: dict
-    refits: dict
+    nested: dict
     per_pose: pd.DataFrame
     comparison: pd.DataFrame
+    paired: pd.DataFrame
     calibration: pd.DataFrame
     candidate_table: pd.DataFrame
+    folds: pd.DataFrame
 
 
 def model_ik_study(poses, *, L_d, candidates=CANDIDATES):
-    """Choose, fit and compare: the candidates for both objectives, the chosen fits, their leave-one-out IK.
+    """The rule on all poses (for the calibrated models shown), the nested leave-one-out, the comparisons.
 
     >>> from flexpanel import PAPER_L_D, load_table1
-    >>> study = model_ik_study(load_table1(), L_d=PAPER_L_D, candidates=(("platform_width",),))
-    >>> study.fits
-    {'pose': ('platform_width',), 'ik_lengths': ('platform_width',)}
+    >>> study = model_ik_study(load_table1().iloc[:6], L_d=PAPER_L_D, candidates=(("platform_width",),))
+    >>> study.chosen, sorted(study.nested)
+    ({'pose': ('platform_width',), 'ik_lengths': ('platform_width',)}, ['ik_lengths', 'pose'])
     """
-    found, fits, refits = {}, {}, {}
+    found, chosen, fits, nested = {}, {}, {}, {}
     for objective in OBJECTIVE_LABELS:
-        found[objective], details = candidate_fits(poses, L_d=L_d, objective=objective, candidates=candidates,
-                                                   details=True)
-        fits[objective] = select_fit(found[objective])
-        refits[objective] = details["+".join(fits[objective])]
-    per_pose, comparison = ik_comparison(poses, L_d=L_d, pose_fit=fits["pose"], ik_fit=fits["ik_lengths"],
-                                         refits=refits)
-    calibration = calibration_table(poses, L_d=L_d, pose_fit=fits["pose"], ik_fit=fits["ik_lengths"], refits=refits)
-    return ModelIKStudy(candidates=found, fits=fits, refits=refits, per_pose=per_pose, comparison=comparison,
-                        calibration=calibration, candidate_table=candidate_table(found))
+        found[objective], all_fits = candidate_fits(poses, L_d=L_d, objective=objective, candidates=candidates)
+        chosen[objective] = select_fit(found[objective])
+        if chosen[objective]:  # refitted with its leave-one-out, for the jackknife standard errors
+            start = {name: all_fits["+".join(chosen[objective])].parameters[name] for name in chosen[objective]}
+            fits[objective] = calibrate(poses, L_d=L_d, fit=chosen[objective], objective=objective, start=start)
+        else:
+            fits[objective] = None
+        nested[objective] = nested_leave_one_out(poses, L_d=L_d, objective=objective, candidates=candidates,
+                                                 starts=all_fits)
+    per_pose, comparison = ik_comparison(poses, L_d=L_d, nested=nested)
+    return ModelIKStudy(candidates=found, chosen=chosen, fits=fits, nested=nested, per_pose=per_pose,
+                        comparison=comparison, paired=paired_comparison(per_pose),
+                        calibration=calibration_table(poses, L_d=L_d, fits=fits, nested=nested),
+                        candidate_table=candidate_table(found, chosen), folds=fold_table(nested))
 
 
 def reading(study):
     """The comparison's conclusions as sentences, each formatted from the numbers that decide it.
 
-    Parameters
-    ----------
-    study : ModelIKStudy
-
     Returns
     -------
     list of str
         The idealised exact IK against the others; the pose calibration's position gain and
-        its IK; the IK calibration against the simplified IK (and 1 %); the corrected closed
-        form against the simplified IK; how many identifiable candidates come close to the
-        chosen one (what fifteen poses cannot decide).
+        the tip-angle price of the IK calibration; the nested choices; the IK calibration
+        against the simplified IK, by the paired comparison; the corrected closed form;
+        where the plausible ranges decided a fold.
     """
     summary = study.comparison.set_index("method")
     worst = {key: float(summary.loc[label, "max_abs_error_pct"]) for key, label in METHODS.items()}
-    simplified = worst["simplified"]
+    rms = {key: float(summary.loc[label, "rms_error_pct"]) for key, label in METHODS.items()}
     calibration = study.calibration.set_index(["objective", "stage"])
-
-    def versus(key):
-        relation = "below" if worst[key] < simplified else "not below"
-        return f"max {worst[key]:.2f} %, {relation} the simplified IK's {simplified:.2f} %"
-
-    ranked = sorted(worst, key=worst.get)
-    place = {0: "the smallest", len(ranked) - 1: "the largest"}.get(ranked.index("idealised"),
-                                                                   f"number {ranked.index('idealised') + 1}")
-    before = calibration.loc[(OBJECTIVE_LABELS["pose"], "before")]
-    pose_loo = calibration.loc[(OBJECTIVE_LABELS["pose"], "leave-one-out")]
+    pose_label, ik_label = OBJECTIVE_LABELS["pose"], OBJECTIVE_LABELS["ik_lengths"]
+    before = calibration.loc[(pose_label, "before")]
+    paired = study.paired.set_index("statistic")
+    rms_row, max_row = paired.loc["rms difference"], paired.loc["max difference"]
+    wins = int(paired.loc["poses where the first is better", "estimate"])
+    n = int(paired.loc["poses where the first is better", "poses"])
     lines = [
-        f"Exact IK on the idealised robot: {versus('idealised')}, {place} of the {len(ranked)} methods; the "
-        f"idealised model misses the measured positions by {before['position_rms_mm']:.2f} mm rms.",
-        f"Calibrated on the poses ({' + '.join(study.fits['pose'])}): the model's position rms goes from "
-        f"{before['position_rms_mm']:.2f} to {pose_loo['position_rms_mm']:.2f} mm (leave-one-out), and its exact IK "
-        f"has {versus('pose_fit')}.",
-        f"Calibrated for the IK ({' + '.join(study.fits['ik_lengths'])}): {versus('ik_fit')}; "
-        f"{'under' if worst['ik_fit'] < 1 else 'not under'} 1 %.",
-        f"Closed form with k(beta): {versus('corrected')} (a change of {worst['corrected'] - simplified:+.2f} "
-        f"percentage points).",
+        f"Exact IK on the idealised robot: max {worst['idealised']:.2f} %, rms {rms['idealised']:.2f} %; the idealised "
+        f"model misses the measured positions by {before['position_rms_mm']:.2f} mm rms.",
+        f"Calibrated on the poses: the model's position rms goes from {before['position_rms_mm']:.2f} to "
+        f"{calibration.loc[(pose_label, 'leave-one-out'), 'position_rms_mm']:.2f} mm (nested leave-one-out); its "
+        f"exact IK has max {worst['pose_fit']:.2f} %, rms {rms['pose_fit']:.2f} %.",
+        f"Calibrated for the IK: the model's tip-angle error, rms over the poses at the commanded lengths, goes from "
+        f"{before['beta_rms_deg']:.2f} to {calibration.loc[(ik_label, 'after'), 'beta_rms_deg']:.2f} deg: the fit buys "
+        f"length accuracy with tip angle.",
     ]
-    for objective, frame in study.candidates.items():
-        good = frame[frame["identifiable"]]
-        close = good[good["loo_rms"] <= 1.2 * good["loo_rms"].min()]
-        label = OBJECTIVE_LABELS[objective]
-        lines.append(f"{label[0].upper() + label[1:]}: {len(good)} of {len(frame)} candidate sets are "
-                     f"identifiable, {len(close)} within 20 % of the best leave-one-out rms "
-                     f"({', '.join(close['parameters'])}).")
+    for objective, result in study.nested.items():
+        counts = result.folds["chosen"].value_counts()
+        lines.append(f"{OBJECTIVE_LABELS[objective][0].upper() + OBJECTIVE_LABELS[objective][1:]}: the rule chose "
+                     + ", ".join(f"{name} in {k} of {len(result.folds)} folds" for name, k in counts.items()) + ".")
+    lines.append(
+        f"Exact IK calibrated for the IK against the simplified IK, pose by pose: max {worst['ik_fit']:.2f} % against "
+        f"{worst['simplified']:.2f} %, rms {rms['ik_fit']:.3f} % against {rms['simplified']:.3f} %; the rms difference "
+        f"{rms_row['estimate']:+.3f} points ({100 * CONFIDENCE:.0f} % bootstrap interval {rms_row['low']:+.3f} to "
+        f"{rms_row['high']:+.3f}): {rms_row['verdict']}; the max difference {max_row['estimate']:+.2f} points "
+        f"({max_row['low']:+.2f} to {max_row['high']:+.2f}): {max_row['verdict']}; better on {wins} of {n} poses.")
+    lines.append(f"Closed form with k(beta): max {worst['corrected']:.2f} %, rms {rms['corrected']:.3f} % "
+                 f"({worst['corrected'] - worst['simplified']:+.2f} points of max against the simplified IK).")
+    for objective, result in study.nested.items():
+        folds = result.folds
+        decided = folds[folds["chosen"] != folds["chosen_without_ranges"]]
+        if len(decided):
+            without = np.r_[folds["error_a_pct_without_ranges"], folds["error_b_pct_without_ranges"]]
+            alternatives = decided["chosen_without_ranges"].value_counts()
+            where = ", ".join(f"({r.L_a:.0f}, {r.L_b:.0f})" for r in decided.head(3).itertuples())
+            lines.append(
+                f"{OBJECTIVE_LABELS[objective][0].upper() + OBJECTIVE_LABELS[objective][1:]}: the plausible ranges "
+                f"decide {len(decided)} of {len(folds)} folds (" + ", ".join(
+                    f"{name} without them in {k}" for name, k in alternatives.items())
+                + f"; left out: {where}{' ...' if len(decided) > 3 else ''} mm); without the ranges its exact IK "
+                f"has max {np.max(np.abs(without)):.2f} %, rms {np.sqrt(np.mean(without**2)):.3f} %.")
     return lines
