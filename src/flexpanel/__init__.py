@@ -22,7 +22,7 @@ grids of panel lengths are indexed ``[i, j]`` = (L_a[i], L_b[j]) everywhere.
 """
 
 from .backbone.arc import arc_pose, backbone_arc, constant_curvature_pose
-from .backbone.ik import inverse_kinematics
+from .backbone.ik import OutsideCalibration, inverse_kinematics
 from .backbone.k import calibrate_k, fit_k
 from .data.tables import load_table1, read_table
 from .equilibrium.calibration import CalibrationResult, calibrate

@@ -17,6 +17,7 @@ the displayed equations. This module uses the displayed numbers.
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -27,11 +28,15 @@ from ..data import pose_arrays
 from .arc import arc_length_from_tangent, backbone_arc, half_angle_tangent
 from .k import fit_k, leave_one_out_k
 
-__all__ = ["inverse_kinematics", "ik_percent_errors", "ik_error_parts", "ik_errors", "leave_one_out_errors",
+__all__ = ["inverse_kinematics", "OutsideCalibration", "ik_percent_errors", "ik_error_parts", "ik_errors", "leave_one_out_errors",
            "max_error_vs_k"]
 
 
-def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
+class OutsideCalibration(UserWarning):
+    """The closed form was asked for lengths outside those of the poses its k was fitted on (``fitted_on``)."""
+
+
+def inverse_kinematics(x_M, z_M, beta, *, k, L_d, fitted_on=None):
     """Panel lengths (L_a, L_b) for a platform pose, by the simplified method (Eqs 18-22).
 
     L_m is the length of the virtual backbone arc from M'(0, -L_d/2) to M(x_M, z_M)
@@ -53,6 +58,11 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
         Eq 20's constant (mm/rad), > 0.
     L_d : float or array_like, keyword-only
         Panel separation (mm), > 0.
+    fitted_on : pandas.DataFrame, optional
+        The poses k was fitted on (columns ``L_a``, ``L_b``): a warning
+        :class:`OutsideCalibration` says when a length returned lies outside the lengths
+        they cover (the closed form extrapolates there, and its Eq 20 is only as good as the
+        fit; notebook 06 maps its error over the workspace). Without it nothing is checked.
 
     Returns
     -------
@@ -88,13 +98,40 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d):
     >>> L_a, L_b = inverse_kinematics(250.0, -105.0, 0.0, k=210.0, L_d=210.0)
     >>> print(f"{L_a:.6f} {L_b:.6f}")
     250.000000 250.000000
+
+    A pose whose lengths lie outside those k was fitted on is answered, with a warning:
+
+    >>> import warnings
+    >>> from flexpanel import load_table1
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     L_a, L_b = inverse_kinematics(520.0, -105.0, 0.0, k=210.0, L_d=210.0, fitted_on=load_table1())
+    >>> print(caught[0].message)
+    1 of 1 poses need lengths outside the 150 to 400 mm of the poses k was fitted on (up to 520 mm)
     """
-    if (type(x_M) in _SCALAR_TYPES and type(z_M) in _SCALAR_TYPES and type(beta) in _SCALAR_TYPES
-            and type(k) in _SCALAR_TYPES and type(L_d) in _SCALAR_TYPES):
+    if fitted_on is None and (type(x_M) in _SCALAR_TYPES and type(z_M) in _SCALAR_TYPES
+                              and type(beta) in _SCALAR_TYPES and type(k) in _SCALAR_TYPES
+                              and type(L_d) in _SCALAR_TYPES):
         lengths = _inverse_kinematics_scalar(x_M, z_M, beta, k, L_d)
         if lengths is not None:
             return lengths
-    return _inverse_kinematics_array(x_M, z_M, beta, k, L_d)
+    lengths = _inverse_kinematics_array(x_M, z_M, beta, k, L_d)
+    if fitted_on is not None:
+        _warn_outside(lengths, fitted_on)
+    return lengths
+
+
+def _warn_outside(lengths, fitted_on):
+    """Warn :class:`OutsideCalibration` when a length lies outside those of ``fitted_on``'s poses."""
+    covered = np.r_[np.asarray(fitted_on["L_a"], dtype=float), np.asarray(fitted_on["L_b"], dtype=float)]
+    low, high = float(covered.min()), float(covered.max())
+    L_a, L_b = (np.atleast_1d(value) for value in lengths)
+    outside = (L_a < low) | (L_a > high) | (L_b < low) | (L_b > high)
+    if outside.any():
+        beyond = np.r_[L_a[outside], L_b[outside]]
+        far = beyond[np.argmax(np.maximum(low - beyond, beyond - high))]
+        warnings.warn(f"{int(outside.sum())} of {outside.size} poses need lengths outside the {low:g} to {high:g} mm "
+                      f"of the poses k was fitted on (up to {far:.0f} mm)", OutsideCalibration, stacklevel=3)
 
 
 #: Types that take the scalar path (bool, a subclass of int, is not among them).
