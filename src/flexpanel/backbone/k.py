@@ -241,8 +241,11 @@ def k_estimates(poses, *, L_d):
         :data:`K_MEAN_RATIO`, :data:`K_INTERCEPT`, :data:`K_REVERSED` and
         :data:`K_GEOMETRY` in column ``estimate``; ``k_mm_per_rad``, ``k_mm_per_deg``,
         ``minus_fit_in_se`` (the estimate minus :func:`fit_k`, in standard errors of
-        the fit), and for the through-origin row its ``std_error_mm_per_rad``, for the
-        intercept row its ``intercept_mm`` (nan elsewhere).
+        the fit), and for the through-origin row its ``std_error_mm_per_rad``,
+        ``r_squared`` (the share of the variance of ΔL about its mean that the line
+        through the origin explains, 1 - RSS/TSS) and its smallest and largest residual
+        ΔL - kβ, ``residual_min_mm`` and ``residual_max_mm``; for the intercept row its
+        ``intercept_mm`` (nan elsewhere).
 
     Examples
     --------
@@ -267,6 +270,12 @@ def k_estimates(poses, *, L_d):
     table["minus_fit_in_se"] = (table["k_mm_per_rad"] - k) / k_se
     table["std_error_mm_per_rad"] = np.where(table["estimate"] == K_THROUGH_ORIGIN, k_se, np.nan)
     table["intercept_mm"] = np.where(table["estimate"] == K_INTERCEPT, intercept, np.nan)
+    residual = delta_L - k * beta
+    origin = table["estimate"] == K_THROUGH_ORIGIN
+    r_squared = 1 - float(residual @ residual) / float(np.sum((delta_L - delta_L.mean()) ** 2))
+    for column, value in (("r_squared", r_squared), ("residual_min_mm", residual.min()),
+                          ("residual_max_mm", residual.max())):
+        table[column] = np.where(origin, value, np.nan)
     return table
 
 

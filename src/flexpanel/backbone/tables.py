@@ -21,13 +21,14 @@ from scipy.optimize import brentq
 
 from .._checks import choice, positive_scalar, real_scalar
 from ..data import differs_from_printed, half_unit, pose_arrays
-from .arc import backbone_arc
+from .arc import backbone_arc, platform_points
 from .printed import backbone_length_eq18_printed, centre_offset_eq12, centre_offset_eq13, radius_eq14_corrected, \
     radius_eq14_printed
 
 __all__ = ["table1_ratio_check", "TABLES2_6_VALUES", "recompute_tables2_6", "check_tables2_6", "tables2_6_results",
            "theta_vs_beta", "classify_cells", "SOURCE_TABLE1", "SOURCE_OWN_INPUTS", "SOURCE_FOLLOWS", "SOURCE_MISPRINT",
-           "SOURCES", "CANDIDATE_INPUTS", "L_m_reproducing_interval", "arc_forms_by_pose"]
+           "SOURCES", "CANDIDATE_INPUTS", "L_m_reproducing_interval", "arc_forms_by_pose", "platform_points_table",
+           "misprint_evidence", "OWN_INPUT_COLUMNS"]
 
 #: The printed value columns of Tables 2-6 (all in metres).
 TABLES2_6_VALUES = ("delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
@@ -53,6 +54,10 @@ CANDIDATE_INPUTS = {
     ("e_L", "from_printed_xz"): ("X_m", "Z_m", "mean_length"),
     ("e_L", "from_printed_cells"): ("L_m", "mean_length"),
 }
+
+
+#: The printed columns of Tables 2-6 that have candidates computed from the table's own printed cells.
+OWN_INPUT_COLUMNS = ("L_m", "mean_length", "e_L")
 
 
 def table1_ratio_check(table1):
@@ -477,7 +482,9 @@ def tables2_6_results(check, angles):
         (one of :data:`SOURCES`); the candidate sources ``L_m_from_printed_xz``,
         ``e_L_from_printed_xz``, ``e_L_from_printed_cells`` and
         ``mean_length_from_printed_cells`` (metres, unrounded; see :func:`check_tables2_6`);
-        then ``theta_deg`` and ``beta_deg``.
+        for each column c of :data:`OWN_INPUT_COLUMNS`, ``c_rounds_from_own_inputs``
+        (one of its candidates reproduces the printed cell at its printed precision,
+        whatever Table 1 gives); then ``theta_deg`` and ``beta_deg``.
 
     Examples
     --------
@@ -508,8 +515,130 @@ def tables2_6_results(check, angles):
             out[f"{column}_source"] = block[column]["source"].to_numpy(dtype=object)
         for column, candidate in candidates:
             out[f"{column}_{candidate}"] = block[column][candidate].to_numpy(dtype=float)
+        for column in OWN_INPUT_COLUMNS:
+            flags = [block[column][f"matches_{name.removeprefix('from_')}"].to_numpy(dtype=bool)
+                     for (c, name) in CANDIDATE_INPUTS if c == column]
+            out[f"{column}_rounds_from_own_inputs"] = np.logical_or.reduce(flags)
         rows = table_of_pose == number
         out["theta_deg"] = angles["theta_deg"].to_numpy()[rows]
         out["beta_deg"] = angles["beta_deg"].to_numpy()[rows]
         results[f"table{number}"] = out
     return results
+
+
+def platform_points_table(table1, *, L_d):
+    """The platform's end points A and B of each measured pose (``figures/platform_points.csv``).
+
+    :func:`flexpanel.backbone.arc.platform_points` on Table 1: Eqs 9-10 inverted with
+    |AB| = L_d, the points the tracker measured.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``L_a``, ``L_b``; ``x_A``, ``z_A``, ``x_B``, ``z_B`` (mm).
+
+    Examples
+    --------
+    >>> from flexpanel import load_table1
+    >>> first = platform_points_table(load_table1(), L_d=210.0).iloc[0]
+    >>> print(f"A = ({first.x_A:.2f}, {first.z_A:.2f}), B = ({first.x_B:.2f}, {first.z_B:.2f}) mm")
+    A = (198.36, -18.64), B = (149.76, -222.94) mm
+    """
+    poses = pose_arrays(table1)
+    (x_A, z_A), (x_B, z_B) = platform_points(poses.x_M, poses.z_M, poses.beta, positive_scalar("L_d", L_d, "mm"))
+    return pd.DataFrame({"L_a": poses.L_a, "L_b": poses.L_b, "x_A": x_A, "z_A": z_A, "x_B": x_B, "z_B": z_B})
+
+
+#: The coordinate of Table 1 that a printed X_m or Z_m stands for.
+_COORDINATE = {"X_m": "x_M", "Z_m": "z_M"}
+
+
+def _one_digit_apart(here, above):
+    """True if two printed numbers (as text) have one length and differ in exactly one character."""
+    return len(here) == len(above) and sum(a != b for a, b in zip(here, above)) == 1
+
+
+def misprint_evidence(tables, printed, *, L_d):
+    """What each misprinted cell of Tables 2-6 could have come from (``figures/tables2_6_misprints.csv``).
+
+    For every cell that :func:`classify_cells` calls :data:`SOURCE_MISPRINT`: for a
+    printed X_m or Z_m, the interval of that coordinate over which the arc through it
+    (the row's other coordinate as printed) rounds to the row's printed L_m, beside the
+    interval the printed cell itself stands for, and whether the cell is Table 1's value
+    truncated instead of rounded; for a printed L_m, the interval of L_d over which the
+    arc through Table 1's point rounds to it; for every cell, the cell above it in the
+    same table where the two differ in one digit, and the other tables that print the
+    same value at the same row.
+
+    Parameters
+    ----------
+    tables : dict of str to pandas.DataFrame
+        :func:`tables2_6_results` (``"table2"`` ... ``"table6"``).
+    printed : pandas.DataFrame
+        :func:`flexpanel.data.load_tables2_6`, in the same order.
+    L_d : float, keyword-only
+        Panel separation (mm).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per misprinted cell: ``table``, ``delta_L_m``, ``column``; ``vary``
+        (``x_M``, ``z_M`` or ``L_d``; empty for the other columns), ``low_mm``,
+        ``high_mm`` (the interval of :func:`L_m_reproducing_interval`), ``cell_low_mm``,
+        ``cell_high_mm`` (what a printed X_m or Z_m stands for), ``truncated``;
+        ``row_above`` (the printed cell of the row above, as printed, where it differs
+        in exactly one digit; empty otherwise) and ``same_in_tables`` (the other tables
+        whose cell at the same row position prints the same text, comma-separated).
+
+    Examples
+    --------
+    >>> from flexpanel.data import load_table1, load_tables2_6
+    >>> table1, printed = load_table1(), load_tables2_6()
+    >>> check = check_tables2_6(printed, recompute_tables2_6(table1, L_d=210.0), L_d=210.0)
+    >>> evidence = misprint_evidence(tables2_6_results(check, theta_vs_beta(table1, L_d=210.0)), printed, L_d=210.0)
+    >>> row = evidence[evidence.column == "X_m"].iloc[0]
+    >>> print(f"Table {row.table}: [{row.low_mm:.2f}, {row.high_mm:.2f}] mm; above: {row.row_above}")
+    Table 2: [219.99, 220.10] mm; above: 0.2101
+    """
+    L_d = positive_scalar("L_d", L_d, "mm")
+    frame = pd.concat([tables[f"table{n}"].assign(table=n) for n in range(2, 7)], ignore_index=True)
+    printed = printed.reset_index(drop=True)
+    if not (len(frame) == len(printed) and (frame.table.to_numpy() == printed.table.to_numpy()).all()
+            and np.allclose(frame.delta_L_m.to_numpy(float), printed.delta_L.to_numpy(float))):
+        raise ValueError("tables and printed do not list the same rows of Tables 2-6 in the same order")
+    text = {column: [f"{printed[column].iloc[i]:.{places}f}" for i, places in
+                     enumerate(printed.attrs["cell_decimals"][column])] for column in TABLES2_6_VALUES}
+    position = printed.groupby("table").cumcount().to_numpy()
+    rows = []
+    for i, row in frame.iterrows():
+        for column in TABLES2_6_VALUES:
+            if row[f"{column}_source"] != SOURCE_MISPRINT:
+                continue
+            vary, low, high, cell_low, cell_high, truncated = "", np.nan, np.nan, np.nan, np.nan, False
+            places = printed.attrs["cell_decimals"]["L_m"][i]
+            if column == "L_m":  # which L_d would give the printed L_m from Table 1's point
+                vary = "L_d"
+                low, high = L_m_reproducing_interval(MM_PER_M * row.X_m_recomputed, MM_PER_M * row.Z_m_recomputed,
+                                                     row.L_m_printed, places, L_d=L_d, vary=vary)
+            elif column in _COORDINATE:  # which value of this coordinate, the other as printed
+                vary = _COORDINATE[column]
+                low, high = L_m_reproducing_interval(MM_PER_M * row.X_m_printed, MM_PER_M * row.Z_m_printed,
+                                                     row.L_m_printed, places, L_d=L_d, vary=vary)
+                cell_places = printed.attrs["cell_decimals"][column][i]
+                centre, half = MM_PER_M * row[f"{column}_printed"], MM_PER_M * half_unit(cell_places)
+                cell_low, cell_high = centre - half, centre + half
+                scaled = row[f"{column}_recomputed"] * 10**cell_places
+                truncated = bool(np.isclose(np.trunc(scaled) / 10**cell_places, row[f"{column}_printed"])
+                                 and not np.isclose(np.round(scaled), np.trunc(scaled)))
+            above = i > 0 and printed.table.iloc[i - 1] == printed.table.iloc[i]
+            row_above = text[column][i - 1] if above and _one_digit_apart(text[column][i], text[column][i - 1]) else ""
+            same = [int(printed.table.iloc[j]) for j in range(len(printed))
+                    if printed.table.iloc[j] != printed.table.iloc[i] and position[j] == position[i]
+                    and text[column][j] == text[column][i]]
+            rows.append({"table": int(row.table), "delta_L_m": float(row.delta_L_m), "column": column, "vary": vary,
+                         "low_mm": low, "high_mm": high, "cell_low_mm": cell_low, "cell_high_mm": cell_high,
+                         "truncated": truncated, "row_above": row_above,
+                         "same_in_tables": ", ".join(str(n) for n in same)})
+    columns = ["table", "delta_L_m", "column", "vary", "low_mm", "high_mm", "cell_low_mm", "cell_high_mm", "truncated",
+               "row_above", "same_in_tables"]
+    return pd.DataFrame(rows, columns=columns)

@@ -31,7 +31,8 @@ __all__ = ["ellippi", "eq2_printed_length", "eq3_printed_length", "eq5_printed_x
            "eq4_family", "eq4_printed_sign_zero_force", "EQ2_SECOND_FORM", "EQ3_SECOND_FORM", "EQ5",
            "EQ6_FIRST_BRANCH", "EQ6_SECOND_BRANCH", "EQ6_SECOND_BRANCH_LITERAL", "EQ7", "EQ8", "EQ7_EQ8",
            "SAMPLE_F", "SAMPLE_THETA", "SAMPLE_LAMBDA_1", "SAMPLE_LAMBDA_2", "SAMPLE_LAMBDA_PRINTED_DOMAIN",
-           "EQ4_FAMILY_FORCES", "LITERAL"]
+           "EQ4_FAMILY_FORCES", "LITERAL", "PRINTED_FORMS", "printed_form_verdicts", "EQ4_DEMO", "EQ4_FAMILY",
+           "EQ4_NO_FORCE", "EQ4_RESIDUAL_TOL", "eq4_printed_table"]
 
 #: Row labels (column ``equation``) of :func:`printed_forms` (``figures/paper_printed_forms.csv``), read by the report.
 EQ2_SECOND_FORM = "Eq 2, second form"
@@ -45,6 +46,12 @@ EQ8 = "Eq 8 (+ L_d)"
 EQ7_EQ8 = "Eqs 7 and 8: z₁ − z₂"
 #: Column ``reading`` of :func:`printed_forms` where the printed form is evaluated as it stands.
 LITERAL = "as printed"
+#: The distinct printed forms that the rows of :func:`printed_forms` evaluate (row label -> printed form): both
+#: readings of Eq 6's second branch are one printed form; the row z1 - z2 evaluates Eqs 7 and 8 together and
+#: is no form of its own (it shows what Eq 8 does to the closure).
+PRINTED_FORMS = {EQ2_SECOND_FORM: "Eq 2", EQ3_SECOND_FORM: "Eq 3", EQ5: "Eq 5", EQ6_FIRST_BRANCH: "Eq 6, first branch",
+                 EQ6_SECOND_BRANCH: "Eq 6, second branch", EQ6_SECOND_BRANCH_LITERAL: "Eq 6, second branch",
+                 EQ7: "Eq 7", EQ8: "Eq 8"}
 
 #: The sample point of :func:`printed_forms`: F/EI of the size the solutions of Table 1 have (1/mm^2), an end
 #: slope (rad), lambda of panel 1 (> 1) and lambda of panel 2 on each of its branches (in (-1, 1), and > 1),
@@ -57,6 +64,15 @@ SAMPLE_LAMBDA_PRINTED_DOMAIN = 0.5
 
 #: F L_d^2/EI at which :func:`eq4_family` solves Eq 4's own equations (the size of Table 1's solutions).
 EQ4_FAMILY_FORCES = (0.2, 0.4, 0.6, 0.8)
+#: The Table 1 input (L_a, L_b) at which notebook 05b and the errata solve Eq 4 as printed (mm).
+EQ4_DEMO = (300.0, 200.0)
+#: Column ``case`` of :func:`eq4_printed_table`: a member of :func:`eq4_family`, or the pose of
+#: :func:`eq4_printed_sign_zero_force`.
+EQ4_FAMILY = "given force"
+EQ4_NO_FORCE = "printed sign, no force"
+#: The residual (dimensionless) below which Eq 4's equations count as met in :func:`eq4_printed_table`: a stated
+#: tolerance, far above the round-off that the solutions reach.
+EQ4_RESIDUAL_TOL = 1e-9
 
 
 def ellippi(n, phi, m):
@@ -388,6 +404,45 @@ def printed_forms(*, L_d, f=SAMPLE_F, theta=SAMPLE_THETA, lambda_1=SAMPLE_LAMBDA
     return table
 
 
+def printed_form_verdicts(forms):
+    """Each distinct printed form of Eqs 2-8, once: is its value wrong, does its printed domain hold it (``figures/paper_printed_form_verdicts.csv``).
+
+    Read from :func:`printed_forms`, grouped by :data:`PRINTED_FORMS` (the row of Eqs 7
+    and 8 together is left out: it is no printed form of its own).
+
+    Parameters
+    ----------
+    forms : pandas.DataFrame
+        :func:`printed_forms`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per printed form, in the order of :data:`PRINTED_FORMS`: ``form``,
+        ``samples`` (rows of ``forms`` that evaluate it), ``value_wrong`` (at some sample
+        point where both the printed form and the first form's quadrature are real, the
+        two differ), ``domain_not_real`` (some sample point inside the printed domain
+        has no real first form: the printed domain admits points where the integral it
+        states does not exist), ``printed domain`` (as printed).
+
+    Examples
+    --------
+    >>> verdicts = printed_form_verdicts(printed_forms(L_d=210.0)).set_index("form")
+    >>> verdicts.index[verdicts.value_wrong].tolist(), verdicts.index[verdicts.domain_not_real].tolist()
+    (['Eq 3', 'Eq 5', 'Eq 6, second branch', 'Eq 8'], ['Eq 2'])
+    """
+    rows = []
+    for form in dict.fromkeys(PRINTED_FORMS.values()):
+        block = forms[forms["equation"].map(PRINTED_FORMS) == form]
+        real = block["printed (mm)"].notna() & block["quadrature (mm)"].notna()
+        inside = block["in printed domain"].astype(bool)
+        rows.append({"form": form, "samples": len(block),
+                     "value_wrong": bool((real & ~block["printed = quadrature"].astype(bool)).any()),
+                     "domain_not_real": bool((inside & block["quadrature (mm)"].isna()).any()),
+                     "printed domain": block["printed domain"].iloc[0]})
+    return pd.DataFrame(rows)
+
+
 def _lambda_for_length(panel, f, theta, length):
     """lambda of panel 1 or 2 that gives the length at end slope theta (Eq 2 or 3; NaN if none does)."""
     fun = model.panel1_length if panel == 1 else model.panel2_length
@@ -519,3 +574,48 @@ def eq4_printed_sign_zero_force(L_a, L_b, *, L_d):
     return {"kappa": float(kappa), "x_M": float(x_M), "z_M": float(z_M), "beta_deg": float(np.degrees(beta)),
             "theta_A_deg": float(np.degrees(kappa * L_a)), "theta_B_deg": float(np.degrees(kappa * L_b)),
             "AB": float(np.hypot(*(A - B)))}
+
+
+def eq4_printed_table(L_a, L_b, *, L_d):
+    """Eq 4 as printed at one input: its one-parameter family and its objective met without force (``figures/eq4_printed.csv``).
+
+    Parameters
+    ----------
+    L_a, L_b : float
+        Panel lengths (mm), L_a != L_b (notebook 05b: :data:`EQ4_DEMO`).
+    L_d : float, keyword-only
+        Panel separation (mm).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The rows of :func:`eq4_family` (``case`` :data:`EQ4_FAMILY`) and one row of
+        :func:`eq4_printed_sign_zero_force` (``case`` :data:`EQ4_NO_FORCE`, force 0,
+        slope difference theta_A - theta_B), with ``L_a``, ``L_b`` and
+        ``meets_equations`` (the family's residual below :data:`EQ4_RESIDUAL_TOL`; the
+        no-force pose meets them by construction) in place of the residual itself.
+
+    Examples
+    --------
+    >>> table = eq4_printed_table(300.0, 200.0, L_d=210.0)
+    >>> print(table[["case", "x_M", "z_M", "theta_A_deg", "theta_B_deg"]].round(2).to_string(index=False))
+                      case    x_M     z_M  theta_A_deg  theta_B_deg
+               given force 248.98 -122.58        11.01         3.14
+               given force 247.48 -135.30        15.12        10.87
+               given force 245.10 -147.87        18.93        18.74
+               given force 241.88 -160.17        22.40        26.74
+    printed sign, no force 247.31 -136.06        16.52        11.01
+    """
+    family = eq4_family(L_a, L_b, L_d=L_d)
+    family.insert(0, "case", EQ4_FAMILY)
+    family["meets_equations"] = family["residual"] < EQ4_RESIDUAL_TOL
+    zero = eq4_printed_sign_zero_force(L_a, L_b, L_d=L_d)
+    no_force = pd.DataFrame([{"case": EQ4_NO_FORCE, "F_Ld2_per_EI": 0.0, "x_M": zero["x_M"], "z_M": zero["z_M"],
+                              "beta_deg": zero["beta_deg"], "theta_A_deg": zero["theta_A_deg"],
+                              "theta_B_deg": zero["theta_B_deg"],
+                              "slope_difference_deg": zero["theta_A_deg"] - zero["theta_B_deg"],
+                              "meets_equations": True}])
+    table = pd.concat([family.drop(columns="residual"), no_force], ignore_index=True)
+    table.insert(1, "L_a", float(L_a))
+    table.insert(2, "L_b", float(L_b))
+    return table

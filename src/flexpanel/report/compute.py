@@ -14,15 +14,16 @@ import numpy as np
 from ..backbone.ik import ik_errors
 from ..backbone.k import calibrate_k, k_estimates
 from ..backbone.printed import printed_forms as arc_printed_forms
-from ..backbone.tables import check_tables2_6, recompute_tables2_6, table1_ratio_check, tables2_6_results
-from ..backbone.tables import theta_vs_beta
+from ..backbone.tables import arc_forms_by_pose, check_tables2_6, misprint_evidence, platform_points_table, \
+    recompute_tables2_6, table1_ratio_check, tables2_6_results, theta_vs_beta
 from ..data import BENCHMARKS_DIR, load_table1, load_tables2_6, paper_parameter, paper_value
 from ..paper_fk.model import paper_model_table
+from ..paper_fk.printed import EQ4_DEMO, eq4_printed_table, printed_form_verdicts
 from ..paper_fk.printed import printed_forms as paper_printed_forms
 from ..prbm.mobility import mobility_table
 from ..studies import noise
 from ..studies.error_sources import ik_error_sources
-from ..studies.k_model import k_model_table
+from ..studies.k_model import k_model_table, model_k_at_poses, model_k_fit
 from ..studies.model_ik import model_ik_study
 from ..studies.morphing import PATH_END, PATH_POINTS, PATH_START, morphing_table, straight_midpoint_path
 from ..studies.paper_model import paper_model_vs_equilibrium
@@ -57,19 +58,27 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
     table1 = load_table1()
     k = calibrate_k(table1)
     results = {"table1": table1_ratio_check(table1)}
-    check = check_tables2_6(load_tables2_6(), recompute_tables2_6(table1, L_d=L_d), L_d=L_d)
-    results.update(tables2_6_results(check, theta_vs_beta(table1, L_d=L_d)))
-    results["arc_printed_forms"] = arc_printed_forms(table1, load_tables2_6(), L_d=L_d)
+    printed = load_tables2_6()
+    check = check_tables2_6(printed, recompute_tables2_6(table1, L_d=L_d), L_d=L_d)
+    tables = tables2_6_results(check, theta_vs_beta(table1, L_d=L_d))
+    results.update(tables)
+    results["arc_printed_forms"] = arc_printed_forms(table1, printed, L_d=L_d)
+    results["arc_forms_by_pose"] = arc_forms_by_pose(table1, L_d=L_d)
+    results["platform_points"] = platform_points_table(table1, L_d=L_d)
+    results["tables2_6_misprints"] = misprint_evidence(tables, printed, L_d=L_d)
     results["k_estimates"] = k_estimates(table1, L_d=L_d)
     results["k_model"] = k_model_table(table1, L_d=L_d)
+    results["k_at_poses"] = model_k_at_poses(table1, L_d=L_d)
     results["ik_errors"] = ik_errors(table1, k=k, L_d=L_d)
     results["fk_vs_table1"] = fk_vs_table1(table1, L_d=L_d)
     results["paper_printed_forms"] = paper_printed_forms(L_d=L_d)
+    results["paper_printed_form_verdicts"] = printed_form_verdicts(results["paper_printed_forms"])
+    results["eq4_printed"] = eq4_printed_table(*EQ4_DEMO, L_d=L_d)
     results["paper_model_vs_equilibrium"] = paper_model_vs_equilibrium(table1, paper_model_table(table1, L_d=L_d)[0],
                                                                        L_d=L_d)
     results["mobility"] = mobility_table()
     results["ik_workspace_summary"] = ik_workspace_summary(ik_error_grid(grid_lines, grid_lines, k=k, L_d=L_d), table1,
-                                                           limit=limit)
+                                                           limit=limit, model_k=model_k_fit(table1, L_d=L_d))
     results["ik_error_sources"] = ik_error_sources(table1, k=k, L_d=L_d)
     runs = {noise.RUN_K_REFITTED: noise.tracker_noise_montecarlo(table1, rng=np.random.default_rng(seed),
                                                                  n_samples=n_samples, L_d=L_d),

@@ -14,7 +14,11 @@ import pandas as pd
 from ..data import pose_arrays
 from ..equilibrium.forward import forward_kinematics
 
-__all__ = ["paper_model_vs_equilibrium", "PAIRS"]
+__all__ = ["paper_model_vs_equilibrium", "PAIRS", "FORCE_RATIO_TOL"]
+
+#: A stated tolerance (far above round-off) for F_z/F_x = -tan(beta/2), which the equilibrium model with the
+#: platform as wide as the rollers are apart meets to round-off.
+FORCE_RATIO_TOL = 1e-9
 
 #: The three comparisons of :func:`paper_model_vs_equilibrium`: (left, right, description).
 PAIRS = (("paper", "equil", "x-force model vs equilibrium"), ("paper", "meas", "x-force model vs measured"),
@@ -38,7 +42,10 @@ def paper_model_vs_equilibrium(poses, paper, *, L_d):
         ``L_a``, ``L_b``; ``x_M_meas``, ``z_M_meas``, ``beta_meas_deg``; ``x_M_paper`` ...
         (nan where the x-force model has no solution), ``perp_defect_paper_deg``,
         ``F_Ld2_per_EI_paper``; ``x_M_equil`` ..., ``px_Ld2_equil``, ``pz_Ld2_equil`` (the
-        equilibrium's end force on panel A, times L_d^2/EI); and for each of :data:`PAIRS`
+        equilibrium's end force on panel A, times L_d^2/EI), ``Fz_over_Fx_equil`` (their
+        ratio: zero for a force along X_1 only, as Eq 1 has it) and
+        ``Fz_over_Fx_is_minus_tan_half_beta`` (the ratio is -tan(beta/2) of the
+        equilibrium's beta within :data:`FORCE_RATIO_TOL`); and for each of :data:`PAIRS`
         ``dpos_<left>_<right>_mm`` and ``dbeta_<left>_<right>_deg``.
     """
     p = pose_arrays(poses)
@@ -52,6 +59,9 @@ def paper_model_vs_equilibrium(poses, paper, *, L_d):
         "x_M_equil": equilibrium.x_M, "z_M_equil": equilibrium.z_M, "beta_equil_deg": np.degrees(equilibrium.beta),
         "px_Ld2_equil": equilibrium.force[:, 0] * L_d**2, "pz_Ld2_equil": equilibrium.force[:, 1] * L_d**2,
     })
+    ratio = equilibrium.force[:, 1] / equilibrium.force[:, 0]
+    table["Fz_over_Fx_equil"] = ratio
+    table["Fz_over_Fx_is_minus_tan_half_beta"] = np.abs(ratio + np.tan(equilibrium.beta / 2)) < FORCE_RATIO_TOL
     for left, right, _ in PAIRS:
         table[f"dpos_{left}_{right}_mm"] = np.hypot(table[f"x_M_{left}"] - table[f"x_M_{right}"],
                                                     table[f"z_M_{left}"] - table[f"z_M_{right}"])

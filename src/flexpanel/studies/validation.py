@@ -20,7 +20,7 @@ from ..equilibrium.elastica import cantilever_tip_load_exact, end_moment_arc, so
 from ..equilibrium.forward import DEFAULT_NODES, forward_kinematics
 
 __all__ = ["cantilever_checks", "end_moment_checks", "symmetry_checks", "convergence_study",
-           "fk_vs_table1", "fk_summary", "residual_what_if"]
+           "fk_vs_table1", "fk_summary", "residual_what_if", "curvature_ratios"]
 
 
 def cantilever_checks(alphas=(0.5, 1.0, 2.0, 5.0), *, length=300.0, n_nodes=DEFAULT_NODES + 12):
@@ -103,6 +103,39 @@ def convergence_study(L_a, L_b, *, L_d, node_counts=tuple(range(5, 34, 2)), refe
     return pd.DataFrame(rows).set_index("nodes")
 
 
+def curvature_ratios(forward):
+    """Smallest over largest |curvature| along each panel of the model's shapes: 1 for a circular arc.
+
+    The curvature dphi/ds is taken by second-order finite differences of the shape's
+    tangent angle at its points (uniform in arc length, both ends included; a clamp is
+    straight, so a panel with clamps has a ratio of 0), to about 1e-4 of the largest
+    curvature with the default 101 points.
+
+    Parameters
+    ----------
+    forward : ForwardResult
+        :func:`flexpanel.forward_kinematics` with ``shapes``, for a batch of poses.
+
+    Returns
+    -------
+    (ratio_A, ratio_B) : ndarray, shape (n,)
+
+    Examples
+    --------
+    >>> r = forward_kinematics(np.array([400.0, 200.0]), np.array([150.0, 150.0]), L_d=210.0, shapes=True)
+    >>> for name, ratio in zip("AB", curvature_ratios(r)):
+    ...     print(name, " ".join(f"{value:.3f}" for value in ratio))
+    A 0.165 0.935
+    B 0.874 0.964
+    """
+    ratios = []
+    for shape in (forward.shape_A, forward.shape_B):
+        s, phi = np.atleast_2d(shape.s), np.atleast_2d(shape.phi)
+        curvature = np.abs([np.gradient(angle, length, edge_order=2) for angle, length in zip(phi, s)])
+        ratios.append(curvature.min(axis=1) / curvature.max(axis=1))
+    return tuple(ratios)
+
+
 def fk_vs_table1(poses, *, L_d, forward=None, **geometry):
     """The 15 measured poses against the equilibrium model and the constant-curvature model (``figures/fk_vs_table1.csv``).
 
@@ -125,10 +158,14 @@ def fk_vs_table1(poses, *, L_d, forward=None, **geometry):
         ``series``, ``L_b``, ``L_a``, the measured ``x_M``, ``z_M``, ``beta_deg``; the
         model's ``fk_x_M``, ``fk_z_M``, ``fk_beta_deg``, ``fk_position_error`` (mm,
         distance of the midpoints), ``fk_beta_error_deg`` (model minus measured); the same
-        ``cc_*`` for the constant-curvature model; ``fk_minus_cc_position`` (mm).
+        ``cc_*`` for the constant-curvature model; ``fk_minus_cc_position`` (mm); the
+        model's ``fk_curvature_ratio_A`` and ``fk_curvature_ratio_B``
+        (:func:`curvature_ratios`: 1 where the panel is a circular arc).
     """
     p = pose_arrays(poses)
-    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, **geometry) if forward is None else forward
+    if forward is None or forward.shape_A is None:
+        forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, shapes=True, **geometry)
+    ratio_A, ratio_B = curvature_ratios(forward)
     cc_x, cc_z, cc_beta = constant_curvature_pose(p.L_a, p.L_b, L_d=L_d)
     beta_deg = np.degrees(p.beta)
     return pd.DataFrame({
@@ -141,6 +178,7 @@ def fk_vs_table1(poses, *, L_d, forward=None, **geometry):
         "cc_position_error": np.hypot(cc_x - p.x_M, cc_z - p.z_M),
         "cc_beta_error_deg": np.degrees(cc_beta) - beta_deg,
         "fk_minus_cc_position": np.hypot(forward.x_M - cc_x, forward.z_M - cc_z),
+        "fk_curvature_ratio_A": ratio_A, "fk_curvature_ratio_B": ratio_B,
     })
 
 

@@ -20,8 +20,9 @@ from .._checks import broadcast, one_dimensional, positive_array, positive_scala
 from ..backbone.ik import ik_error_parts, inverse_kinematics
 from ..equilibrium.forward import forward_kinematics
 
-__all__ = ["IKOnModel", "ik_on_model", "ik_error_grid", "table1_hull", "table1_hull_vertices", "ik_workspace_summary",
-           "REGION_WHOLE", "REGION_TABLE1", "REGION_MIRRORED", "GRID_LINES"]
+__all__ = ["IKOnModel", "ik_on_model", "ik_error_grid", "with_k", "table1_hull", "table1_hull_vertices",
+           "ik_workspace_summary", "REGION_WHOLE", "REGION_TABLE1", "REGION_MIRRORED", "REGION_WHOLE_MODEL_K",
+           "GRID_LINES"]
 
 #: The grid lines of notebook 06's map (mm): L_a and L_b each on 101 values from 150 to 400 mm, 2.5 mm apart.
 GRID_LINES = np.linspace(150.0, 400.0, 101)
@@ -30,6 +31,8 @@ GRID_LINES = np.linspace(150.0, 400.0, 101)
 REGION_WHOLE = "whole grid"
 REGION_TABLE1 = "Table 1 range"
 REGION_MIRRORED = "Table 1 range, mirrored"
+#: The whole grid again, with the k that the model itself gives (:func:`flexpanel.studies.k_model.model_k_fit`).
+REGION_WHOLE_MODEL_K = "whole grid, the model's own k"
 
 
 @dataclass(frozen=True)
@@ -166,6 +169,29 @@ def ik_error_grid(L_a_values, L_b_values, *, k, L_d, **forward_options):
     return ik_on_model(L_a, L_b, k=k, L_d=L_d, **forward_options)
 
 
+def with_k(grid, k):
+    """The same poses of the forward model, inverted by the simplified IK with another k (no forward solve).
+
+    Examples
+    --------
+    >>> grid = ik_error_grid([400.0], [150.0], k=210.41, L_d=210.0)
+    >>> print(f"{grid.error_a[0, 0]:+.2f} % with k = 210.41, {with_k(grid, 213.27).error_a[0, 0]:+.2f} % with 213.27")
+    -2.02 % with k = 210.41, -1.61 % with 213.27
+    """
+    k = positive_scalar("k", k, "mm/rad")
+    ok = np.asarray(grid.success)
+    ik = {name: np.full(np.shape(grid.L_a), np.nan) for name in ("L_a", "L_b", "e_L", "half")}
+    if ok.any():
+        pose = (grid.x_M[ok], grid.z_M[ok], grid.beta[ok])
+        ik["L_a"][ok], ik["L_b"][ok] = inverse_kinematics(*pose, k=k, L_d=grid.L_d)
+        ik["e_L"][ok], ik["half"][ok] = ik_error_parts(*pose, grid.L_a[ok], grid.L_b[ok], k=k, L_d=grid.L_d)
+    return IKOnModel(
+        L_a=grid.L_a, L_b=grid.L_b, x_M=grid.x_M, z_M=grid.z_M, beta=grid.beta, success=grid.success,
+        ik_L_a=ik["L_a"], ik_L_b=ik["L_b"], error_a=100 * (ik["L_a"] - grid.L_a) / grid.L_a,
+        error_b=100 * (ik["L_b"] - grid.L_b) / grid.L_b, e_L=ik["e_L"], half_residual=ik["half"], k=k, L_d=grid.L_d,
+    )
+
+
 def table1_hull(L_a, L_b, table1):
     """True where (L_a, L_b) lies in the convex hull of Table 1's commanded lengths.
 
@@ -223,7 +249,7 @@ def _convex_hull(points):
     return np.array(lower[:-1] + upper[:-1])
 
 
-def ik_workspace_summary(grid, table1, *, limit):
+def ik_workspace_summary(grid, table1, *, limit, model_k=None):
     """Summary of an :func:`ik_error_grid`: maximum errors per panel and the area under ``limit``.
 
     Parameters
@@ -235,12 +261,17 @@ def ik_workspace_summary(grid, table1, *, limit):
         :func:`flexpanel.load_table1`, for the Table 1 range (:func:`table1_hull`).
     limit : float
         The percent bound (the paper's 2 %).
+    model_k : float, optional
+        A second k (mm/rad), the one the model itself gives at Table 1's inputs: adds
+        the whole grid inverted with it (:func:`with_k`), labelled
+        :data:`REGION_WHOLE_MODEL_K`.
 
     Returns
     -------
     pandas.DataFrame
         One row per region ("whole grid", "Table 1 range" and its mirror image
-        "Table 1 range, mirrored"), columns: ``points``, ``max_abs_error_a_pct``,
+        "Table 1 range, mirrored"; then the whole grid with ``model_k``), columns:
+        ``k_mm_per_rad`` (the IK's k), ``points``, ``max_abs_error_a_pct``,
         ``max_abs_error_b_pct``, ``max_abs_error_pct`` (both panels),
         ``fraction_both_under`` (share of points where both |errors| < limit), and the
         largest parts of the error, ``max_abs_e_L_mm`` (Eq 19) and
@@ -257,12 +288,16 @@ def ik_workspace_summary(grid, table1, *, limit):
     limit = positive_scalar("limit", limit, "%")
     hull = table1_hull(grid.L_a, grid.L_b, table1)
     mirrored = table1_hull(grid.L_b, grid.L_a, table1)
+    whole = np.ones(hull.shape, bool)
+    regions = [(REGION_WHOLE, whole, grid), (REGION_TABLE1, hull, grid), (REGION_MIRRORED, mirrored, grid)]
+    if model_k is not None:
+        regions.append((REGION_WHOLE_MODEL_K, whole, with_k(grid, model_k)))
     rows = []
-    for region, mask in ((REGION_WHOLE, np.ones(hull.shape, bool)), (REGION_TABLE1, hull),
-                         (REGION_MIRRORED, mirrored)):
+    for region, mask, grid in regions:
         a, b = np.abs(grid.error_a[mask]), np.abs(grid.error_b[mask])
         rows.append({
             "region": region,
+            "k_mm_per_rad": float(grid.k),
             "points": int(mask.sum()),
             "max_abs_error_a_pct": float(a.max()),
             "max_abs_error_b_pct": float(b.max()),
