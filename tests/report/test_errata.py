@@ -1,4 +1,5 @@
-"""The errata from fresh results: every number computed, evidence that follows the results, decidability computed."""
+"""The errata from fresh results: every number computed, evidence that follows the results, decidability computed,
+the wording in data/ (templates filled from named result columns), the report's modules small."""
 
 import re
 
@@ -9,10 +10,11 @@ import pytest
 from flexpanel.backbone.tables import SOURCE_MISPRINT, SOURCE_TABLE1, table1_ratio_check
 from flexpanel.data import DATA_DIR, load_table1, load_tables2_6
 from flexpanel.formatting import power
-from flexpanel.paper_fk.printed import EQ5, SAMPLE_LAMBDA_1
+from flexpanel.paper_fk.printed import EQ4_RESIDUAL_TOL, EQ5, SAMPLE_LAMBDA_1
 from flexpanel.report import errata as errata_module
-from flexpanel.report.errata import AMBIGUOUS, DECIDABLE_YES, ERRATA_COLUMNS, NOT_DECIDABLE, derived_evidence, \
-    errata_table
+from flexpanel.report import evidence as evidence_module
+from flexpanel.report.errata import AMBIGUOUS, DECIDABLE_YES, ERRATA_COLUMNS, NOT_DECIDABLE, SEVERITIES, \
+    errata_reading, errata_table
 from flexpanel.report.results import Results, ResultMissing
 
 
@@ -44,13 +46,14 @@ def test_errata_build_from_fresh_results(errata):
     assert errata["notebook"].str.match(r"^\d\d").all()
     decidable = errata["decidable"]
     assert (decidable.isin([DECIDABLE_YES, AMBIGUOUS]) | decidable.str.startswith(NOT_DECIDABLE + ": ")).all()
+    assert errata["severity"].isin(SEVERITIES).all()
 
 
 def test_product_wording(errata):
     text = " ".join(errata[list(ERRATA_COLUMNS)].to_numpy().ravel())
     for word in ("issue", "audit", "reviewer", "asked"):
         assert word not in text.lower()
-    assert "this project's criterion" in text
+    assert "this project counts every printed cell" in text
 
 
 def test_claims_are_not_errata(errata):
@@ -163,10 +166,10 @@ def numbers_of(frames):
 
 def test_every_number_comes_from_data_or_results(fresh, errata):
     data = [pd.read_csv(path) for path in sorted(DATA_DIR.glob("*.csv"))]
-    pool = numbers_of(data + list(fresh.values()) + list(derived_evidence(Results(frames=fresh)).values()))
+    pool = numbers_of(data + list(fresh.values()))
     text = " ".join(errata[["where", "printed", "consistent", "evidence"]].to_numpy().ravel()).replace("−", "-")
     unexplained = []
-    stated = {power(errata_module.RESIDUAL_TOL)}  # a tolerance checked against ("below 1e-9"), not a result
+    stated = {power(EQ4_RESIDUAL_TOL)}  # a tolerance checked against ("below 1e-9"), not a result
     for token in NUMBER.findall(text):
         if token in stated and f"below {token}" in text:
             continue
@@ -186,8 +189,8 @@ def test_the_paper_numbers_are_read_from_data(fresh, monkeypatch):
     t1, printed = load_table1(), load_tables2_6()
     t1.loc[(t1.L_a == 300) & (t1.L_b == 200), "ratio_mm_per_deg"] = 3.561
     printed.loc[(printed.table == 2) & np.isclose(printed.delta_L, 0.20), "X_m"] = 0.2203
-    monkeypatch.setattr(errata_module, "load_table1", lambda: t1)
-    monkeypatch.setattr(errata_module, "load_tables2_6", lambda: printed)
+    monkeypatch.setattr(evidence_module, "load_table1", lambda: t1)
+    monkeypatch.setattr(evidence_module, "load_tables2_6", lambda: printed)
     table = errata_table(Results(frames=fresh))
     assert "= 3.561 mm/deg" in row(table, "Table 1, ratio column")["printed"]
     x_m = row(table, "Table 2, ΔL = 0.20 m, X_m")
@@ -212,7 +215,10 @@ def test_misprints_of_the_results_only_are_listed(fresh):
 #: Errata whose evidence quotes data/ or the paper's text only (or package functions evaluated on data/), not the
 #: result tables: all the others must change when the results do.
 FROM_DATA_OR_TEXT = ("Section 4, text above Table 1", "Section 4, text before Eq 18", "Sections 4–5", "Section 5",
-                     "Figure 2", "Section 2.1", "Eqs 2–3", "Eq 3, domain (subscript)", "Eq 4", "Section 2.2")
+                     "Figure 2", "Section 2.1", "Eqs 2–3", "Eq 3, domain (subscript)")
+#: Errata whose evidence quotes only counts and labels of the results, which a change of the floats does not move
+#: (test_classification_count_follows_the_result moves them).
+COUNTS_ONLY = ("Tables 2–6, all",)
 
 
 def test_every_evidence_that_quotes_the_results_follows_them(fresh, errata):
@@ -228,6 +234,64 @@ def test_every_evidence_that_quotes_the_results_follows_them(fresh, errata):
     changed = errata_table(Results(frames={name: perturbed(frame) for name, frame in fresh.items()}))
     assert changed["where"].tolist() == errata["where"].tolist()
     same = errata["where"][errata["evidence"] == changed["evidence"]]
-    assert all(where.startswith(FROM_DATA_OR_TEXT) for where in same), same.tolist()
+    assert all(where.startswith(FROM_DATA_OR_TEXT + COUNTS_ONLY) for where in same), same.tolist()
     moved = errata["where"][errata["evidence"] != changed["evidence"]]
-    assert len(moved) >= 15 and not any(where.startswith(FROM_DATA_OR_TEXT) for where in moved), moved.tolist()
+    assert len(moved) >= 15 and not any(where.startswith(FROM_DATA_OR_TEXT + COUNTS_ONLY) for where in moved), \
+        moved.tolist()
+
+
+# --- the reading ---------------------------------------------------------------------------------------------------
+
+def test_the_reading_counts_errata_and_misprinted_cells(fresh, errata):
+    lines = errata_reading(errata, Results(frames=fresh))
+    severity = errata["severity"].value_counts()
+    assert lines[0].startswith(f"{len(errata)} errata: {severity['error']} errors, {severity['minor error']} minor errors")
+    assert "1 of Table 1's 15 rows" in lines[1] and "9 of the 90 printed cells" in lines[1]
+
+    def consistent(t1):
+        t1["beyond_beta_rounding"] = False
+
+    def no_misprints(frame):
+        for column in [c for c in frame.columns if c.endswith("_source")]:
+            frame[column] = frame[column].replace({SOURCE_MISPRINT: SOURCE_TABLE1})
+
+    frames = {key: value.copy() for key, value in fresh.items()}
+    consistent(frames["table1"])
+    for n in range(2, 7):
+        no_misprints(frames[f"table{n}"])
+    results = Results(frames=frames)
+    fixed = errata_table(results)
+    lines = errata_reading(fixed, results)
+    assert "0 of Table 1's 15 rows" in lines[1] and "0 of the 90 printed cells" in lines[1]
+    assert len(fixed) < len(errata) and not fixed["where"].str.startswith("Table 1, ratio column").any()
+
+
+# --- the wording is data ---------------------------------------------------------------------------------------------
+
+def test_every_template_has_its_reader_and_a_missing_value_is_named(fresh, monkeypatch):
+    from flexpanel.data import errata_templates
+    from flexpanel.report.templates import TemplateError, fill
+
+    assert set(errata_templates().index) == set(errata_module.BUILDERS)
+    broken = errata_templates().copy()
+    broken.loc["eq5", "evidence"] = "λ₁ = {{no_such_value:g}}"
+    monkeypatch.setattr(errata_module, "errata_templates", lambda: broken)
+    with pytest.raises(TemplateError, match=r"data/errata.csv, eq5, evidence: no value 'no_such_value'"):
+        errata_table(Results(frames=fresh))
+    assert fill("{{x:+.2f}} and {{x:.1f}}", {"x": -0.001}) == "+0.00 and 0.0"  # never a negative zero
+
+
+def test_the_report_modules_are_small():
+    import ast
+    from pathlib import Path
+
+    import flexpanel.report
+
+    for path in sorted(Path(flexpanel.report.__file__).parent.glob("*.py")):
+        source = path.read_text(encoding="utf-8")
+        assert source.count("\n") <= 900, path.name
+        for node in ast.walk(ast.parse(source)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                body = node.body[1:] if ast.get_docstring(node) else node.body
+                lines = body[-1].end_lineno - body[0].lineno + 1
+                assert lines <= 120, f"{path.name}: {node.name} has a body of {lines} lines"

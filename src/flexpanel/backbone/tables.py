@@ -586,9 +586,10 @@ def misprint_evidence(tables, printed, *, L_d):
         (``x_M``, ``z_M`` or ``L_d``; empty for the other columns), ``low_mm``,
         ``high_mm`` (the interval of :func:`L_m_reproducing_interval`), ``cell_low_mm``,
         ``cell_high_mm`` (what a printed X_m or Z_m stands for), ``truncated``;
-        ``row_above`` (the printed cell of the row above, as printed, where it differs
-        in exactly one digit; empty otherwise) and ``same_in_tables`` (the other tables
-        whose cell at the same row position prints the same text, comma-separated).
+        ``one_digit_from_row_above`` (the printed cell of the row above in the same
+        table differs from it in exactly one digit) and ``same_in_tables`` (the other
+        tables whose cell at the same row position prints the same text,
+        comma-separated; empty if none).
 
     Examples
     --------
@@ -597,8 +598,9 @@ def misprint_evidence(tables, printed, *, L_d):
     >>> check = check_tables2_6(printed, recompute_tables2_6(table1, L_d=210.0), L_d=210.0)
     >>> evidence = misprint_evidence(tables2_6_results(check, theta_vs_beta(table1, L_d=210.0)), printed, L_d=210.0)
     >>> row = evidence[evidence.column == "X_m"].iloc[0]
-    >>> print(f"Table {row.table}: [{row.low_mm:.2f}, {row.high_mm:.2f}] mm; above: {row.row_above}")
-    Table 2: [219.99, 220.10] mm; above: 0.2101
+    >>> print(f"Table {row.table}: [{row.low_mm:.2f}, {row.high_mm:.2f}] mm; one digit from the row above: "
+    ...       f"{row.one_digit_from_row_above}")
+    Table 2: [219.99, 220.10] mm; one digit from the row above: True
     """
     L_d = positive_scalar("L_d", L_d, "mm")
     frame = pd.concat([tables[f"table{n}"].assign(table=n) for n in range(2, 7)], ignore_index=True)
@@ -631,14 +633,14 @@ def misprint_evidence(tables, printed, *, L_d):
                 truncated = bool(np.isclose(np.trunc(scaled) / 10**cell_places, row[f"{column}_printed"])
                                  and not np.isclose(np.round(scaled), np.trunc(scaled)))
             above = i > 0 and printed.table.iloc[i - 1] == printed.table.iloc[i]
-            row_above = text[column][i - 1] if above and _one_digit_apart(text[column][i], text[column][i - 1]) else ""
+            one_digit = bool(above and _one_digit_apart(text[column][i], text[column][i - 1]))
             same = [int(printed.table.iloc[j]) for j in range(len(printed))
                     if printed.table.iloc[j] != printed.table.iloc[i] and position[j] == position[i]
                     and text[column][j] == text[column][i]]
             rows.append({"table": int(row.table), "delta_L_m": float(row.delta_L_m), "column": column, "vary": vary,
                          "low_mm": low, "high_mm": high, "cell_low_mm": cell_low, "cell_high_mm": cell_high,
-                         "truncated": truncated, "row_above": row_above,
+                         "truncated": truncated, "one_digit_from_row_above": one_digit,
                          "same_in_tables": ", ".join(str(n) for n in same)})
     columns = ["table", "delta_L_m", "column", "vary", "low_mm", "high_mm", "cell_low_mm", "cell_high_mm", "truncated",
-               "row_above", "same_in_tables"]
+               "one_digit_from_row_above", "same_in_tables"]
     return pd.DataFrame(rows, columns=columns)

@@ -11,14 +11,14 @@
 May import: :mod:`flexpanel._checks` only.
 """
 
-from .paper import claim_criteria, claims, paper_count, paper_parameter, paper_value
+from .paper import claim_criteria, claims, errata_phrases, errata_templates, paper_count, paper_parameter, paper_value
 from .paths import BENCHMARKS_DIR, DATA_DIR, FIGURES_DIR, REPO_ROOT, find
 from .precision import decimals, differs_from_printed, half_unit
 from .tables import Poses, load_table1, load_tables2_6, pose_arrays, read_table
 
 __all__ = ["PAPER_L_D", "DATA_DIR", "FIGURES_DIR", "BENCHMARKS_DIR", "REPO_ROOT", "find", "read_table",
            "load_table1", "load_tables2_6", "Poses", "pose_arrays", "paper_parameter", "paper_value", "claims",
-           "claim_criteria", "paper_count",
+           "claim_criteria", "paper_count", "errata_templates", "errata_phrases",
            "decimals", "half_unit", "differs_from_printed"]
 
 

@@ -13,7 +13,11 @@ import pandas as pd
 from .paths import DATA_DIR
 from .perturbation import perturbed
 
-__all__ = ["paper_parameter", "paper_count", "paper_value", "claims", "claim_criteria"]
+__all__ = ["paper_parameter", "paper_count", "paper_value", "claims", "claim_criteria", "errata_templates",
+           "errata_phrases", "ERRATA_TEMPLATE_COLUMNS"]
+
+#: The columns of ``data/errata.csv``: the template's id, then one template per column of the errata table.
+ERRATA_TEMPLATE_COLUMNS = ("id", "severity", "where", "printed", "consistent", "evidence", "decidable", "notebook")
 
 _TO_MM = {"m": 1000.0, "mm": 1.0}
 
@@ -108,3 +112,38 @@ def paper_value(claim_id):
         return float(text)
     except ValueError:
         raise ValueError(f"{path}: claim {claim_id!r} has no numeric paper_value ({text!r})") from None
+
+
+def errata_templates():
+    """This project's wording of each erratum (``data/errata.csv``), in the order of the errata, every column as text.
+
+    One row per template, indexed by ``id``: columns ``severity``, ``where``,
+    ``printed``, ``consistent``, ``evidence``, ``decidable`` and ``notebook``, each a
+    template whose placeholders ``{{name}}`` (or ``{{name:format}}``) and conditions
+    ``[[flag|text]]`` (``[[!flag|text]]``) :mod:`flexpanel.report.templates` fills from
+    the results.
+
+    Raises
+    ------
+    ValueError
+        Naming the file and what is wrong: a missing column, a repeated or empty id.
+    """
+    path = DATA_DIR / "errata.csv"
+    table = pd.read_csv(path, dtype=str, keep_default_na=False)
+    missing = [column for column in ERRATA_TEMPLATE_COLUMNS if column not in table.columns]
+    if missing:
+        raise ValueError(f"{path}: missing column(s) {missing}")
+    repeated = table["id"][table["id"].duplicated() | (table["id"] == "")].tolist()
+    if repeated:
+        raise ValueError(f"{path}: empty or repeated id(s) {repeated}")
+    return table.set_index("id")[list(ERRATA_TEMPLATE_COLUMNS[1:])]
+
+
+def errata_phrases():
+    """The phrases that the errata's templates repeat per item (``data/errata_phrases.csv``): id -> template."""
+    path = DATA_DIR / "errata_phrases.csv"
+    table = pd.read_csv(path, dtype=str, keep_default_na=False)
+    repeated = table["id"][table["id"].duplicated()].tolist()
+    if repeated:
+        raise ValueError(f"{path}: repeated id(s) {repeated}")
+    return dict(zip(table["id"], table["text"]))

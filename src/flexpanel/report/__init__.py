@@ -3,14 +3,16 @@
 - :mod:`.results`: the result tables by name (which notebook writes each, which
   function builds it), saved and read back;
 - :mod:`.claims`: the claims table (paper value, reproduced value, status, reason);
-- :mod:`.errata`: every inconsistency found in the paper, with computed evidence;
+- :mod:`.errata`: every error found in the paper, its wording in ``data/errata.csv`` filled by
+  :mod:`.templates` with the values that :mod:`.errata_section4` and :mod:`.errata_section2` read
+  from the results (through :mod:`.evidence`);
 - :mod:`.recorded`: the benchmark medians recorded by ``make bench-record``.
 
 May import: every other subpackage (it reads the labels their result tables use).
 """
 
 from .claims import STATUSES, claims_table, reading
-from .errata import errata_table
+from .errata import errata_reading, errata_table
 from .results import Results, read_result, save_result
 
-__all__ = ["claims_table", "reading", "errata_table", "STATUSES", "Results", "read_result", "save_result"]
+__all__ = ["claims_table", "reading", "errata_table", "errata_reading", "STATUSES", "Results", "read_result", "save_result"]
