@@ -214,8 +214,9 @@ def test_misprints_of_the_results_only_are_listed(fresh):
 
 #: Errata whose evidence quotes data/ or the paper's text only (or package functions evaluated on data/), not the
 #: result tables: all the others must change when the results do.
-FROM_DATA_OR_TEXT = ("Section 4, text above Table 1", "Section 4, text before Eq 18", "Sections 4–5", "Section 5",
-                     "Figure 2", "Section 2.1", "Eqs 2–3", "Eq 3, domain (subscript)")
+FROM_DATA_OR_TEXT = ("Section 4, text above Table 1", "Section 4, first paragraph", "Sections 4–5", "Section 5",
+                     "Section 1", "Eq 1,", "Figure 2", "Section 2.1", "Eqs 2–3", "Eq 3, domain (subscript)",
+                     "Section 2.2")
 #: Errata whose evidence quotes only counts and labels of the results, which a change of the floats does not move
 #: (test_classification_count_follows_the_result moves them).
 COUNTS_ONLY = ("Tables 2–6, all",)
@@ -240,7 +241,34 @@ def test_every_evidence_that_quotes_the_results_follows_them(fresh, errata):
         moved.tolist()
 
 
-# --- the reading ---------------------------------------------------------------------------------------------------
+# --- the third pass: decided rows and new ones --------------------------------------------------------------------
+
+def test_loose_wording_is_not_listed(errata):
+    text = " ".join(errata["printed"])
+    for loose in ("both panels start from 150 mm", "calculated by using Equations (9) and (10)",
+                  "can be determined by Equations (9) and (10)"):
+        assert loose not in text
+
+
+def test_the_minor_errors_of_the_third_pass(errata):
+    for where, quoted in (("Section 4, first paragraph", "(CMM)"), ("Section 1, the outline", "long beam theory"),
+                          ("Eq 1, the differential equation", "d²s"), ("Section 2.2, after Eq 10", "continuous robot"),
+                          ("Section 5, the steps", "proceeding section")):
+        found = row(errata, where)
+        assert quoted in found["printed"] and found["severity"] == "minor error"
+
+
+def test_eq4_count_names_the_transverse_force_from_the_results(fresh, errata):
+    before = row(errata, "Eq 4, unknowns")["consistent"]
+    assert "F_z/F_x = −tan(β/2)" in before and "0.648" in before and "no solution at 3 of Table 1's 15" in before
+
+    def not_minus_tan(paper):
+        paper["Fz_over_Fx_is_minus_tan_half_beta"] = False
+        paper.loc[3, "perp_defect_paper_deg"] = 1.0  # as if one more input were solved
+
+    after = row(errata_table(altered(fresh, "paper_model_vs_equilibrium", not_minus_tan)), "Eq 4, unknowns")
+    assert "−tan(β/2)" not in after["consistent"] and "no solution at 2 of Table 1's 15" in after["consistent"]
+
 
 def test_the_reading_counts_errata_and_misprinted_cells(fresh, errata):
     lines = errata_reading(errata, Results(frames=fresh))

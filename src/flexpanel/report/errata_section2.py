@@ -81,11 +81,6 @@ def eq4_count(results):
             "n": len(paper)}
 
 
-def end_points_count(results):
-    first = ev.require(results["platform_points"], ["x_A", "z_A", "x_B", "z_B"], "platform_points").iloc[0]
-    return {"L_a": first.L_a, "L_b": first.L_b, "x_A": first.x_A, "z_A": first.z_A, "x_B": first.x_B, "z_B": first.z_B}
-
-
 def eq4_sign(results):
     _, zero = _family(results)
     return {"L_a": zero.L_a, "L_b": zero.L_b, "x_M": zero.x_M, "z_M": zero.z_M, "beta": zero.beta_deg,
@@ -125,9 +120,8 @@ def eq8(results):
 
 #: Template id of ``data/errata.csv`` -> the function that reads its values.
 BUILDERS = {
-    "figure2_caption": no_values, "frames_of_B": no_values,
+    "long_beam": no_values, "eq1_derivative": no_values, "figure2_caption": no_values, "frames_of_B": no_values,
     "eq2_domain": eq2_domain, "lambda_definition": no_values, "eq3_second_form": eq3_second_form,
     "eq3_subscript": no_values, "eq3_domain_lambda": eq3_domain_lambda, "eq4_count": eq4_count, "eq4_sign": eq4_sign,
-    "eq5": eq5, "eq6_prefactor": eq6_prefactor, "eq6_domain": eq6_domain, "eq8": eq8,
-    "end_points_count": end_points_count,
+    "eq5": eq5, "eq6_prefactor": eq6_prefactor, "eq6_domain": eq6_domain, "eq8": eq8, "continuous": no_values,
 }

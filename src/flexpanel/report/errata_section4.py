@@ -9,7 +9,6 @@ wording is the template's; nothing here is computed beyond picking and counting.
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from ..backbone.printed import FORM_CHORD, FORM_EQ12, FORM_EQ13_CORRECTED, FORM_EQ13_PRINTED, FORM_EQ18_CORRECTED, \
     FORM_EQ18_NUMERATOR
@@ -52,15 +51,6 @@ def series_text(results):
     first = t1[t1.series == t1.series.min()]
     return {"L_b": first.L_b.iloc[0], "L_a_min": first.L_a.min(), "L_a_max": first.L_a.max(),
             "L_a_list": ", ".join(f"{v:.0f}" for v in first.L_a)}
-
-
-def length_range(results):
-    t1 = ev.table1()
-    lengths = pd.concat([t1.L_a, t1.L_b])
-    return {"low": lengths.min(), "high": lengths.max(), "L_b_min": t1.L_b.min(), "L_b_max": t1.L_b.max(),
-            "L_a_min": t1.L_a.min(), "L_a_max": t1.L_a.max(),
-            "L_b_list": ", ".join(f"{v:.0f}" for v in sorted(set(t1.L_b))),
-            "L_a_list": ", ".join(f"{v:.0f}" for v in sorted(set(t1.L_a)))}
 
 
 # --- Eqs 12-18 ---------------------------------------------------------------------------------------------------
@@ -265,11 +255,11 @@ def figure6_count(results):
 
 #: Template id of ``data/errata.csv`` -> the function that reads its values.
 BUILDERS = {
-    "table1_ratio": table1_ratio, "series_text": series_text, "length_range": length_range,
-    "eq12_13": eq12_13, "eq14": eq14, "eq18": eq18, "eq18_beta": eq18_beta, "eq9_10_reference": no_values,
+    "cmm": no_values, "table1_ratio": table1_ratio, "series_text": series_text,
+    "eq12_13": eq12_13, "eq14": eq14, "eq18": eq18, "eq18_beta": eq18_beta,
     "tables_sources": tables_sources, "input_misprint_follows": input_misprint_follows,
     "input_misprint_slip": input_misprint_slip, "mean_misprint": mean_misprint, "e_L_misprint": e_L_misprint,
     "L_m_misprint": L_m_misprint, "other_misprint": other_misprint,
-    "equation_references": no_values, "validation_data": validation_data,
+    "equation_references": no_values, "validation_data": validation_data, "proceeding": no_values,
     "figure6_count": figure6_count,
 }
