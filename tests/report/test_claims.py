@@ -10,13 +10,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flexpanel.backbone.tables import SOURCE_MISPRINT, SOURCE_TABLE1
+from flexpanel.backbone.k import K_THROUGH_ORIGIN
 from flexpanel.data import claim_criteria
 from flexpanel.report import STATUSES, claims_table, reading
 from flexpanel.report.claims import EXTENSIONS
 from flexpanel.report.results import Results
+from flexpanel.studies.k_model import K_DATA_GROWTH
 from flexpanel.studies.model_ik import METHODS
-from flexpanel.studies.workspace import REGION_WHOLE
+from flexpanel.studies.workspace import REGION_WHOLE, REGION_WHOLE_MODEL_K
 
 
 @pytest.fixture(scope="module")
@@ -31,22 +32,12 @@ def altered(fresh, changes):
     return claims_table(Results(frames=frames))
 
 
-def _ratio_consistent(t1):
-    t1["beyond_beta_rounding"] = False
-    t1["differs"] = False
-
-
-def _no_misprints(frame):
-    for column in [c for c in frame.columns if c.endswith("_source")]:
-        frame[column] = frame[column].replace({SOURCE_MISPRINT: SOURCE_TABLE1})
-
-
 def _e_L_large(frame):
     frame["e_L_recomputed"] = 0.05 * frame["mean_length_recomputed"]  # 5 % of the mean length
 
 
-def _not_linear(t1):
-    t1["delta_L"] = t1["delta_L"] * (1 + 0.5 * np.sin(np.arange(len(t1))))
+def _not_linear(estimates):
+    estimates.loc[estimates["estimate"] == K_THROUGH_ORIGIN, "r_squared"] = 0.9
 
 
 def _ik_over(errors):
@@ -69,12 +60,17 @@ def _middling_numerical(timings):
     timings.loc[timings["quantity"] == "numerical_single", "seconds_per_pose"] = 5e-3  # 2x within 10 ms
 
 
-def _printed_forms_right(forms):
-    forms["printed = quadrature"] = True
+def _printed_forms_right(verdicts):
+    verdicts["value_wrong"] = False
+    verdicts["domain_not_real"] = False
 
 
 def _all_solved(paper):
     paper["dpos_paper_meas_mm"] = paper["dpos_paper_meas_mm"].fillna(1.0)
+
+
+def _force_along_x(paper):
+    paper["Fz_over_Fx_equil"] = 0.01 * np.sign(paper["Fz_over_Fx_equil"])
 
 
 def _mobility_two(mob):
@@ -82,18 +78,17 @@ def _mobility_two(mob):
 
 
 @pytest.mark.parametrize("claim, changes, status", [
-    ("ratio_column", {"table1": _ratio_consistent}, "reproduced"),
-    ("tables2_6", {f"table{n}": _no_misprints for n in range(2, 7)}, "reproduced"),
     ("backbone_length", {f"table{n}": _e_L_large for n in range(2, 7)}, "contradicted"),
-    ("k_linear", {"table1": _not_linear}, "contradicted"),
+    ("k_linear", {"k_estimates": _not_linear}, "contradicted"),
     ("ik_under_2pct", {"ik_errors": _ik_over}, "contradicted"),
     ("mobility", {"mobility": _mobility_two}, "contradicted"),
     ("real_time", {"realtime": _slow_closed_form}, "contradicted"),
     ("real_time", {"realtime": _middling_closed_form}, "not checkable"),
     ("numerical_not_real_time", {"realtime": _slow_numerical}, "reproduced"),
     ("numerical_not_real_time", {"realtime": _middling_numerical}, "not checkable"),
-    ("forward_model", {"paper_printed_forms": _printed_forms_right, "paper_model_vs_equilibrium": _all_solved},
+    ("forward_model", {"paper_printed_form_verdicts": _printed_forms_right, "paper_model_vs_equilibrium": _all_solved},
      "reproduced"),
+    ("end_force", {"paper_model_vs_equilibrium": _force_along_x}, "reproduced"),
 ])
 def test_a_result_across_the_criterion_flips_status_and_reason(fresh, table, claim, changes, status):
     before = table.loc[claim]
@@ -108,6 +103,10 @@ def test_the_current_statuses(table):
     assert table.loc["ik_under_2pct", "status"] == "reproduced"
     assert table.loc["full_pose_control", "status"] == "contradicted"
     assert table.loc["k_material", "status"] == "not checkable"
+    assert table.loc["end_force", "status"] == "contradicted"
+    assert table.loc["forward_model", "status"] == "contradicted"
+    # Misprints and tables that do not follow from their inputs are errata, not claims.
+    assert "ratio_column" not in table.index and "tables2_6" not in table.index
     assert (table.loc[list(EXTENSIONS), "status"] == "beyond the paper").all()
 
 
@@ -168,3 +167,57 @@ def test_the_reading_is_the_table(table):
     flipped.loc["mobility", "status"] = "contradicted"
     line = next(line for line in reading(flipped) if line.startswith("Contradicted"))
     assert f"{table.loc['mobility', 'short']} (" in line
+
+
+# --- the reasons say what the numbers say -------------------------------------------------------------------------
+
+def test_the_forward_model_counts_distinct_forms(table):
+    reason = table.loc["forward_model", "reason"]
+    assert "4 distinct printed form(s) (Eq 3, Eq 5, Eq 6, second branch, Eq 8)" in reason
+    assert "1 printed domain(s) (Eq 2)" in reason
+    assert table.loc["forward_model", "headline"] == "4 printed forms and 1 domain wrong, 3 inputs unsolved"
+
+
+def test_the_numerical_ik_is_judged_at_both_budgets(fresh, table):
+    reason = table.loc["numerical_not_real_time", "reason"]
+    assert "least squares [16], Newton-Raphson [17]" in reason and "not reproduced here" in reason
+    assert "100 Hz control loop, a cold solve fits one cycle 18 times over" in reason
+    assert "1 kHz control loop" in reason and "cold solve fits 1.8 times" in reason and "warm one" in reason
+    assert "there the verdict depends on the machine" in reason
+
+    def fast(timings):
+        timings.loc[timings["quantity"] == "numerical_single", "seconds_per_pose"] = 5e-5  # 20x within 1 ms
+
+    after = altered(fresh, {"realtime": fast}).loc["numerical_not_real_time", "reason"]
+    assert "fits 20.0 times" in after and "within the criterion" in after
+
+
+def test_the_ik_claim_does_not_say_how_the_paper_got_k(table):
+    assert "as the paper does" not in table.loc["ik_under_2pct", "reproduced"]
+    assert "does not say how it was obtained" in table.loc["ik_under_2pct", "reproduced"]
+
+
+def test_the_material_claim_says_what_grows_and_what_the_model_does_not_explain(fresh, table):
+    reason = table.loc["k_material", "reason"]
+    assert "weightless and frictionless, EI cancels" in reason
+    assert "as k0 + k2 β², their k2 is +6.5 standard errors from zero and their k0 -5.3 standard errors" in reason
+    assert "a discrepancy this model does not explain: at ΔL = 50 mm the measured ΔL/β runs 214.1 -> 201.0" in reason
+    assert "the model's 210.05 to 210.22 mm/rad" in reason
+
+    def near_L_d(k_model):
+        k_model.loc[k_model["estimate"] == K_DATA_GROWTH, "k_mm_per_rad"] = 209.9
+
+    after = altered(fresh, {"k_model": near_L_d}).loc["k_material", "reason"]
+    assert "does not explain" not in after and "within 2 standard errors of the model's" in after
+
+
+def test_the_workspace_extension_names_the_k(fresh, table):
+    reason = table.loc["ik_under_2pct_workspace", "reason"]
+    assert "with Table 1's k, 2 of 10201 grid poses" in reason and "with the model's own k, 0 do (largest 1.61 %)" in reason
+    assert reason.endswith("stays under the bound")
+
+    def worse(summary):
+        summary.loc[summary["region"] == REGION_WHOLE_MODEL_K, "fraction_both_under"] = 0.999
+
+    after = altered(fresh, {"ik_workspace_summary": worse}).loc["ik_under_2pct_workspace", "reason"]
+    assert after.endswith("still reaches the bound") and "with the model's own k, 10 do" in after

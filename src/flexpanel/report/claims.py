@@ -8,7 +8,10 @@ the result tables that the other notebooks write into ``figures/``
 reproduced number here is typed in: each ``_claim_*`` function reads the results, applies
 the criterion and returns a :class:`Verdict` whose reason is formatted from the numbers
 that decided it, so that a result crossing its criterion changes both the status and the
-reason (``tests/report/test_claims.py``).
+reason (``tests/report/test_claims.py``). The table holds the paper's scientific claims
+only: misprints, and tables that do not follow from their own inputs, are errata
+(:mod:`flexpanel.report.errata`); every count in a reason counts distinct things (distinct
+printed forms, distinct cells).
 
 Statuses (:data:`STATUSES`):
 
@@ -26,7 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..backbone.tables import SOURCE_MISPRINT
 from ..data import claim_criteria, load_tables2_6, paper_count, paper_value
 from ..data import claims as paper_claims
 from ..prbm.mobility import FIGURE3_LABEL, FIGURE3_PRBM
@@ -35,7 +37,10 @@ from ..studies.k_model import (K_DATA, K_DATA_GROWTH, K_MODEL_FIT, K_MODEL_LARGE
 from ..studies.model_ik import METHODS
 from ..studies.noise import RUN_K_REFITTED
 from ..studies.realtime import REAL_TIME_BUDGETS  # one cycle of a control loop, s
-from ..studies.workspace import REGION_WHOLE
+from ..studies.paper_model import FORCE_RATIO_TOL
+from ..studies.workspace import REGION_WHOLE, REGION_WHOLE_MODEL_K
+from ..formatting import power
+from .evidence import require
 from .results import Results, figure3_mobility, k_fit_rows, labelled_row, tables2_6_frame
 
 __all__ = ["claims_table", "reading", "STATUSES", "Verdict", "EXTENSIONS"]
@@ -75,46 +80,6 @@ class Verdict:
     notebook: str
 
 
-def _ratio_column(results, criterion):
-    t1 = results["table1"]
-    wrong = t1[t1["beyond_beta_rounding"]]
-    rounding = t1[t1["differs"] & ~t1["beyond_beta_rounding"]]
-    listed = "; ".join(
-        f"L_a = {r.L_a:.0f}, L_b = {r.L_b:.0f}: printed {r.ratio_printed:.3f}, recomputed {r.ratio_recomputed:.4f} "
-        f"(β = {r.beta_reproducing_ratio:.2f}° would give the printed ratio, the printed β is {r.beta_deg:.2f}°)"
-        for r in wrong.itertuples())
-    bad = len(wrong) > criterion.threshold
-    return Verdict(
-        f"{len(t1) - len(wrong)} of {len(t1)} printed ratios consistent with the printed β and its rounding "
-        f"({len(t1) - len(wrong) - len(rounding)} equal to the rounded recomputation, {len(rounding)} only within "
-        f"β's rounding)" + (f"; {len(wrong)} not: {listed}" if len(wrong) else ""),
-        "contradicted" if bad else "reproduced",
-        f"{len(wrong)} row(s) whose printed ratio is not ΔL/β of the printed row even within β's rounding "
-        f"(criterion: at most {criterion.threshold:.0f})" + ("; either that ratio or that β is misprinted, and the "
-                                                            "paper's numbers cannot tell which" if bad else ""),
-        f"{len(wrong)} of {len(t1)} rows inconsistent",
-        "01")
-
-
-def _tables2_6(results, criterion):
-    tables = tables2_6_frame(results)
-    sources = tables[[c for c in tables.columns if c.endswith("_source")]]
-    counts = pd.Series(sources.to_numpy().ravel()).value_counts()
-    misprints = int(counts.get(SOURCE_MISPRINT, 0))
-    flags = tables[[c for c in tables.columns if c.endswith("_differs")]]
-    n_cells, n_bad = flags.size, int(flags.to_numpy().sum())
-    by_source = ", ".join(f"{n} {source}" for source, n in counts.items())
-    bad = misprints > criterion.threshold
-    return Verdict(
-        f"{n_cells - n_bad} of {n_cells} printed cells reproduced from Table 1 at their printed precision; every "
-        f"cell's source: {by_source}",
-        "contradicted" if bad else "reproduced",
-        f"{misprints} cell(s) are misprints, neither Table 1's values nor their own printed inputs nor a consequence "
-        f"of another misprint (criterion: at most {criterion.threshold:.0f}); the errata list them",
-        f"{misprints} of {n_cells} cells misprinted",
-        "02")
-
-
 def _backbone_length(results, criterion, bound):
     tables = tables2_6_frame(results)
     recomputed = 1000 * tables["e_L_recomputed"].abs()
@@ -133,17 +98,16 @@ def _backbone_length(results, criterion, bound):
 
 
 def _k_linear(results, criterion):
-    t1 = results["table1"]
     _, fit, _ = k_fit_rows(results)
+    require(results["k_estimates"], ["r_squared", "residual_min_mm", "residual_max_mm"], "k_estimates")
     growth = labelled_row(results["k_model"], "estimate", K_DATA_GROWTH, result="k_model")
-    delta_L, beta = t1["delta_L"], np.radians(t1["beta_deg"])
-    residual = delta_L - fit.k_mm_per_rad * beta
-    r2 = 1 - float((residual**2).sum() / ((delta_L - delta_L.mean()) ** 2).sum())
+    r2 = float(fit.r_squared)
     holds = r2 >= criterion.threshold
     return Verdict(
         f"ΔL = kβ through the origin: k = {fit.k_mm_per_rad:.2f} ± {fit.std_error_mm_per_rad:.2f} mm/rad "
-        f"({fit.k_mm_per_deg:.4f} mm/deg), R² = {r2:.4f}, residuals {residual.min():+.2f} to {residual.max():+.2f} mm; "
-        f"with k = k0 + k2 β²: k2 = {growth.k2_mm_per_rad3:.2f} ± {growth.k2_std_error_mm_per_rad3:.2f} mm/rad³",
+        f"({fit.k_mm_per_deg:.4f} mm/deg), R² = {r2:.4f}, residuals {fit.residual_min_mm:+.2f} to "
+        f"{fit.residual_max_mm:+.2f} mm; with k = k0 + k2 β²: k2 = {growth.k2_mm_per_rad3:.2f} ± "
+        f"{growth.k2_std_error_mm_per_rad3:.2f} mm/rad³",
         "reproduced" if holds else "contradicted",
         f"the line through the origin explains {100 * r2:.2f} % of the variance of ΔL (criterion: at least "
         f"{100 * criterion.threshold:.4g} %): a good description, though not exact proportionality, since a k growing "
@@ -159,6 +123,17 @@ def _fit_residual_sd(results):
     return float(labelled_row(results["k_model"], "estimate", K_DATA, result="k_model").residual_sd_mm)
 
 
+#: How many standard errors make a difference between the data and the model worth stating as one (two: a
+#: conventional, stated threshold, not a result).
+SIGNIFICANT_SE = 2.0
+
+
+def _small_bends(results):
+    """The poses of the smallest ΔL in figures/k_at_poses.csv, by L_b: the measured and the model's ΔL/β."""
+    at = require(results["k_at_poses"], ["delta_L", "ratio_mm_per_rad", "model_k_mm_per_rad"], "k_at_poses")
+    return at[np.isclose(at["delta_L"], at["delta_L"].min())].sort_values("L_b")
+
+
 def _k_material(results, criterion):
     frame = results["k_model"]
 
@@ -169,22 +144,33 @@ def _k_material(results, criterion):
     low, high, model_fit = row(K_MODEL_SMALLEST), row(K_MODEL_LARGEST), row(K_MODEL_FIT)
     stiff = [row(K_STIFFNESS[ratio]) for ratio in STIFFNESS_RATIOS]
     z = data.minus_L_d_mm_per_rad / data.std_error_mm_per_rad
+    z0 = (growth.k_mm_per_rad - small.k_mm_per_rad) / growth.std_error_mm_per_rad  # k0 against the model's limit
+    k2_z = growth.k2_mm_per_rad3 / growth.k2_std_error_mm_per_rad3
+    bends = _small_bends(results)
     materials = paper_count("panel_materials")
     checkable = materials >= criterion.threshold
     ratios = ", ".join(f"{r.stiffness_ratio:g}" for r in stiff)
+    unexplained = abs(z0) >= SIGNIFICANT_SE
+    small_bends = (f"at ΔL = {bends.delta_L.iloc[0]:.0f} mm the measured ΔL/β runs {bends.ratio_mm_per_rad.iloc[0]:.1f} "
+                   f"-> {bends.ratio_mm_per_rad.iloc[-1]:.1f} mm/rad as L_b grows from {bends.L_b.iloc[0]:.0f} to "
+                   f"{bends.L_b.iloc[-1]:.0f} mm, the model's {bends.model_k_mm_per_rad.min():.2f} to "
+                   f"{bends.model_k_mm_per_rad.max():.2f} mm/rad")
     return Verdict(
         f"data: one k {data.k_mm_per_rad:.2f} ± {data.std_error_mm_per_rad:.2f} mm/rad ({z:+.2f} standard errors "
         f"from L_d); k0 + k2 β²: k0 {growth.k_mm_per_rad:.2f} ± {growth.std_error_mm_per_rad:.2f}, k2 "
         f"{growth.k2_mm_per_rad3:.2f} ± {growth.k2_std_error_mm_per_rad3:.2f} mm/rad³; exact model at Table 1's "
         f"inputs: ΔL/β {low.k_mm_per_rad:.2f} to {high.k_mm_per_rad:.2f} mm/rad, fit {model_fit.k_mm_per_rad:.2f}; at "
         f"({stiff[0].L_a:.0f}, {stiff[0].L_b:.0f}) mm, EI_B/EI_A = {ratios}: "
-        + ", ".join(f"{r.k_mm_per_rad:.2f}" for r in stiff) + " mm/rad",
+        + ", ".join(f"{r.k_mm_per_rad:.2f}" for r in stiff) + f" mm/rad; {small_bends}",
         "not checkable" if not checkable else "reproduced",
         f"{materials} panel material tested (criterion: at least {criterion.threshold:.0f} to show a dependence on "
-        f"it). The data give k = L_d only as one constant ({z:+.1f} standard errors); allowed to grow with β, their k "
-        f"does ({growth.k2_mm_per_rad3 / growth.k2_std_error_mm_per_rad3:+.1f} standard errors). The exact model gives "
-        f"L_d only in the small-bend limit ({small.k_mm_per_rad:.2f} mm/rad), a k growing with the bend, and one that "
-        "depends on the stiffness ratio of the two panels, not on EI, which cancels",
+        f"it). The data give k = L_d only as one constant ({z:+.1f} standard errors); allowed to grow with β as "
+        f"k0 + k2 β², their k2 is {k2_z:+.1f} standard errors from zero and their k0 {z0:+.1f} standard errors from the "
+        f"model's small-bend limit L_d. In the equilibrium model, weightless and frictionless, EI cancels: its k tends to L_d "
+        f"({small.k_mm_per_rad:.2f} mm/rad) for small bends, grows with the bend and depends on the stiffness ratio of "
+        "the two panels. "
+        + (f"The data's small-bend k is a discrepancy this model does not explain: {small_bends}"
+           if unexplained else f"The data's small-bend k is within {SIGNIFICANT_SE:g} standard errors of the model's"),
         f"{materials} material tested",
         "03")
 
@@ -196,8 +182,9 @@ def _ik_under_2pct(results, criterion, bound):
     worst = max(errors.max(), loo.max())
     holds = worst < bound
     return Verdict(
-        f"max |error| {errors.max():.2f} % with k fitted to all 15 poses (as the paper does), {loo.max():.2f} % with k "
-        "fitted without the predicted pose (leave-one-out)",
+        f"max |error| {errors.max():.2f} % with k fitted to all {len(ik)} poses (the paper prints no k and does not "
+        f"say how it was obtained; fitted here to the poses it is then tested on), {loo.max():.2f} % with k fitted "
+        "without the predicted pose (leave-one-out)",
         "reproduced" if holds else "contradicted",
         f"both {'below' if holds else 'not both below'} the paper's {bound:g} % (margins {bound - errors.max():+.2f} "
         f"and {bound - loo.max():+.2f} points)",
@@ -206,17 +193,23 @@ def _ik_under_2pct(results, criterion, bound):
 
 
 def _ik_workspace(results, criterion, bound):
-    whole = labelled_row(results["ik_workspace_summary"], "region", REGION_WHOLE, result="ik_workspace_summary")
-    outside = round(whole.points * (1 - whole.fraction_both_under))
+    summary = results["ik_workspace_summary"]
+    whole = labelled_row(summary, "region", REGION_WHOLE, result="ik_workspace_summary")
+    own = labelled_row(summary, "region", REGION_WHOLE_MODEL_K, result="ik_workspace_summary")
+    outside, outside_own = (round(r.points * (1 - r.fraction_both_under)) for r in (whole, own))
     return Verdict(
-        f"against the exact forward model on notebook 06's grid of lengths ({whole.points:.0f} poses): max |error| "
-        f"{whole.max_abs_error_pct:.2f} %, both panels under {bound:g} % on {100 * whole.fraction_both_under:.2f} % of "
-        "the grid",
+        f"against the exact forward model on notebook 06's grid of lengths ({whole.points:.0f} poses): with k fitted "
+        f"to Table 1 ({whole.k_mm_per_rad:.2f} mm/rad), max |error| {whole.max_abs_error_pct:.2f} %, both panels under "
+        f"{bound:g} % on {100 * whole.fraction_both_under:.2f} % of the grid; with the k the model itself gives at "
+        f"Table 1's inputs ({own.k_mm_per_rad:.2f} mm/rad), max |error| {own.max_abs_error_pct:.2f} %",
         "beyond the paper",
-        f"the paper claims the bound for its measured poses only; over the whole workspace {outside} of "
-        f"{whole.points:.0f} grid poses reach or exceed it (largest {whole.max_abs_error_pct:.2f} %), at the largest "
-        "bends, where the method's own error against an exact model is largest",
-        f"max {whole.max_abs_error_pct:.2f} % over {whole.points:.0f} poses",
+        f"the paper claims the bound for its measured poses only; over the whole workspace, with Table 1's k, "
+        f"{outside} of {whole.points:.0f} grid poses reach or exceed it (largest {whole.max_abs_error_pct:.2f} %), at "
+        f"the largest bends; with the model's own k, {outside_own} do (largest {own.max_abs_error_pct:.2f} %): against "
+        "an exact model the method's own error, with k calibrated on that model, "
+        + ("stays under the bound" if outside_own == 0 else "still reaches the bound"),
+        f"max {whole.max_abs_error_pct:.2f} % over {whole.points:.0f} poses, {own.max_abs_error_pct:.2f} % with the "
+        "model's k",
         "06")
 
 
@@ -295,6 +288,8 @@ def _numerical_not_real_time(results, criterion):
     cold, warm = _timing(results, "numerical_single"), _timing(results, "numerical_warm")
     label = "100 Hz control loop"
     margin = REAL_TIME_BUDGETS[label] / cold.seconds_per_pose
+    fast_label, fast = next(iter(REAL_TIME_BUDGETS.items()))
+    fast_cold, fast_warm = fast / cold.seconds_per_pose, fast / warm.seconds_per_pose
     yardstick = _timing(results, "shooting_reference").seconds_per_pose
     if margin >= criterion.threshold:
         status, verdict = "contradicted", (f"a machine up to {margin:.0f} times slower (a scipy-shooting yardstick "
@@ -304,39 +299,84 @@ def _numerical_not_real_time(results, criterion):
         status, verdict = "reproduced", "it exceeds the budget"
     else:
         status, verdict = "not checkable", "below the criterion, the verdict depends on the machine"
+    thin = fast_cold < criterion.threshold
     return Verdict(
         f"the exact numerical IK (least squares on the equilibrium model, its exact Jacobian): "
         f"{cold.seconds_per_pose * 1e3:.2g} ms per pose from a cold start (the time of {cold.forward_solves:.2g} cold "
         f"forward solve(s), {cold.evaluations:.2g} model evaluations), {warm.seconds_per_pose * 1e3:.2g} ms warm along a "
         f"trajectory ({warm.evaluations:.2g} evaluations) ({_machine(cold)})",
         status,
-        f"a cold solve fits one cycle of a {label} {margin:.0f} times over (criterion: at least "
-        f"{criterion.threshold:.0f} times): {verdict}; its cost, the time of {cold.forward_solves:.2g} forward "
-        "solve(s), does not depend on the machine",
-        f"{margin:.0f}x within a 100 Hz cycle",
+        "the paper's sentence is about the literature's numerical methods (least squares [16], Newton-Raphson [17]), "
+        "which are not reproduced here; what is checked is a numerical IK of this robot, this project's least squares "
+        f"on the exact model. Against a {label}, a cold solve fits one cycle {margin:.0f} times over (criterion: at "
+        f"least {criterion.threshold:.0f} times): {verdict}. Against a {fast_label}, the budget of the closed form's "
+        f"claim, a cold solve fits {fast_cold:.1f} times and a warm one along a trajectory {fast_warm:.1f} times"
+        + (": below the criterion, there the verdict depends on the machine" if thin else ", within the criterion")
+        + f"; its cost, the time of {cold.forward_solves:.2g} forward solve(s), does not depend on the machine",
+        f"{margin:.0f}x within a 100 Hz cycle, {fast_cold:.1f}x within {fast_label.split(' control')[0]}",
         "07, 09")
 
 
 def _forward_model(results, criterion):
-    forms = results["paper_printed_forms"]
-    inside = forms[forms["in printed domain"].astype(bool)]
-    wrong = inside[~inside["printed = quadrature"].astype(bool)]
+    verdicts = require(results["paper_printed_form_verdicts"], ["form", "value_wrong", "domain_not_real"],
+                       "paper_printed_form_verdicts")
+    wrong = verdicts.loc[verdicts["value_wrong"].astype(bool), "form"].tolist()
+    domains = verdicts.loc[verdicts["domain_not_real"].astype(bool), "form"].tolist()
     paper = results["paper_model_vs_equilibrium"]
     solved = paper["dpos_paper_meas_mm"].notna()
+    unsolved = int((~solved).sum())
     fk = results["fk_vs_table1"]
     rms = float(np.sqrt(np.mean(fk["fk_position_error"] ** 2)))
-    failures = len(wrong) + int((~solved).sum())
+    failures = len(wrong) + len(domains) + unsolved
     holds = failures <= criterion.threshold
+
+    def listed(forms):
+        return f" ({', '.join(forms)})" if forms else ""
+
     return Verdict(
-        f"printed forms: {len(inside) - len(wrong)} of {len(inside)} evaluated inside their printed domain equal "
-        f"their quadrature; the completed x-force model (Eq 4) solves {int(solved.sum())} of {len(paper)} inputs, "
-        f"median position error against Table 1 {paper.loc[solved, 'dpos_paper_meas_mm'].median():.2f} mm; the exact "
-        f"equilibrium model solves all {len(fk)}, position rms {rms:.2f} mm",
+        f"of the {len(verdicts)} distinct printed forms of Eqs 2-8, {len(verdicts) - len(wrong)} equal their quadrature "
+        f"wherever both are real and {len(wrong)} do not{listed(wrong)}; {len(domains)} printed domain(s) admit no point "
+        f"where the integral is real{listed(domains)}; the completed x-force model (Eq 4) solves {int(solved.sum())} of "
+        f"{len(paper)} inputs, median position error against Table 1 "
+        f"{paper.loc[solved, 'dpos_paper_meas_mm'].median():.2f} mm; the exact equilibrium model solves all {len(fk)}, "
+        f"position rms {rms:.2f} mm",
         "reproduced" if holds else "contradicted",
-        f"as printed the equations do not give the pose: {len(wrong)} printed form(s) differ from their quadrature "
-        f"and the completed model fails on {int((~solved).sum())} input(s) (criterion: at most "
-        f"{criterion.threshold:.0f}); corrected forms and the equilibrium model do (errata; notebooks 05, 05b)",
-        f"{len(wrong)} printed forms wrong, {int((~solved).sum())} inputs unsolved",
+        f"as printed the equations do not give the pose: {len(wrong)} distinct printed form(s){listed(wrong)} differ "
+        f"from their quadrature, {len(domains)} printed domain(s){listed(domains)} admit no real value, and the "
+        f"completed model fails on {unsolved} input(s) (criterion: at most {criterion.threshold:.0f} in all); corrected "
+        "forms and the equilibrium model do (errata; notebooks 05, 05b)",
+        f"{_count(len(wrong), 'printed form')} and {_count(len(domains), 'domain')} wrong, "
+        f"{_count(unsolved, 'input')} unsolved",
+        "05, 05b")
+
+
+def _count(n, thing):
+    """'1 domain', '2 domains'."""
+    return f"{n} {thing}{'' if n == 1 else 's'}"
+
+
+def _end_force(results, criterion):
+    paper = require(results["paper_model_vs_equilibrium"], ["Fz_over_Fx_equil", "Fz_over_Fx_is_minus_tan_half_beta"],
+                    "paper_model_vs_equilibrium")
+    ratio = paper["Fz_over_Fx_equil"].abs()
+    minus_tan = bool(paper["Fz_over_Fx_is_minus_tan_half_beta"].all())
+    perpendicular = paper["perp_defect_paper_deg"].dropna()
+    unsolved = int(paper["perp_defect_paper_deg"].isna().sum())
+    holds = ratio.max() <= criterion.threshold
+    return Verdict(
+        f"the equilibrium model with the paper's geometry (panels clamped at the rollers and normal to the platform, "
+        f"which is as wide as the rollers are apart; weightless, frictionless) needs an end force with |F_z/F_x| from "
+        f"{ratio.min():.3f} to {ratio.max():.3f} at Table 1's {len(paper)} inputs"
+        + (f", F_z/F_x = -tan(β/2) at every one (within {power(FORCE_RATIO_TOL)})" if minus_tan else "")
+        + f"; the completed Eq 4, with F along X only, solves {len(perpendicular)} of {len(paper)} with the platform "
+        f"{perpendicular.min():.2f}° to {perpendicular.max():.2f}° off normal to the panel ends",
+        "reproduced" if holds else "contradicted",
+        f"a platform clamped normal to both panel ends needs a transverse end force: |F_z/F_x| up to "
+        f"{ratio.max():.3f} (criterion: at most {criterion.threshold:g})"
+        + (", zero only for the straight pose" if minus_tan else "")
+        + f"; the paper's Eq 4, completed with F along X_1 only, gives up the ends' normality ({perpendicular.min():.2f}° "
+        f"to {perpendicular.max():.2f}°) and has no solution at {unsolved} of Table 1's inputs (errata: Eq 4)",
+        f"|F_z/F_x| up to {ratio.max():.3f}",
         "05, 05b")
 
 
@@ -373,8 +413,6 @@ def _verdicts(results):
     criteria = claim_criteria()
     bound = paper_value("ik_under_2pct")
     checks = {
-        "ratio_column": lambda c: _ratio_column(results, c),
-        "tables2_6": lambda c: _tables2_6(results, c),
         "backbone_length": lambda c: _backbone_length(results, c, bound),
         "k_linear": lambda c: _k_linear(results, c),
         "k_material": lambda c: _k_material(results, c),
@@ -387,6 +425,7 @@ def _verdicts(results):
         "numerical_not_real_time": lambda c: _numerical_not_real_time(results, c),
         "model_ik": lambda c: _model_ik(results, c),
         "forward_model": lambda c: _forward_model(results, c),
+        "end_force": lambda c: _end_force(results, c),
     }
     return {claim_id: (criteria.loc[claim_id], check(criteria.loc[claim_id])) for claim_id, check in checks.items()}
 
