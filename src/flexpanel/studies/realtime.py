@@ -358,13 +358,14 @@ def timing_reading(recorded, *, budgets=REAL_TIME_BUDGETS):
              f"{per_pose['closed_form_single'] / fast:.1e} of a {fast_label} cycle; in a batch "
              f"{1 / per_pose['closed_form_batch']:,.0f} poses/s"]
     for key, label in (("numerical_single", "exact numerical IK, cold from the closed form (Table 1 poses)"),
-                       ("numerical_warm", "exact numerical IK, warm along a trajectory in 1 mm steps")):
+                       ("numerical_warm", "exact numerical IK, warm along a trajectory whose midpoint moves 1 mm per "
+                                          "pose")):
         row = rows.loc[key]
         lines.append(f"{label}: {row['seconds_per_pose'] * 1e3:.2g} ms per pose = {row['forward_solves']:.2g} times one cold forward "
                      f"solve ({row['evaluations']:.2g} model evaluations); {shares(row['seconds_per_pose'])}")
     cold = per_pose["numerical_single"]
     lines.append("margin of the cold exact IK: a machine " + " and ".join(
-        f"{budget / cold:.0f} times slower than the recording one to miss the {label} budget"
+        f"{budget / cold:.2g} times slower than the recording one to miss the {label} budget"
         for label, budget in budgets.items()))
     lines.append(f"closed form vs cold exact IK, one pose each: {cold / per_pose['closed_form_single']:,.0f}x")
     where = rows.iloc[0]
