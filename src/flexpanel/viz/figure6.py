@@ -71,7 +71,8 @@ def error_legend_handles(limit, *, bands=False):
 
 
 def figure6(errors, *, limit, k, L_d, colors):
-    """Figure 6: one panel per Table 1 series with several poses (the paper's four), the errors against L_a/L_d.
+    """Figure 6: one panel per Table 1 series with several poses (four, as the paper's panels; which four the paper
+    shows its text cannot tell), the errors against L_a/L_d.
 
     Parameters
     ----------
@@ -89,7 +90,7 @@ def figure6(errors, *, limit, k, L_d, colors):
     matplotlib.figure.Figure
     """
     per_L_b = errors.groupby("L_b").size()
-    panels = per_L_b.index[per_L_b > 1]  # Figure 6's four panels: the series with several poses
+    panels = per_L_b.index[per_L_b > 1]  # four panels, as Figure 6 has: the series with several poses
     fig, axes = plt.subplots(2, 2, figsize=(7.6, 6.0), sharex=True, sharey=True, constrained_layout=True)
     for ax, L_b, color in zip(axes.flat, panels, colors):
         rows = errors[errors["L_b"] == L_b]
