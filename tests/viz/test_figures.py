@@ -107,6 +107,9 @@ def test_figure5_shows_both_lines():
     fit, geometry = lower.get_lines()[-2:]
     assert np.ptp(fit.get_ydata()) == 0 and np.ptp(geometry.get_ydata()) > 0.05  # separated in the lower panel (deg)
     assert [line.get_linestyle() for line in upper.get_lines()[-2:]] == ["-", "--"]
+    texts = [t.get_text() for t in upper.get_legend().get_texts()]  # each k in mm/rad and in mm/deg
+    assert "$L_d$ per radian = 210.0 mm/rad" in texts[1] and "3.665 mm/deg" in texts[1]
+    assert "mm/rad" in texts[0] and "mm/deg" in texts[0]
     check(fig)
 
 

@@ -27,7 +27,8 @@ def figure5(poses, *, k, k_geometry, colors):
     poses : pandas.DataFrame
         Table 1 (``series``, ``L_a``, ``L_b``, ``beta_deg``).
     k, k_geometry : float
-        The fitted k and k = L_d (mm/rad); the legend gives them in mm/deg, as Table 1's ratio.
+        The fitted k and k = L_d (mm/rad). The legend gives them in mm/rad and in mm/deg, Table 1's
+        unit; the constant-curvature k is L_d per radian (a length per unit of angle).
     colors : sequence
         One colour per series.
 
@@ -43,19 +44,23 @@ def figure5(poses, *, k, k_geometry, colors):
         ax.plot(delta_L, group["beta_deg"], "o", color=colors[i], label=series_label(group["L_b"].iloc[0]), zorder=3)
         below.plot(delta_L, group["beta_deg"] - np.degrees(delta_L / k), "o", color=colors[i], zorder=3)
     k_label = f"{SYMBOLS['delta_L']} = {SYMBOLS['k']}{SYMBOLS['beta']}"
-    fit = f"fit: {k_label}, {SYMBOLS['k']} = {k * MM_PER_RAD_TO_MM_PER_DEG:.3f} mm/deg"
-    geometry = f"$k = L_d$ = {k_geometry * MM_PER_RAD_TO_MM_PER_DEG:.3f} mm/deg (on the fit)"
+    fit = (f"fit: {k_label}, {SYMBOLS['k']} = {k:.1f} mm/rad\n"
+           f"({k * MM_PER_RAD_TO_MM_PER_DEG:.3f} mm/deg)")
+    geometry = (f"constant curvature: {SYMBOLS['k']} = {SYMBOLS['L_d']} per radian = {k_geometry:.1f} mm/rad\n"
+                f"({k_geometry * MM_PER_RAD_TO_MM_PER_DEG:.3f} mm/deg; dashed, on the fit)")
     for axis, offset in ((ax, 0.0), (below, 1.0)):  # the lower panel: relative to the fit line
         axis.plot(line, np.degrees(line / k) * (1 - offset), "k-", lw=2.2, label=fit)
         axis.plot(line, np.degrees(line / k_geometry) - offset * np.degrees(line / k), "--", color=GEOMETRY_COLOR,
                   lw=1.4, dashes=(4, 2.5), label=geometry)
-    ax.set(ylabel=f"tip angle {axis_label('beta', 'deg')}", title="Figure 5: tip angle against the change in length")
+    ax.set_ylabel(f"tip angle {axis_label('beta', 'deg')}")
+    ax.set_title(f"Figure 5: tip angle against length difference, Table 1 ({len(poses)} poses)", fontsize=11)
     ax.set_ylim(bottom=0)
     points, lines = ax.get_legend_handles_labels()[0][:-2], ax.get_lines()[-2:]  # the series, the two lines
-    ax.add_artist(ax.legend(handles=points, fontsize=8, loc="upper left"))  # above the lines: empty
+    ax.add_artist(ax.legend(handles=points, fontsize=8, loc="upper left", title="panel B length",
+                            title_fontsize=8))  # above the lines: empty
     ax.legend(handles=lines, fontsize=8, loc="lower right")  # below them: empty
-    below.set(xlabel=axis_label("delta_L=", "mm"), ylabel=f"{SYMBOLS['beta']} − {SYMBOLS['delta_L']}/{SYMBOLS['k']}"
-              + "\n(deg)")
+    below.set(xlabel="length difference " + axis_label("delta_L=", "mm"),
+              ylabel=f"{SYMBOLS['beta']} − {SYMBOLS['delta_L']}/{SYMBOLS['k']}\n(deg)")
     below.set_xlim(0, line[-1])
     below.set_title("the same, relative to the fit: the poses and the line $k = L_d$", fontsize=9)
     fig.tight_layout()
