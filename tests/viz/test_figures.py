@@ -124,7 +124,14 @@ def test_backbone_figures():
 
 def test_figure6_figures():
     errors = ik_errors(TABLE1, k=K, L_d=PAPER_L_D)
-    check(figure6.figure6(errors, limit=2.0, k=K, L_d=PAPER_L_D, colors=SERIES_COLORS))
+    fig = figure6.figure6(errors, limit=2.0, k=K, L_d=PAPER_L_D, colors=SERIES_COLORS)
+    note = fig.legends[0].get_title().get_text()  # the error defined, the pose left out named with its errors
+    assert note.startswith("length error = 100 ($L_{IK} - L$)/$L$") and "$L_d$ = 210 mm" in note
+    single = errors[errors.L_b == 350.0].iloc[0]
+    assert (f"not drawn: the single pose of $L_b$ = 350 mm ($L_a$ = 400 mm), errors {single.error_L_a_pct:+.2f} %"
+            in note)
+    assert {ax.get_ylabel() for ax in fig.axes} == {figure6.ERROR_LABEL, ""}
+    check(fig)
     k_grid = np.linspace(195.0, 226.0, 32)
     marked = k_estimates(TABLE1, L_d=PAPER_L_D).set_index("estimate")["k_mm_per_rad"]
     check(figure6.error_vs_k(k_grid, max_error_vs_k(TABLE1, k_grid, L_d=PAPER_L_D), marked,
@@ -134,8 +141,10 @@ def test_figure6_figures():
         error_a_pct=errors.error_L_a_pct, low_a_pct=errors.error_L_a_pct - 0.1, high_a_pct=errors.error_L_a_pct + 0.1,
         error_b_pct=errors.error_L_b_pct, low_b_pct=errors.error_L_b_pct - 0.1, high_b_pct=errors.error_L_b_pct + 0.1)
     samples = np.random.default_rng(1).normal(1.6, 0.05, 50)
-    check(figure6.figure6_noise(bands, samples, samples + 0.01, limit=2.0, sigma_mm=0.25, n_samples=50, L_d=PAPER_L_D,
-                                colors=SERIES_COLORS))
+    fig = figure6.figure6_noise(bands, samples, samples + 0.01, limit=2.0, sigma_mm=0.25, n_samples=50, L_d=PAPER_L_D,
+                                colors=SERIES_COLORS)
+    assert fig.legends[0].get_title().get_text() == figure6.error_definition(PAPER_L_D)
+    check(fig)
 
 
 def test_workspace_maps_label_every_contour():

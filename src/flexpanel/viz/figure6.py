@@ -13,7 +13,11 @@ from matplotlib.ticker import MultipleLocator
 from ..backbone.k import K_GEOMETRY, K_INTERCEPT, K_MEAN_RATIO, K_REVERSED, K_THROUGH_ORIGIN
 from .style import SYMBOLS, axis_label, series_label
 
-__all__ = ["error_panel", "error_legend_handles", "figure6", "figure6_noise", "error_vs_k", "K_LABELS"]
+__all__ = ["error_panel", "error_legend_handles", "error_definition", "figure6", "figure6_noise", "error_vs_k",
+           "K_LABELS", "ERROR_LABEL"]
+
+#: The y-label of the error panels; :func:`error_definition` says what the error is.
+ERROR_LABEL = "length error (%)"
 
 #: Legend labels of the estimates of k (the row labels of :func:`flexpanel.backbone.k.k_estimates`).
 K_LABELS = {
@@ -23,6 +27,10 @@ K_LABELS = {
     K_REVERSED: rf"reversed ({SYMBOLS['beta']} on {SYMBOLS['delta_L']})",
     K_GEOMETRY: "geometry: $k = L_d$",
 }
+
+def _signed(value):
+    return f"{value:+.2f}".replace("-", "\u2212")  # the typographic minus, as on the axes
+
 
 # Panel A: filled circles, solid; panel B: open squares, dashed (both in the series' colour).
 _PANELS = (("A", "o", "-", -0.006), ("B", "s", "--", 0.006))
@@ -70,8 +78,24 @@ def error_legend_handles(limit, *, bands=False):
     return handles + [plt.Line2D([], [], color="k", lw=0.8, ls=":", label=f"±{limit:g} %, the paper's bound")]
 
 
+def error_definition(L_d):
+    """What the plotted error is, in words and symbols, for a figure's legend title (L_d in mm).
+
+    >>> print(error_definition(210.0))
+    length error = 100 ($L_{IK} - L$)/$L$: the simplified IK's length for the measured pose ($x_M$, $z_M$, $\\beta$)
+    against the commanded length $L$ ($L_a$ or $L_b$) of each panel; $L_d$ = 210 mm, the panel separation
+    """
+    return ("length error = 100 ($L_{IK} - L$)/$L$: the simplified IK's length for the measured pose "
+            f"({SYMBOLS['x_M']}, {SYMBOLS['z_M']}, {SYMBOLS['beta']})\nagainst the commanded length $L$ "
+            f"({SYMBOLS['L_a']} or {SYMBOLS['L_b']}) of each panel; {SYMBOLS['L_d']} = {L_d:g} mm, "
+            "the panel separation")
+
+
 def figure6(errors, *, limit, k, L_d, colors):
     """Figure 6: one panel per Table 1 series with several poses (the paper's four), the errors against L_a/L_d.
+
+    The legend's title defines the error (:func:`error_definition`) and names the poses of
+    the series left out (one pose each), with their errors.
 
     Parameters
     ----------
@@ -99,9 +123,16 @@ def figure6(errors, *, limit, k, L_d, colors):
     for ax in axes[-1]:
         ax.set_xlabel(axis_label("L_a/L_d"))
     for ax in axes[:, 0]:
-        ax.set_ylabel("error (%)")
-    fig.legend(handles=error_legend_handles(limit), loc="outside lower center", ncols=3, fontsize=9)
-    fig.suptitle(f"Figure 6: IK error against the commanded lengths ({SYMBOLS['k']} = {k:.1f} mm/rad)", fontsize=11)
+        ax.set_ylabel(ERROR_LABEL)
+    note = error_definition(L_d)
+    for row in errors[errors["L_b"].isin(per_L_b.index[per_L_b == 1])].itertuples():
+        note += (f"\nnot drawn: the single pose of {series_label(row.L_b)} ({SYMBOLS['L_a']} = {row.L_a:.0f} mm), "
+                 f"errors {_signed(row.error_L_a_pct)} % ({SYMBOLS['L_a']}), {_signed(row.error_L_b_pct)} % "
+                 f"({SYMBOLS['L_b']})")
+    fig.legend(handles=error_legend_handles(limit), loc="outside lower center", ncols=3, fontsize=9, title=note,
+               title_fontsize=8.5)
+    fig.suptitle(f"Figure 6: the simplified IK's length errors on Table 1 ({SYMBOLS['k']} = {k:.1f} mm/rad)",
+                 fontsize=11)
     return fig
 
 
@@ -132,7 +163,7 @@ def figure6_noise(bands, max_refitted, max_fixed, *, limit, sigma_mm, n_samples,
         error_panel(ax, rows.L_a / L_d, rows.error_a_pct, rows.error_b_pct, color=color, limit=limit,
                     bands=((rows.low_a_pct, rows.high_a_pct), (rows.low_b_pct, rows.high_b_pct)),
                     title=series_label(rows.L_b.iloc[0]))
-        ax.set(ylim=(-2.5, 2.5), xlim=(0.85, 2.0), xlabel=axis_label("L_a/L_d"), ylabel="error (%)")
+        ax.set(ylim=(-2.5, 2.5), xlim=(0.85, 2.0), xlabel=axis_label("L_a/L_d"), ylabel=ERROR_LABEL)
     hist = axes[-1]
     bins = np.linspace(1.0, 2.1, 56)
     hist.hist(max_refitted, bins=bins, color="0.6", label=f"{SYMBOLS['k']} refitted to each sample")
@@ -141,7 +172,8 @@ def figure6_noise(bands, max_refitted, max_fixed, *, limit, sigma_mm, n_samples,
     hist.set(xlabel="max |error| over 30 lengths (%)", ylabel="samples", xlim=(1.0, 2.1))
     hist.set_title("maximum error", fontsize=10)
     hist.legend(fontsize=8, loc="upper left")
-    fig.legend(handles=error_legend_handles(limit, bands=True), loc="outside lower center", ncols=3, fontsize=9)
+    fig.legend(handles=error_legend_handles(limit, bands=True), loc="outside lower center", ncols=3, fontsize=9,
+               title=error_definition(L_d), title_fontsize=8.5)
     fig.suptitle(f"Figure 6 with 95 % bands of tracker noise ({sigma_mm:.2f} mm RMS per coordinate, assumed; "
                  f"{n_samples} samples)", fontsize=11)
     return fig
