@@ -63,6 +63,61 @@ def hidden_lines(fig, share=0.5):
     return hidden
 
 
+def text_boxes(ax, pad=0.0):
+    """The texts of one axes as (text, corners, unit vectors along and across) of their rotated boxes, in pixels,
+    ``pad`` pixels wider on every side."""
+    renderer = ax.figure.canvas.get_renderer()
+    boxes = []
+    for text in ax.texts:
+        rotation = text.get_rotation()
+        text.set_rotation(0.0)
+        width, height = text.get_window_extent(renderer).size + 2 * pad
+        text.set_rotation(rotation)
+        centre = text.get_window_extent(renderer).get_points().mean(axis=0)
+        turn = np.radians(rotation)
+        axes = np.array([[np.cos(turn), np.sin(turn)], [-np.sin(turn), np.cos(turn)]])  # along, across
+        corners = centre + np.array([[sx * width / 2, sy * height / 2] for sx in (-1, 1) for sy in (-1, 1)]) @ axes
+        boxes.append((text.get_text(), corners, axes))
+    return boxes
+
+
+def overlapping_texts(ax, pad=3.0):
+    """Pairs of texts of one axes (contour labels, annotations) whose rotated boxes, ``pad`` pixels wider on every
+    side, overlap: texts that touch or nearly do."""
+    boxes = text_boxes(ax, pad)
+    found = []
+    for i, (name, corners, axes) in enumerate(boxes):
+        for other, other_corners, other_axes in boxes[i + 1:]:
+            apart = any(max(corners @ u) < min(other_corners @ u) or max(other_corners @ u) < min(corners @ u)
+                        for u in np.r_[axes, other_axes])  # a separating axis: the boxes do not meet
+            if not apart:
+                found.append((name, other))
+    return found
+
+
+def texts_covering(ax, points, radius):
+    """The texts of one axes whose rotated boxes come within ``radius`` pixels of one of ``points`` (data)."""
+    pixels = ax.transData.transform(np.asarray(points, dtype=float))
+    found = []
+    for name, corners, axes in text_boxes(ax, radius):
+        centre = corners.mean(axis=0)
+        half = np.abs((corners - centre) @ axes.T).max(axis=0)  # half length and half height
+        if np.any(np.all(np.abs((pixels - centre) @ axes.T) <= half, axis=1)):
+            found.append(name)
+    return found
+
+
+def test_overlapping_texts_finds_overlaps():
+    fig, ax = plt.subplots()
+    ax.text(0.5, 0.5, "0.25 %", rotation=45, ha="center", va="center")
+    ax.text(0.52, 0.5, "0.5 %", rotation=45, ha="center", va="center")  # across the first: overlaps
+    ax.text(0.2, 0.2, "1 %", rotation=45, ha="center", va="center")
+    ax.text(0.26, 0.16, "2 %", rotation=45, ha="center", va="center")  # beside it, the boxes' corners apart
+    assert overlapping_texts(ax) == [("0.25 %", "0.5 %")]
+    fig.canvas.draw()
+    assert texts_covering(ax, [[0.2, 0.2], [0.9, 0.9]], radius=2.0) == ["1 %"]
+
+
 def check(fig):
     assert plain_symbols(fig) == []
     assert hidden_lines(fig) == []
@@ -153,9 +208,18 @@ def test_workspace_maps_label_every_contour():
     L_a, L_b = pose_arrays(TABLE1)[:2]
     fig = maps.workspace_maps(grid, (L_a, L_b), table1_hull_vertices(TABLE1), limit=2.0)
     assert fig._suptitle.get_text().count("\n") == 0  # one line: the line styles are in the legend
-    labels = [t.get_text() for ax in fig.axes for t in ax.texts]
-    assert {"1 %", "0.5 %", "0.25 %"} <= set(labels)
+    labels = [t.get_text() for ax in fig.axes for t in ax.texts]  # in %, as the legend says
+    assert {"1", "0.5", "0.25", "\u22121", "\u22120.5", "\u22120.25"} <= set(labels)
     assert all(t.get_fontsize() >= 9 for ax in fig.axes for t in ax.texts)
+    fig.canvas.draw()
+    assert [pair for ax in fig.axes for pair in overlapping_texts(ax, pad=4.0)] == []  # apart, with a gap
+    markers = np.r_[np.column_stack([L_a, L_b]), np.column_stack([L_b, L_a])]  # Table 1 and its mirror image
+    assert [name for ax in fig.axes[:3] for name in texts_covering(ax, markers, radius=3.0)] == []
+    legend = [text.get_text() for text in fig.legends[0].get_texts()]  # the contours as drawn: black, and white
+    assert [line.get_color() for line in fig.legends[0].get_lines()[-2:]] == ["k", "w"]
+    assert legend[-2:] == ["contours of the errors, labelled (%):\n±0.25, ±0.5, ±1 (solid: ±2)",
+                           "contours of the larger |error|, labelled (%):\n0.25, 0.5, 1 (solid: 2)"]
+    assert fig.legends[0].get_title().get_text().startswith("length error = 100 ($L_{IK} - L$)/$L$")
     check(fig)
 
 

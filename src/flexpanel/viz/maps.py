@@ -6,6 +6,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib import patheffects
 from matplotlib.colors import TwoSlopeNorm
+from matplotlib.path import Path
 
 from .style import SYMBOLS, axis_label
 
@@ -19,44 +20,76 @@ WORKSPACE_LEVELS = (0.25, 0.5, 1.0)
 _HALO = [patheffects.withStroke(linewidth=2.2, foreground="0.1")]
 
 
-def _signed_percent(value):
-    return f"{value:+g} %".replace("-", "\u2212")  # the typographic minus, as on the axes
+def _signed_value(value):
+    return f"{value:+g}".replace("-", "\u2212")  # the typographic minus, as on the axes
+
+
+def _value(value):
+    return f"{value:g}"
 
 
 def _percent(value):
     return f"{value:g} %"
 
 
-def _label_points(L_a, L_b, values, level):
-    """Where the contour ``level`` crosses the grid's anti-diagonal, away from its two corners (label anchors).
+#: Where on each contour of one corner its label sits, from the contour nearest the corner outward: the
+#: offset along the diagonal (x + y) from the anti-diagonal, in sides of the map. Neighbours alternate
+#: either side of it, so that their labels stand apart along the contours and not only across them (where
+#: neighbours lie little more than a label's height apart); none sits on the anti-diagonal itself, which
+#: passes through markers (Table 1's (150, 400), (200, 350), ... and their mirror images).
+LABEL_STAGGER = (-0.1, 0.1)
 
-    On a square grid of equal lines the nodes [n-1-j, j] run from (L_a max, L_b min) to
-    (L_a min, L_b max), across every contour that closes off a corner; a label there sits
-    on its contour, the labels of one corner one above the other.
+
+def _label_points(contours, lo, hi, *, avoid=None, margin=0.03, stagger=LABEL_STAGGER, window=0.08):
+    """Label anchors on the contours of a square map [lo, hi]² that close off its corners.
+
+    Each contour line gets one anchor near x + y = lo + hi + ``stagger[rank]`` · (hi − lo), ``rank``
+    counting the lines of its corner (above or below the diagonal) from the corner outward: of the
+    line's points within ``window`` sides of that (in x + y), the one farthest from the points
+    ``avoid`` (markers a label would cover), or the nearest to it without them. Only the line's part
+    farther than ``margin`` sides from the map's edge counts (a label there is cut off); a line
+    shorter than a twentieth of the side there gets none.
     """
-    n = values.shape[0]
-    if values.shape != (n, n) or not np.allclose(L_a[:, 0], L_b[0, :]):
-        return []
-    j = np.arange(n)
-    along = values[n - 1 - j, j] - level
+    inner_lo, inner_hi = lo + margin * (hi - lo), hi - margin * (hi - lo)
+    lines = []
+    for path in contours.get_paths():
+        starts = np.flatnonzero(path.codes == Path.MOVETO) if path.codes is not None else [0]
+        for vertices in np.split(path.vertices, starts[1:]):  # every vertex (to_polygons would simplify)
+            if len(vertices) < 2:
+                continue
+            length = np.r_[0.0, np.cumsum(np.hypot(*np.diff(vertices, axis=0).T))]
+            at = np.linspace(0.0, length[-1], 400)  # evenly along the line, so that clipping keeps its shape
+            dense = np.column_stack([np.interp(at, length, vertices[:, 0]), np.interp(at, length, vertices[:, 1])])
+            inside = dense[np.all((dense >= inner_lo) & (dense <= inner_hi), axis=1)]
+            if len(inside) < 2 or np.hypot(*np.ptp(inside, axis=0)) < 0.05 * (hi - lo):
+                continue
+            inside = inside[np.argsort(inside.sum(axis=1), kind="stable")]  # along the diagonal
+            lines.append((float(np.mean(inside[:, 1] - inside[:, 0])), inside))
     points = []
-    for i in np.flatnonzero(np.sign(along[:-1]) * np.sign(along[1:]) < 0):
-        s = i + along[i] / (along[i] - along[i + 1])  # linear interpolation between the nodes
-        if 0.03 <= s / (n - 1) <= 0.97:  # labels at a corner would be cut off by the axes
-            x = np.interp(s, j, L_a[n - 1 - j, 0])
-            points.append((float(x), float(np.interp(s, j, L_b[0, j]))))
+    for above in (True, False):  # the two corners, each from the contour nearest it outward
+        corner = sorted((line for line in lines if (line[0] > 0) == above), key=lambda line: -abs(line[0]))
+        for rank, (_, inside) in enumerate(corner):
+            off = np.abs(inside.sum(axis=1) - (lo + hi + stagger[rank % len(stagger)] * (hi - lo)))
+            within = off <= max(window * (hi - lo), off.min())
+            near = inside[within]
+            if avoid is None or not len(avoid):
+                best = near[np.argmin(off[within])]
+            else:
+                gaps = near[:, None, :] - np.asarray(avoid, dtype=float)[None, :, :]
+                best = near[np.argmax(np.min(np.hypot(gaps[..., 0], gaps[..., 1]), axis=1))]
+            points.append((float(best[0]), float(best[1])))
     return points
 
 
-def _labelled_contours(ax, L_a, L_b, values, levels, *, limit, color, fmt):
-    """Contours at ``levels`` (dashed) and at ±``limit`` (solid, thick), each labelled with its value where it
-    crosses the anti-diagonal (:func:`_label_points`)."""
+def _labelled_contours(ax, L_a, L_b, values, levels, *, limit, color, fmt, lo, hi, avoid=None):
+    """Contours at ``levels`` (dashed) and at ±``limit`` (solid, thick), each labelled with its value on a square
+    map [lo, hi]² (:func:`_label_points`)."""
     for chosen, width, style in ((sorted(levels), 0.9, "--"), ([-limit, limit], 1.8, "-")):
         chosen = [v for v in chosen if values.min() < v < values.max()]
         if not chosen:
             continue
         contours = ax.contour(L_a, L_b, values, levels=chosen, colors=color, linewidths=width, linestyles=style)
-        anchors = [point for v in chosen for point in _label_points(L_a, L_b, values, v)]
+        anchors = _label_points(contours, lo, hi, avoid=avoid)
         if anchors:
             for label in ax.clabel(contours, fmt=fmt, fontsize=9, inline=True, inline_spacing=3, manual=anchors):
                 label.set_path_effects(_HALO)
@@ -66,8 +99,10 @@ def _labelled_contours(ax, L_a, L_b, values, levels, *, limit, color, fmt):
 def workspace_maps(grid, poses, hull, *, limit):
     """The IK's error of L_a, of L_b and the larger of the two over a grid of lengths (notebook 06).
 
-    Every contour carries its value (dashed at 0.25, 0.5 and 1 %, solid at the bound); the
-    legend below names the markers and the outlines drawn on all three maps.
+    Every contour carries its value in percent (dashed at :data:`WORKSPACE_LEVELS`, solid at the
+    bound), the labels of one corner apart along their contours and beside the markers
+    (:func:`_label_points`); the legend below defines the error and names the markers, the
+    outlines and the contours (black on the signed maps, white on the third) drawn on the maps.
 
     Parameters
     ----------
@@ -87,17 +122,23 @@ def workspace_maps(grid, poses, hull, *, limit):
     L_a, L_b = poses
     both = np.maximum(np.abs(grid.error_a), np.abs(grid.error_b))
     scale = max(np.abs(grid.error_a).max(), np.abs(grid.error_b).max())
-    fig, axes = plt.subplots(1, 3, figsize=(13.0, 4.4), constrained_layout=True)
+    fig, axes = plt.subplots(1, 3, figsize=(14.0, 5.4), gridspec_kw=dict(
+        left=0.05, right=0.93, bottom=0.28, top=0.9, wspace=0.6))  # maps large enough for their labels
+    colour_bar = dict(bounds=[1.05, 0.1, 0.05, 0.8])  # right of its map
     extent = dict(shading="nearest", rasterized=True)
     signed = [v for level in WORKSPACE_LEVELS for v in (-level, level)]
+    labelling = dict(lo=float(min(grid.L_a.min(), grid.L_b.min())), hi=float(max(grid.L_a.max(), grid.L_b.max())),
+                     avoid=np.r_[np.column_stack([L_a, L_b]), np.column_stack([L_b, L_a])])  # beside the markers
     for ax, values, name in ((axes[0], grid.error_a, "L_a"), (axes[1], grid.error_b, "L_b")):
         mesh = ax.pcolormesh(grid.L_a, grid.L_b, values, cmap="RdBu_r", norm=TwoSlopeNorm(0.0, -scale, scale), **extent)
-        fig.colorbar(mesh, ax=ax, shrink=0.8, label="error (%)")
-        _labelled_contours(ax, grid.L_a, grid.L_b, values, signed, limit=limit, color="k", fmt=_signed_percent)
-        ax.set_title(f"error of {SYMBOLS[name]}", fontsize=11)
+        _labelled_contours(ax, grid.L_a, grid.L_b, values, signed, limit=limit, color="k", fmt=_signed_value,
+                           **labelling)
+        ax.set_title(f"length error of {SYMBOLS[name]}", fontsize=11)
+    fig.colorbar(mesh, cax=axes[1].inset_axes(**colour_bar), label="length error (%), both maps")  # one scale
     mesh = axes[2].pcolormesh(grid.L_a, grid.L_b, both, cmap="viridis", vmin=0.0, vmax=scale, **extent)
-    fig.colorbar(mesh, ax=axes[2], shrink=0.8, label="|error| (%)")
-    _labelled_contours(axes[2], grid.L_a, grid.L_b, both, WORKSPACE_LEVELS, limit=limit, color="w", fmt=_percent)
+    fig.colorbar(mesh, cax=axes[2].inset_axes(**colour_bar), label="|length error| (%)")
+    _labelled_contours(axes[2], grid.L_a, grid.L_b, both, WORKSPACE_LEVELS, limit=limit, color="w", fmt=_value,
+                       **labelling)
     axes[2].set_title("the larger of the two |errors|", fontsize=11)
     over = both >= limit  # the grid points past the bound, marked so that they show at any size
     for ax, outline in zip(axes, ("0.2", "0.2", "0.75")):  # light outlines on the dark map
@@ -110,14 +151,23 @@ def workspace_maps(grid, poses, hull, *, limit):
                 label="their mirror images")
         ax.plot(grid.L_a[over], grid.L_b[over], "x", color="red", ms=9, mew=2.0,
                 label=f"grid points with an error ≥ {limit:g} % ({int(over.sum())} of {over.size})")
-        ax.set(xlabel=axis_label("L_a", "mm"), ylabel=axis_label("L_b", "mm"), aspect="equal", xlim=(144, 406),
-               ylim=(144, 406))
+        ax.set(xlabel=axis_label("L_a", "mm"), ylabel=axis_label("L_b", "mm"), xlim=(144, 406), ylim=(144, 406))
+        ax.set_box_aspect(1.0)  # equal scales (the same limits), and a layout that fills the figure
         ax.grid(False)
     handles = axes[0].get_lines()
     handles.insert(1, plt.Line2D([], [], color="0.2", lw=0.9, ls="-.", label="Table 1's range and its mirror image"))
-    handles.append(plt.Line2D([], [], color="0.5", lw=0.9, ls="--", label="contours, labelled (%)"))
-    fig.legend(handles=handles, fontsize=9, loc="outside lower center", ncols=3)
-    fig.suptitle(f"Simplified IK against the forward model ({SYMBOLS['k']} = {grid.k:.1f} mm/rad)", fontsize=12)
+    signed_levels = ", ".join(f"±{v:g}" for v in WORKSPACE_LEVELS)
+    handles += [plt.Line2D([], [], color=color, lw=0.9, ls="--", path_effects=effects, label=label)
+                for color, effects, label in (  # as drawn: black on the signed maps, white on the third
+                    ("k", None, f"contours of the errors, labelled (%):\n{signed_levels} (solid: ±{limit:g})"),
+                    ("w", _HALO, "contours of the larger |error|, labelled (%):\n"
+                     f"{', '.join(map(_value, WORKSPACE_LEVELS))} (solid: {limit:g})"))]
+    fig.legend(handles=handles, fontsize=9, loc="lower center", ncols=3, title_fontsize=9,
+               title="length error = 100 ($L_{IK} - L$)/$L$: the simplified IK's length $L_{IK}$ for the forward "
+               f"model's pose at ({SYMBOLS['L_a']}, {SYMBOLS['L_b']}), against the commanded length $L$")
+    fig.suptitle(f"Simplified IK ({SYMBOLS['k']} = {grid.k:.1f} mm/rad) against the forward model, {SYMBOLS['L_a']} "
+                 f"and {SYMBOLS['L_b']} from {labelling['lo']:g} to {labelling['hi']:g} mm ({grid.L_a.shape[0]} × "
+                 f"{grid.L_a.shape[1]} grid)", fontsize=12)
     return fig
 
 
