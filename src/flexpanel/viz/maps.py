@@ -28,10 +28,6 @@ def _value(value):
     return f"{value:g}"
 
 
-def _percent(value):
-    return f"{value:g} %"
-
-
 #: Where on each contour of one corner its label sits, from the contour nearest the corner outward: the
 #: offset along the diagonal (x + y) from the anti-diagonal, in sides of the map. Neighbours alternate
 #: either side of it, so that their labels stand apart along the contours and not only across them (where
