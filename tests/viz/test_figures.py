@@ -25,7 +25,8 @@ from flexpanel.paper_fk.model import tip_slope_sweep  # noqa: E402
 from flexpanel.studies.morphing import PATH_END, PATH_START, straight_midpoint_path  # noqa: E402
 from flexpanel.studies.workspace import table1_hull_vertices  # noqa: E402
 from flexpanel.viz import SERIES_COLORS, savefig, use_style  # noqa: E402
-from flexpanel.viz import backbone, figure5, figure6, forward, maps, morphing, paper_model, prbm, robot  # noqa: E402
+from flexpanel.viz import (backbone, figure5, figure6, forward, maps, model_ik, morphing, paper_model, prbm,  # noqa: E402
+                           robot)
 from flexpanel.viz.animation import morphing_animation, save_gif  # noqa: E402
 from flexpanel.viz.style import SYMBOLS, axis_label, plain_symbols  # noqa: E402
 
@@ -220,6 +221,25 @@ def test_workspace_maps_label_every_contour():
     assert legend[-2:] == ["contours of the errors, labelled (%):\n±0.25, ±0.5, ±1 (solid: ±2)",
                            "contours of the larger |error|, labelled (%):\n0.25, 0.5, 1 (solid: 2)"]
     assert fig.legends[0].get_title().get_text().startswith("length error = 100 ($L_{IK} - L$)/$L$")
+    check(fig)
+
+
+def test_model_ik_panels_titles_on_one_line_and_a_key():
+    methods = ["simplified", "idealised", "pose_fit", "ik_fit"]
+    rng = np.random.default_rng(3)
+    per_pose = pd.DataFrame({f"{key}_{panel}_pct": rng.normal(0.0, 1.0, len(TABLE1))
+                             for key in methods for panel in "ab"})
+    titles = {key: f"method {key},\ntwo lines" for key in methods}
+    fig = model_ik.methods_side_by_side(TABLE1, per_pose, methods, L_d=PAPER_L_D, limit=2.0, titles=titles)
+    panels = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
+    assert [ax.get_title() for ax in panels] == [f"method {key}, two lines" for key in methods]
+    assert all(ax.title.get_fontsize() >= 10 for ax in panels)
+    worst = [f"max |error| {np.abs(per_pose[[f'{key}_a_pct', f'{key}_b_pct']].to_numpy()).max():.2f} %"
+             for key in methods]
+    assert [ax.texts[0].get_text() for ax in panels] == worst
+    key, = [ax.get_legend() for ax in fig.axes if ax.get_legend()]  # the key: five series, two panels, the bound
+    assert len(key.get_texts()) == 8 and key.get_title().get_text().startswith("length error = 100")
+    assert fig._suptitle.get_text() == "Each IK's length errors on the 15 measured poses of Table 1"
     check(fig)
 
 

@@ -6,13 +6,18 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.lines import Line2D
 
-from .style import SERIES_COLORS
+from .style import SERIES_COLORS, SYMBOLS, axis_label, series_label
 
 __all__ = ["methods_side_by_side"]
 
 
 def methods_side_by_side(poses, per_pose, methods, *, L_d, limit, titles):
     """One panel per method: the errors of L_a (filled circles) and L_b (open squares) against L_a/L_d, by series.
+
+    The panels fill a grid of three columns, the key in the cell after the last: the series'
+    colours, the two panels' markers, the bound, and the error and L_d defined. Each panel's
+    title is its method's, on one line; its largest |error| is written inside it. The figure's
+    title says what the inputs are: the IKs' errors on the given poses.
 
     Parameters
     ----------
@@ -27,7 +32,7 @@ def methods_side_by_side(poses, per_pose, methods, *, L_d, limit, titles):
     limit : float
         The bound drawn dotted at ±limit (percent): the paper's claim.
     titles : dict
-        Method key -> panel title.
+        Method key -> panel title (line breaks in it are joined with spaces).
 
     Returns
     -------
@@ -35,26 +40,44 @@ def methods_side_by_side(poses, per_pose, methods, *, L_d, limit, titles):
     """
     L_a, L_b = poses["L_a"].to_numpy(float), poses["L_b"].to_numpy(float)
     series = np.unique(L_b)
-    fig, axes = plt.subplots(1, len(methods), figsize=(2.35 * len(methods) + 0.6, 3.3), sharey=True)
-    for ax, key in zip(np.atleast_1d(axes), methods):
+    columns = 3
+    rows = len(methods) // columns + 1  # room for the key after the last panel
+    fig, axes = plt.subplots(rows, columns, figsize=(3.6 * columns, 3.0 * rows + 0.5), sharex=True, sharey=True,
+                             squeeze=False, constrained_layout=True)
+    panels = axes.ravel()
+    for ax, key in zip(panels, methods):
         error_a, error_b = per_pose[f"{key}_a_pct"].to_numpy(), per_pose[f"{key}_b_pct"].to_numpy()
         for L_b_series, color in zip(series, SERIES_COLORS):
-            rows = L_b == L_b_series
-            x = L_a[rows] / L_d
-            ax.plot(x, error_a[rows], "o-", color=color, ms=4, lw=0.9)
-            ax.plot(x, error_b[rows], "s--", color=color, mfc="white", ms=4, lw=0.9)
+            chosen = L_b == L_b_series
+            x = L_a[chosen] / L_d
+            ax.plot(x, error_a[chosen], "o-", color=color, ms=5, lw=1.0)
+            ax.plot(x, error_b[chosen], "s--", color=color, mfc="white", ms=5, lw=1.0)
         worst = float(np.max(np.abs(np.r_[error_a, error_b])))
         ax.axhline(0.0, color="0.5", lw=0.8)
         for bound in (-limit, limit):
             ax.axhline(bound, color="k", lw=0.8, ls=":")
-        ax.set_title(f"{titles[key]}\nmax |error| {worst:.2f} %", fontsize=8)
-        ax.set_xlabel("$L_a / L_d$", fontsize=9)
-    np.atleast_1d(axes)[0].set_ylabel("IK error (%)", fontsize=9)
-    handles = [Line2D([], [], color=color, marker="o", lw=0.9, label=f"$L_b$ = {value:.0f} mm")
+        ax.set_title(" ".join(titles[key].split()), fontsize=10)
+        ax.text(0.03, 0.96, f"max |error| {worst:.2f} %", transform=ax.transAxes, ha="left", va="top", fontsize=9.5,
+                bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 1.5})
+    low, high = panels[0].get_ylim()
+    panels[0].set_ylim(low, high + 0.15 * (high - low))  # room for the largest |error| above the points
+    for index, ax in enumerate(panels[:len(methods)]):
+        if index % columns == 0:
+            ax.set_ylabel("length error (%)")
+        if index + columns >= len(methods):  # the lowest panel of its column
+            ax.set_xlabel(axis_label("L_a/L_d"))
+            ax.xaxis.set_tick_params(labelbottom=True)
+    handles = [Line2D([], [], color=color, marker="o", lw=1.0, label=series_label(value))
                for value, color in zip(series, SERIES_COLORS)]
-    handles += [Line2D([], [], color="0.3", marker="o", lw=0.9, label="error of $L_a$"),
-                Line2D([], [], color="0.3", marker="s", mfc="white", ls="--", lw=0.9, label="error of $L_b$"),
-                Line2D([], [], color="k", ls=":", lw=0.8, label=f"±{limit:g} %")]
-    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=7, frameon=False)
-    fig.tight_layout(rect=(0, 0.08, 1, 1))
+    handles += [Line2D([], [], color="0.3", marker="o", lw=1.0, label=f"error of {SYMBOLS['L_a']} (panel A)"),
+                Line2D([], [], color="0.3", marker="s", mfc="white", ls="--", lw=1.0,
+                       label=f"error of {SYMBOLS['L_b']} (panel B)"),
+                Line2D([], [], color="k", ls=":", lw=0.8, label=f"±{limit:g} %, the paper's bound")]
+    for ax in panels[len(methods):]:
+        ax.axis("off")
+    panels[len(methods)].legend(
+        handles=handles, loc="center", fontsize=9, title_fontsize=9, alignment="left",
+        title=f"length error = 100 ($L_{{IK}} - L$)/$L$: each IK's\nlength $L_{{IK}}$ for the measured pose against\n"
+              f"the commanded length $L$; {SYMBOLS['L_d']} = {L_d:g} mm")
+    fig.suptitle(f"Each IK's length errors on the {len(poses)} measured poses of Table 1", fontsize=12)
     return fig
