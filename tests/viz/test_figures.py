@@ -256,6 +256,20 @@ def test_forward_model_figures():
     check(robot.shapes_by_series(model, TABLE1, measured, L_d=PAPER_L_D, colors=SERIES_COLORS))
 
 
+def test_geometry_sketch_draws_beta_as_an_arc_and_the_x_axis_under_the_clamp():
+    geometry = flexpanel.Geometry(platform_width=250.0, base_clamp=40.0, platform_clamp=30.0, stiffness_ratio=1.5)
+    pose = forward_kinematics([400.0], [250.0], L_d=PAPER_L_D, shapes=True, geometry=geometry)
+    fig, ax = plt.subplots()
+    robot.geometry_sketch(ax, pose, 0, geometry, L_d=PAPER_L_D)
+    arc, = [patch for patch in ax.patches if isinstance(patch, matplotlib.patches.Arc)]
+    assert arc.theta2 == 90.0 and arc.theta2 - arc.theta1 == pytest.approx(np.degrees(pose.beta[0]), abs=1e-3)
+    assert r"$\beta$" in [text.get_text() for text in ax.texts]
+    clamp = max(ax.get_lines(), key=lambda line: line.get_linewidth())
+    x_axis, = [text for text in ax.texts if getattr(text, "arrow_patch", None) and text.xy[1] == 0 < text.xy[0]]
+    assert x_axis.get_zorder() < clamp.get_zorder() and x_axis.xy[0] > geometry.base_clamp
+    check(fig)
+
+
 def test_paper_model_figures():
     forces = np.geomspace(1e-8, 6e-5, 8)
     sweeps = [((a, b), forces, *tip_slope_sweep(a, b, forces, L_d=PAPER_L_D))

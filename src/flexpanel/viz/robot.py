@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.patches import Arc
 
-from .style import axis_label, series_label
+from .style import SYMBOLS, axis_label, series_label
 
 
 __all__ = ["draw_pose", "set_pose", "draw_bases", "shapes_by_series", "geometry_sketch", "PANEL_WIDTH",
@@ -96,7 +97,8 @@ def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
     The frame has its origin at the roller point C of panel A, x along the panels as
     they leave the rollers, z up (D, panel B's roller point, is at z = -L_d); the pose is
     the platform midpoint M = (x_M, z_M) and its tilt beta, the angle from the z axis to
-    B->A. Clamps are drawn thick.
+    B->A, drawn as an arc at M from the z direction (dotted) to the platform. Clamps are drawn
+    thick, over the x axis's arrow, whose head lies past the clamp at C.
 
     Parameters
     ----------
@@ -124,21 +126,30 @@ def geometry_sketch(ax, forward, i, geometry, *, L_d, color="#1b9e77"):
     ax.annotate("B", B, xytext=(6, -8), **small)
     arrow = dict(arrowstyle="-|>", lw=0.8, color="0.35")
     ax.annotate("", xy=(0, 55), xytext=(0, 0), arrowprops=arrow, zorder=5)  # the frame at C
-    ax.annotate("", xy=(base + 45, 0), xytext=(0, 0), arrowprops=arrow, zorder=5)
+    x_end = base + 80  # x along the panel as it leaves the rollers: under the clamp and the panel, its head past them
+    ax.annotate("", xy=(x_end, 0), xytext=(0, 0), arrowprops=arrow, zorder=1)
     ax.annotate("$z$", (0, 55), xytext=(4, -4), **small)
-    ax.annotate("$x$", (base + 45, 0), xytext=(-2, -11), **small)
+    ax.annotate("$x$", (x_end, 0), xytext=(-2, -11), **small)
     ax.annotate("", xy=(-40, 0), xytext=(-40, -L_d), arrowprops=dict(arrowstyle="<->", lw=0.8))
     ax.text(-46, -L_d / 2, "$L_d$", ha="right", va="center", fontsize=9)
     ax.plot(*M, "o", color="k", ms=4)
     ax.annotate("$M = (x_M, z_M)$", M, xytext=(-8, -4), ha="right", **small)
     ax.plot([M[0], M[0]], [M[1], M[1] + 70], ":", color="0.35", lw=0.8)  # the z direction through M
-    ax.annotate(r"$\beta$", M + 55 * np.array([np.sin(beta / 2), np.cos(beta / 2)]), xytext=(3, 0), **small)
+    toward_A = round(float(np.degrees(np.arctan2(A[1] - B[1], A[0] - B[0]))), 3)  # B->A from the x axis, in deg
+    # (to a thousandth of a degree, as text rotations are saved: the arc's angles are not data coordinates)
+    radius = 42.0  # beta: the angle from the z direction to B->A, drawn as an arc at M
+    ax.add_patch(Arc(tuple(M), 2 * radius, 2 * radius, theta1=min(toward_A, 90.0), theta2=max(toward_A, 90.0),
+                     color="k", lw=0.9))
+    middle = np.radians((toward_A + 90.0) / 2)
+    ax.text(*(M + (radius + 9) * np.array([np.cos(middle), np.sin(middle)])), r"$\beta$", ha="center", va="center",
+            fontsize=9)
     ax.annotate(f"platform width $|AB|$ = {geometry.platform_width:.0f} mm", (M + A) / 2, xytext=(10, 0),
                 va="center", **small)
     ax.annotate(f"clamp at the rollers, {base:.0f} mm", (base / 2, 0.0), xytext=(2, 10), **small)
     ax.annotate(f"clamp at the platform, {tip:.0f} mm", tuple(A), xytext=(-20, 16), ha="right", **small)
-    ax.text(0.0, 0.0, f"stiffness ratio $EI_B/EI_A$ = {geometry.stiffness_ratio:g}\n"
-            "panel A solid, panel B dashed", transform=ax.transAxes, fontsize=8, va="bottom")
+    ax.text(0.0, 0.0, f"panel A (length {SYMBOLS['L_a']}) solid, panel B ({SYMBOLS['L_b']}) dashed;\n"
+            f"stiffness ratio $EI_B/EI_A$ = {geometry.stiffness_ratio:g} ($EI$: bending stiffness)",
+            transform=ax.transAxes, fontsize=8, va="bottom")
     ends = np.array([A, B])
     ax.set(xlim=(-75, ends[:, 0].max() + 150), ylim=(min(ends[:, 1].min(), -L_d) - 35, 75), aspect="equal")
     ax.axis("off")
