@@ -25,8 +25,8 @@ from flexpanel.paper_fk.model import tip_slope_sweep  # noqa: E402
 from flexpanel.studies.morphing import PATH_END, PATH_START, straight_midpoint_path  # noqa: E402
 from flexpanel.studies.workspace import table1_hull_vertices  # noqa: E402
 from flexpanel.viz import SERIES_COLORS, savefig, use_style  # noqa: E402
-from flexpanel.viz import (backbone, figure5, figure6, forward, maps, model_ik, morphing, paper_model, prbm,  # noqa: E402
-                           robot)
+from flexpanel.viz import (backbone, figure5, figure6, forward, maps, model_ik, morphing,  # noqa: E402
+                           paper_model, prbm, robot)
 from flexpanel.viz.animation import morphing_animation, save_gif  # noqa: E402
 from flexpanel.viz.style import SYMBOLS, axis_label, plain_symbols  # noqa: E402
 
