@@ -295,6 +295,22 @@ def test_morphing_figures(tmp_path):
     assert plain_symbols(fig) == []
 
 
+def test_realtime_chart_says_what_it_shows_and_names_the_targets():
+    from flexpanel.data import BENCHMARKS_DIR
+    from flexpanel.report.recorded import read_recorded
+    from flexpanel.studies.realtime import BENCHMARK_TARGETS, REAL_TIME_BUDGETS
+    from flexpanel.viz.timing import timing_chart
+
+    fig = timing_chart(read_recorded(BENCHMARKS_DIR / "results_ik.csv"), budgets=REAL_TIME_BUDGETS,
+                       targets=BENCHMARK_TARGETS)
+    ax, = fig.axes
+    what, when = ax.get_title().split("\n")
+    assert what.startswith("Wall time per pose") and when.startswith("recorded ")
+    assert ax.get_xlabel() == "median wall time per pose (s)"
+    assert "this benchmark's target (per pose)" in [text.get_text() for text in ax.get_legend().get_texts()]
+    check(fig)
+
+
 def test_savefig_writes_identical_bytes(tmp_path):
     fig, ax = plt.subplots()
     ax.plot([0, 1], [0, 1], label=SYMBOLS["L_a"])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
+from matplotlib.lines import Line2D
 
 from .precision import log10_ticks, log10_values
 from .style import SERIES_COLORS
@@ -12,7 +13,7 @@ __all__ = ["readable_duration", "timing_chart", "SHORT_NAMES"]
 #: Short labels of the recorded quantities (``benchmarks/results_ik.csv``).
 SHORT_NAMES = {
     "closed_form_batch": "closed form, per pose in a batch of $10^6$", "closed_form_single": "closed form, one call",
-    "closed_form_k_beta_single": "closed form with $k(\\beta)$, one call",
+    "closed_form_k_beta_single": "closed form with $k(\\beta) = k_0 + k_2\\beta^2$, one call",
     "numerical_warm": "numerical IK, warm, 1 mm steps (full pose)",
     "numerical_warm_position": "numerical IK, warm, 1 mm steps (position)",
     "numerical_single": "numerical IK, cold (full pose)",
@@ -22,8 +23,10 @@ SHORT_NAMES = {
     "forward_single": "forward model, one cold solve",
     "shooting_reference": "scipy shooting, one forward pose",
 }
-_FAMILIES = {"closed_form": ("closed form", SERIES_COLORS[0]), "numerical": ("numerical IK", SERIES_COLORS[1]),
-             "forward": ("forward model", SERIES_COLORS[2]), "shooting": ("scipy shooting", SERIES_COLORS[3])}
+_FAMILIES = {"closed_form": ("closed-form IK", SERIES_COLORS[0]),
+             "numerical": ("numerical IK (forward model inverted)", SERIES_COLORS[1]),
+             "forward": ("forward model", SERIES_COLORS[2]),
+             "shooting": ("scipy shooting (yardstick)", SERIES_COLORS[3])}
 
 
 def readable_duration(seconds):
@@ -70,10 +73,14 @@ def timing_chart(recorded, *, budgets, targets):
         ax.axvline(log10_values(budget), color="0.3", ls=style, lw=1, label=f"{label} ({budget * 1e3:g} ms)")
     ax.set_yticks(range(len(rows)), [SHORT_NAMES.get(q, q) for q in rows["quantity"]], fontsize=8)
     log10_ticks(ax, "x", low, high)
-    ax.set(xlim=(low, high), xlabel="median wall time per pose (s); black ticks: this benchmark's targets")
+    ax.set(xlim=(low, high), xlabel="median wall time per pose (s)")
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles))
+    if targets:
+        unique["this benchmark's target (per pose)"] = Line2D([], [], color="black", marker="|", ms=10, mew=2,
+                                                               ls="none")
     ax.legend(unique.values(), unique.keys(), loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=3, fontsize=8)
-    ax.set_title(f"Recorded {where['date']}, {where['cpus']} CPUs ({where['machine']})", fontsize=9)
+    ax.set_title(f"Wall time per pose of the IKs and the forward model against control-loop budgets\n"
+                 f"recorded {where['date']}, {where['cpus']} CPUs ({where['machine']})", fontsize=9.5)
     ax.grid(axis="y", visible=False)
     return fig
