@@ -243,6 +243,22 @@ def test_model_ik_panels_titles_on_one_line_and_a_key():
     check(fig)
 
 
+def test_reachable_maps_label_the_lines_and_leave_the_poses_uncovered():
+    from flexpanel.studies.reachable import reachable_surface
+
+    lines = np.linspace(150.0, 400.0, 11)
+    surface = reachable_surface(lines, lines, L_d=PAPER_L_D)
+    fig = maps.reachable_maps(surface, TABLE1, np.linspace(-1.0, 4.0, len(TABLE1)), every=5)
+    left, right = fig.axes[0], fig.axes[2]  # (their colour bars between)
+    labels = [text.get_text() for text in left.texts]
+    assert labels == [f"{SYMBOLS[name]} = {value:g}" for value in (150, 275, 400) for name in ("L_b", "L_a")]
+    assert left.get_legend() is None and len(fig.legends) == 1  # below the maps, over no pose
+    edges = [line for line in left.get_lines() if line.get_label().startswith("edge")]
+    assert len(edges) == 1 and np.size(edges[0].get_xdata()) == 4 * len(lines)
+    assert "a surface in" in fig._suptitle.get_text()
+    check(fig)
+
+
 def test_forward_model_figures():
     poses = pose_arrays(TABLE1)
     convergence = pd.DataFrame({"pose_error_mm": [1e-1, 1e-5, 1e-11], "cantilever_error_mm": [2e-1, 2e-5, 3e-11]},

@@ -167,6 +167,15 @@ def workspace_maps(grid, poses, hull, *, limit):
     return fig
 
 
+def _label_line_end(ax, x, z, text, *, distance=9.0):
+    """``text`` beyond the last point of the line (x, z), along its last segment, ``distance`` points away."""
+    step = np.array([x[-1] - x[-2], z[-1] - z[-2]])
+    step = step / np.hypot(*step)
+    ax.annotate(text, (x[-1], z[-1]), xytext=tuple(distance * step), textcoords="offset points", fontsize=8,
+                ha="center" if abs(step[0]) < 0.4 else ("left" if step[0] > 0 else "right"),
+                va="center" if abs(step[1]) < 0.4 else ("bottom" if step[1] > 0 else "top"))
+
+
 def reachable_maps(surface, poses, off_surface_deg, *, every=5):
     """β over the reachable (x_M, z_M), and how far the measured poses lie off that surface along β (notebook 05b).
 
@@ -187,21 +196,23 @@ def reachable_maps(surface, poses, off_surface_deg, *, every=5):
     """
     beta_deg = np.degrees(surface["beta"])
     beta = SYMBOLS["beta"]
+    x_M, z_M = surface["x_M"], surface["z_M"]
     norm = plt.Normalize(beta_deg.min(), beta_deg.max())
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.5, 4.9))
-    mesh = ax.pcolormesh(surface["x_M"], surface["z_M"], beta_deg, shading="gouraud", cmap="viridis", norm=norm)
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11.5, 5.6))
+    mesh = ax.pcolormesh(x_M, z_M, beta_deg, shading="gouraud", cmap="viridis", norm=norm)
     for i in range(0, beta_deg.shape[0], every):  # lines of constant L_b (columns, solid) and L_a (rows, dashed)
-        ax.plot(surface["x_M"][:, i], surface["z_M"][:, i], color="white", lw=0.7, alpha=0.8)
-        ax.plot(surface["x_M"][i, :], surface["z_M"][i, :], color="white", lw=0.7, alpha=0.8, ls="--")
+        ax.plot(x_M[:, i], z_M[:, i], color="white", lw=0.7, alpha=0.8)
+        ax.plot(x_M[i, :], z_M[i, :], color="white", lw=0.7, alpha=0.8, ls="--")
+        for name, line_x, line_z, value in (("L_b", x_M[::-1, i], z_M[::-1, i], surface["L_b"][0, i]),
+                                            ("L_a", x_M[i, :], z_M[i, :], surface["L_a"][i, 0])):
+            _label_line_end(ax, line_x, line_z, f"{SYMBOLS[name]} = {value:g}")  # L_b at the L_a-min end, ...
     ax.scatter(poses.x_M, poses.z_M, c=poses.beta_deg, cmap="viridis", norm=norm, edgecolors="black", s=40, zorder=3,
-               label=f"Table 1, measured\n(colour: measured {beta})")
-    ax.plot([], [], color="0.3", lw=0.7, label=f"{SYMBOLS['L_b']} = const (white)")
-    ax.plot([], [], color="0.3", lw=0.7, ls="--", label=f"{SYMBOLS['L_a']} = const (white)")
-    fig.colorbar(mesh, ax=ax, label=axis_label("beta", "deg"))
-    ax.set_title(f"{beta} over the reachable ({SYMBOLS['x_M']}, {SYMBOLS['z_M']})", fontsize=11)
-    ax.legend(loc="lower right", fontsize=8, frameon=True, framealpha=0.9, edgecolor="none")  # outside the surface
-    ax2.pcolormesh(surface["x_M"], surface["z_M"], np.zeros_like(beta_deg), cmap="Greys", vmin=-2, vmax=8,
-                   shading="gouraud")
+               label=f"Table 1, measured (colour: measured {beta})")
+    ax.plot([], [], color="0.3", lw=0.7, label=f"{SYMBOLS['L_b']} = const, mm (white, solid)")
+    ax.plot([], [], color="0.3", lw=0.7, ls="--", label=f"{SYMBOLS['L_a']} = const, mm (white, dashed)")
+    fig.colorbar(mesh, ax=ax, label=f"model {axis_label('beta', 'deg')}", shrink=0.85)
+    ax.set_title(f"the model's {beta} over the reachable ({SYMBOLS['x_M']}, {SYMBOLS['z_M']})", fontsize=11)
+    ax2.pcolormesh(x_M, z_M, np.zeros_like(beta_deg), cmap="Greys", vmin=-2, vmax=8, shading="gouraud")
     off = np.asarray(off_surface_deg, dtype=float)
     largest = np.abs(off).max()
     points = ax2.scatter(poses.x_M, poses.z_M, c=off, cmap="RdBu_r", vmin=-largest, vmax=largest, edgecolors="black",
@@ -209,9 +220,20 @@ def reachable_maps(surface, poses, off_surface_deg, *, every=5):
     for x, z, value in zip(poses.x_M, poses.z_M, off):
         ax2.annotate(f"{value:+.1f}°".replace("-", "\u2212"), (x, z), xytext=(6, 4), textcoords="offset points",
                      fontsize=8)
-    fig.colorbar(points, ax=ax2, label=f"measured {beta} − model {beta} at the measured position (deg)")
+    fig.colorbar(points, ax=ax2, label=f"measured {beta} − model {beta} at the measured position (deg)", shrink=0.85)
     ax2.set_title("how far off the surface the measured poses lie, along " + beta, fontsize=11)
+    edge = np.r_[np.column_stack([x_M[:, 0], z_M[:, 0]]), np.column_stack([x_M[-1, :], z_M[-1, :]]),
+                 np.column_stack([x_M[::-1, -1], z_M[::-1, -1]]), np.column_stack([x_M[0, ::-1], z_M[0, ::-1]])]
+    margin = 0.12 * max(np.ptp(x_M), np.ptp(z_M))  # room for the lines' labels outside the surface
     for axis in (ax, ax2):
-        axis.set(xlabel=axis_label("x_M", "mm"), ylabel=axis_label("z_M", "mm"), aspect="equal")
-    fig.tight_layout()
+        axis.plot(edge[:, 0], edge[:, 1], color="0.25", lw=0.9, label=f"edge: {SYMBOLS['L_a']}, {SYMBOLS['L_b']} = "
+                  f"{surface['L_a'].min():g} or {surface['L_a'].max():g} mm")  # smooth, over the mesh's steps
+        axis.set(xlabel=axis_label("x_M", "mm"), ylabel=axis_label("z_M", "mm"), aspect="equal",
+                 xlim=(x_M.min() - margin, x_M.max() + margin), ylim=(z_M.min() - 0.3 * margin, z_M.max() + margin))
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncols=2, fontsize=8.5)  # below the maps: no pose covered
+    fig.suptitle(f"The equilibrium model's reachable poses, {SYMBOLS['L_a']} and {SYMBOLS['L_b']} from "
+                 f"{surface['L_a'].min():g} to {surface['L_a'].max():g} mm: a surface in ({SYMBOLS['x_M']}, "
+                 f"{SYMBOLS['z_M']}, {beta}), and Table 1 against it", fontsize=12)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
     return fig
