@@ -174,8 +174,11 @@ def test_backbone_figures():
     measured = platform_points(x_M, z_M, np.radians(TABLE1["beta_deg"].to_numpy()), PAPER_L_D)
     fig = backbone.figure4a(TABLE1, backbone_arc(x_M, z_M, PAPER_L_D), measured, L_d=PAPER_L_D, colors=SERIES_COLORS)
     assert len(fig.axes) == 1 + TABLE1["series"].nunique()
+    assert any("(midpoint of CD)" in text.get_text() for text in fig.legends[0].get_texts())  # M' defined
     check(fig)
-    check(backbone.theta_vs_beta(theta_vs_beta(TABLE1, L_d=PAPER_L_D), colors=SERIES_COLORS))
+    fig = backbone.theta_vs_beta(theta_vs_beta(TABLE1, L_d=PAPER_L_D), colors=SERIES_COLORS)
+    assert fig._suptitle is not None
+    check(fig)
 
 
 def test_figure6_figures():
@@ -266,7 +269,9 @@ def test_forward_model_figures():
     check(forward.convergence_figure(convergence, default_nodes=21, alpha=5.0))
     sweep = pd.DataFrame({"position_rms_mm": [5.7, 2.6, 7.4], "beta_rms_deg": [0.56, 0.55, 0.53]},
                          index=[0.0, 20.0, 40.0])
-    check(forward.residual_causes_figure(sweep, sweep.set_axis([200.0, 210.0, 220.0]), L_d=PAPER_L_D))
+    fig = forward.residual_causes_figure(sweep, sweep.set_axis([200.0, 210.0, 220.0]), L_d=PAPER_L_D)
+    assert fig._suptitle is not None
+    check(fig)
     model = forward_kinematics(poses.L_a, poses.L_b, L_d=PAPER_L_D, shapes=True)
     measured = platform_points(poses.x_M, poses.z_M, poses.beta, PAPER_L_D)
     check(robot.shapes_by_series(model, TABLE1, measured, L_d=PAPER_L_D, colors=SERIES_COLORS))
@@ -298,8 +303,12 @@ def test_paper_model_figures():
     for quantity, unit in (("dpos", "mm"), ("dbeta", "deg")):
         for left, right, _, _ in paper_model.COMPARISONS:
             comparison[f"{quantity}_{left}_{right}_{unit}"] = [1.0, 2.0]
-    check(paper_model.paper_vs_equilibrium_figure(comparison, [True, False]))
-    check(prbm.figure3())
+    fig = paper_model.paper_vs_equilibrium_figure(comparison, [True, False])
+    assert fig._suptitle is not None  # a title that says what the bars compare
+    check(fig)
+    fig = prbm.figure3()
+    assert all(words in fig.axes[0].get_title() for words in ("links", "lower pairs", "mobility"))  # n, P_L, D_f
+    check(fig)
 
 
 def test_morphing_figures(tmp_path):

@@ -32,7 +32,7 @@ def _bases(ax, L_d, *, labels):
     if labels:
         for name, z, va in (("C", 0.0, "top"), ("D", -L_d, "bottom")):  # right of the bar, clear of the arcs
             ax.annotate(name, (0, z), xytext=(5, 0), textcoords="offset points", fontsize=9, va=va)
-        ax.annotate("M'", (0, -L_d / 2), xytext=(-5, 5), textcoords="offset points", ha="right", fontsize=9)
+        ax.annotate("$M'$", (0, -L_d / 2), xytext=(-5, 5), textcoords="offset points", ha="right", fontsize=9)
 
 
 def figure4a(poses, arc, measured, *, L_d, colors):
@@ -74,7 +74,7 @@ def figure4a(poses, arc, measured, *, L_d, colors):
         ax.set_ylabel(axis_label("z", "mm"))
     handles = [
         plt.Line2D([], [], color="0.45", lw=2.6, alpha=0.45, label="platform AB, reconstructed from Table 1"),
-        plt.Line2D([], [], color="0.45", lw=1.5, label="virtual backbone arc M'M"),
+        plt.Line2D([], [], color="0.45", lw=1.5, label="virtual backbone arc from $M'$ (midpoint of CD) to M"),
         plt.Line2D([], [], ls="", marker="o", ms=4.5, mfc="white", mec="0.45", mew=1.3,
                    label=f"M = ({SYMBOLS['x_M']}, {SYMBOLS['z_M']}), measured"),
         plt.Line2D([], [], color="k", lw=3, label=f"panel bases C–D at {SYMBOLS['x']} = 0"),
@@ -116,5 +116,7 @@ def theta_vs_beta(angles, *, colors):
     ax_diff.set_title(SYMBOLS["beta-theta"], fontsize=10)
     ax_diff.set_ylim(bottom=0)
     ax_diff.legend(fontsize=8, loc="lower right")
+    fig.suptitle(f"Table 1's measured tip angle {beta} and the virtual backbone arc's end angle {theta}, against "
+                 f"{SYMBOLS['delta_L']}", fontsize=11)
     fig.tight_layout()
     return fig

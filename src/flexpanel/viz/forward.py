@@ -44,7 +44,8 @@ def convergence_figure(convergence, *, default_nodes, alpha, floor=ROUND_OFF_FLO
     ax.plot(convergence.index, log10_values(convergence.pose_error_mm, floor, _LOG_STEP), "o-",
             color=SERIES_COLORS[0], label="platform position, 15 Table 1 poses (max)")
     ax.plot(convergence.index, log10_values(convergence.cantilever_error_mm, floor, _LOG_STEP), "s--",
-            color=SERIES_COLORS[1], label=f"cantilever tip, {SYMBOLS['alpha']} = {alpha:g}, against Bisshopp–Drucker")
+            color=SERIES_COLORS[1],
+            label=f"cantilever tip, load {SYMBOLS['alpha']} = $PL^2/EI$ = {alpha:g}, against Bisshopp–Drucker")
     low, high = np.log10(floor) - 1, 0
     ax.axhspan(low, np.log10(floor), color="0.9", lw=0)
     ax.annotate(f"below {power(floor)} mm, drawn on the line: there the last digits vary by machine", (1, np.log10(floor)),
@@ -90,5 +91,7 @@ def residual_causes_figure(by_straight, by_width, *, L_d):
                    textcoords="offset points", color="0.35", fontsize=9, va="top")
     right.set_xlabel("effective platform width " + axis_label("L_d'", "mm"))
     right.set_title("attachment width", fontsize=10)
+    fig.suptitle("Two simple causes of the forward model's error against Table 1: a straight length at the rollers, "
+                 "an effective platform width", fontsize=11)
     fig.tight_layout()
     return fig

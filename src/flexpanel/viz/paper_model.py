@@ -38,11 +38,12 @@ def tip_slope_figure(sweeps, *, L_d):
             ax.plot(log10_values(np.asarray(forces) * L_d**2), values, style, color=color, lw=width, label=label)
     decades = [np.floor(log10_values(min(np.min(s[1]) for s in sweeps) * L_d**2)),
                np.ceil(log10_values(max(np.max(s[1]) for s in sweeps) * L_d**2))]
-    names = (r"normal gap $(A - B)\cdot n - L_d$ (mm)", rf"{SYMBOLS['L_d']} × moment residual")
+    names = (r"normal gap $(A - B)\cdot n - L_d$ (mm)" + "\n($n$: the unit normal of the panels' ends)",
+             rf"{SYMBOLS['L_d']} × moment residual")
     for ax, name in zip(axes, names):
         ax.axhline(0, color="0.5", lw=0.8)
         log10_ticks(ax, "x", *decades)  # a logarithmic axis, drawn as log10 on a linear one (.precision)
-        ax.set(xlabel=axis_label("F_x L_d^2/EI"), ylabel=name)
+        ax.set(xlabel=f"x force, scaled: {axis_label('F_x L_d^2/EI')} ({SYMBOLS['EI']}: bending stiffness)", ylabel=name)
     axes[0].legend(fontsize=8, loc="lower left")
     fig.suptitle("x-force model with both ends normal to AB: closure and moment balance cannot both hold", fontsize=10)
     fig.tight_layout()
@@ -84,5 +85,7 @@ def paper_vs_equilibrium_figure(comparison, solved):
     axes[1].set_ylabel(f"tip-angle difference {SYMBOLS['beta']} (deg)")
     axes[1].axhline(0, color="0.5", lw=0.8)
     axes[0].legend(fontsize=8, loc="upper left")
+    fig.suptitle("The paper's x-force model (Eq 4 completed), the equilibrium model and Table 1, pose by pose",
+                 fontsize=11)
     fig.tight_layout()
     return fig

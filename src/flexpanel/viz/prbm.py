@@ -91,8 +91,9 @@ def figure3(pairs=FIGURE3_PRBM):
     counts = count_links_and_pairs(pairs)
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
     draw_prbm(ax, pairs)
-    ax.set_title(f"Figure 3 as data: {SYMBOLS['n']} = {counts['n_links']}, {SYMBOLS['P_L']} = "
-                 f"{counts['n_lower_pairs']}, {SYMBOLS['D_f']} = {mechanism_mobility(pairs)}", fontsize=11)
+    ax.set_title(f"Figure 3 as data: {SYMBOLS['n']} = {counts['n_links']} links, {SYMBOLS['P_L']} = "
+                 f"{counts['n_lower_pairs']} lower pairs,\nso by Eq 11 the mobility {SYMBOLS['D_f']} = "
+                 f"{mechanism_mobility(pairs)}", fontsize=11)
     ax.set_xlim(-100, 290)
     ax.set_ylim(-290, 40)
     return fig
