@@ -91,6 +91,7 @@ def morphing_animation(path, line, L_d):
     (trail,) = ax.plot([], [], ".", color=SERIES_COLORS[1], ms=4)
     (target_point,) = ax.plot([], [], "x", color="k", ms=7)
     label = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", fontsize=10, family="monospace")
+    ax.set_title("closed-form IK on a straight path (×: target of M)", fontsize=9)
     fig.tight_layout()
 
     def update(i):
@@ -99,7 +100,7 @@ def morphing_animation(path, line, L_d):
         target_point.set_data([path.target_x_M[i]], [path.target_z_M[i]])
         beta = f"{np.degrees(reached.beta[i]):+6.1f}".replace("-", "\u2212")
         label.set_text(f"{SYMBOLS['L_a']} = {path.ik_L_a[i]:6.1f} mm  {SYMBOLS['L_b']} = {path.ik_L_b[i]:6.1f} mm\n"
-                       f"{SYMBOLS['beta']} = {beta}°  error {path.position_error[i]:4.2f} mm")
+                       f"{SYMBOLS['beta']} = {beta}°  M off × by {path.position_error[i]:4.2f} mm")
         return [*pose_artists, trail, target_point, label]
 
     return FuncAnimation(fig, update, frames=len(reached.x_M), blit=False), fig

@@ -225,7 +225,7 @@ def error_vs_k(k_grid, max_by_k, estimates, max_at_estimates, *, k_loo, limit, c
     inset.grid(False)
     ax.indicate_inset_zoom(inset, edgecolor="0.4")
     ax.set(xlabel=axis_label("k", "mm/rad"), ylabel="max |error| over 30 lengths (%)")
-    ax.set_title(f"maximum IK error against {SYMBOLS['k']}", fontsize=11)
+    ax.set_title(f"the simplified IK's largest |length error| on Table 1 against Eq 20's {SYMBOLS['k']}", fontsize=11)
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=7.5, loc="upper center", title="$k$ (mm/rad)", title_fontsize=8)
     fig.tight_layout()

@@ -54,7 +54,7 @@ def morphing_profiles(path, line, s, *, k):
     ax.set_title("actuator length profiles", fontsize=11)
     ax.legend(fontsize=8, loc="upper center")
     ax = axes[1, 0]
-    ax.plot(s, path.position_error, "o-", ms=3, color=SERIES_COLORS[1], label="position error |reached M − target M|")
+    ax.plot(s, path.position_error, "o-", ms=3, color=SERIES_COLORS[1], label="midpoint error |reached M − target M|")
     ax.plot(s, path.ik_L_a - path.exact_L_a, "--", color=SERIES_COLORS[0], label=f"IK − exact {SYMBOLS['L_a']}")
     ax.plot(s, path.ik_L_b - path.exact_L_b, "--", color=SERIES_COLORS[2], label=f"IK − exact {SYMBOLS['L_b']}")
     ax.axhline(0.0, color="0.5", lw=0.8)
