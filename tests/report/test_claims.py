@@ -16,7 +16,7 @@ from flexpanel.report import STATUSES, claims_table, reading
 from flexpanel.report.claims import EXTENSIONS
 from flexpanel.report.results import Results
 from flexpanel.studies.k_model import K_DATA_GROWTH
-from flexpanel.studies.model_ik import METHODS
+from flexpanel.studies.model_ik import METHODS, VERDICTS
 from flexpanel.studies.workspace import REGION_WHOLE, REGION_WHOLE_MODEL_K
 
 
@@ -115,13 +115,27 @@ def test_an_extension_is_never_counted_against_the_paper(fresh, table):
     def worse(summary):
         summary.loc[summary["region"] == REGION_WHOLE, "max_abs_error_pct"] = 3.0
 
-    def calibrated_worse(comparison):
-        comparison.loc[comparison["method"] == METHODS["ik_fit"], "max_abs_error_pct"] = 2.5
+    def calibrated_worse(paired):
+        paired.loc[paired["statistic"] == "rms difference", ["estimate", "low", "high", "verdict"]] = \
+            [0.4, 0.2, 0.6, VERDICTS["larger"]]
 
-    after = altered(fresh, {"ik_workspace_summary": worse, "ik_model_vs_simplified": calibrated_worse})
+    after = altered(fresh, {"ik_workspace_summary": worse, "ik_paired_comparison": calibrated_worse})
     assert (after.loc[list(EXTENSIONS), "status"] == "beyond the paper").all()
     assert "3.00 %" in after.loc["ik_under_2pct_workspace", "reason"]
-    assert "not below the simplified IK's" in after.loc["model_ik", "reason"]
+    assert "+0.400 points" in after.loc["model_ik", "reason"] and VERDICTS["larger"] in after.loc["model_ik", "reason"]
+
+
+def test_the_calibrated_ik_claim_follows_the_paired_comparison(fresh, table):
+    verdict = fresh["ik_paired_comparison"].set_index("statistic").loc["rms difference", "verdict"]
+    assert verdict in table.loc["model_ik", "reason"] and verdict in table.loc["model_ik", "reproduced"]
+    assert "one fitted parameter" not in table.loc["model_ik", "reason"]
+
+    def resolved(paired):
+        paired.loc[paired["statistic"] == "rms difference", ["estimate", "low", "high", "verdict"]] = \
+            [-0.3, -0.4, -0.2, VERDICTS["smaller"]]
+
+    after = altered(fresh, {"ik_paired_comparison": resolved})
+    assert VERDICTS["smaller"] in after.loc["model_ik", "reproduced"]
 
 
 def test_the_material_claim_needs_two_materials(fresh, table, monkeypatch):

@@ -382,19 +382,24 @@ def _end_force(results, criterion):
 
 def _model_ik(results, criterion):
     summary = results["ik_model_vs_simplified"].set_index("method")
-    simplified = float(summary.loc[METHODS["simplified"], "max_abs_error_pct"])
+    simplified = summary.loc[METHODS["simplified"]]
     calibrated = summary.loc[METHODS["ik_fit"]]
     idealised = float(summary.loc[METHODS["idealised"], "max_abs_error_pct"])
-    below = calibrated.max_abs_error_pct < simplified
+    paired = results["ik_paired_comparison"].set_index("statistic")
+    rms, largest = paired.loc["rms difference"], paired.loc["max difference"]
+    wins = paired.loc["poses where the first is better"]
     return Verdict(
-        f"Table 1, leave-one-out: exact IK on the model calibrated for the IK ({calibrated.parameters}) max "
-        f"{calibrated.max_abs_error_pct:.2f} %, rms {calibrated.rms_error_pct:.2f} %; simplified IK max "
-        f"{simplified:.2f} %; exact IK on the idealised model max {idealised:.2f} %",
+        f"Table 1, each pose predicted without itself (the parameters chosen and fitted without it): exact IK on the "
+        f"model calibrated for the IK max {calibrated.max_abs_error_pct:.2f} %, rms {calibrated.rms_error_pct:.3f} %; "
+        f"simplified IK max {simplified.max_abs_error_pct:.2f} %, rms {simplified.rms_error_pct:.3f} %; the rms "
+        f"difference {rms.estimate:+.3f} points, {rms.verdict}; exact IK on the idealised model max {idealised:.2f} %",
         "beyond the paper",
-        f"an extension: the calibrated exact IK's maximum is {'below' if below else 'not below'} the simplified IK's "
-        f"({calibrated.max_abs_error_pct - simplified:+.2f} points), with one fitted parameter against the closed "
-        "form's one (k); uncalibrated, the exact IK is worse than both",
-        f"{calibrated.max_abs_error_pct:.2f} % vs {simplified:.2f} %",
+        f"an extension, decided pose by pose: the calibrated exact IK's rms minus the simplified IK's is "
+        f"{rms.estimate:+.3f} points (95 % bootstrap interval over the poses {rms.low:+.3f} to {rms.high:+.3f}: "
+        f"{rms.verdict}), its max minus the simplified IK's {largest.estimate:+.2f} points ({largest.low:+.2f} to "
+        f"{largest.high:+.2f}: {largest.verdict}); it is better on {wins.estimate:.0f} of {wins.poses:.0f} poses; "
+        f"uncalibrated, the exact IK is worse than both",
+        f"rms {rms.estimate:+.3f} points ({rms.verdict})",
         "09")
 
 
