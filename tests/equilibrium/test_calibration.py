@@ -14,7 +14,8 @@ import pytest
 
 from flexpanel import PAPER_L_D, Geometry, calibrate, forward_kinematics, load_table1
 from flexpanel.data import pose_arrays
-from flexpanel.equilibrium.calibration import (ELASTIC_FRACTION, fit_bounds, geometry_ranges, identifiability,
+from flexpanel.equilibrium.geometry import GEOMETRY_PARAMETERS
+from flexpanel.equilibrium.calibration import (ELASTIC_FRACTION, PARAMETERS, fit_bounds, geometry_ranges, identifiability,
                                                ik_length_errors, linearised_leave_one_out, pose_errors)
 
 L_D = PAPER_L_D
@@ -83,7 +84,7 @@ def test_ik_length_objective_recovers_the_geometry_and_its_sensitivities_are_exa
     poses = made_poses(truth, noise=False)
     result = calibrate(poses, L_d=L_D, fit=("platform_width",), objective="ik_lengths", leave_one_out=False)
     assert result.parameters["platform_width"] == pytest.approx(222.0, abs=1e-4)
-    assert result.geometry == Geometry(**result.parameters) and result.geometry.platform_width == pytest.approx(222.0)
+    assert result.geometry == Geometry(**{k: result.parameters[k] for k in GEOMETRY_PARAMETERS}) and result.geometry.platform_width == pytest.approx(222.0)
     # Gauss-Newton dL/dg against central differences, at a geometry where the model misses the poses.
     geometry = Geometry(platform_width=218.0, base_clamp=5.0, platform_clamp=0.0, stiffness_ratio=1.0)
     noisy = made_poses(truth).iloc[:4]
@@ -219,7 +220,8 @@ def test_the_linearised_leave_one_out_is_close_to_the_refits():
 
 def test_scale_free_identifiability_uses_the_plausible_ranges_at_any_geometry():
     ranges = geometry_ranges()
-    assert list(ranges.index) == ["platform_width", "base_clamp", "platform_clamp", "stiffness_ratio"]
+    assert list(ranges.index[:4]) == list(GEOMETRY_PARAMETERS) and set(PARAMETERS) <= set(ranges.index)
+    ranges = ranges.loc[list(GEOMETRY_PARAMETERS)]
     assert (ranges["low"] <= ranges["nominal"]).all() and (ranges["nominal"] <= ranges["high"]).all()
     at_fit, _ = identifiability(TABLE1, L_d=L_D, geometry=Geometry(base_clamp=16.9))
     doubled, _ = identifiability(TABLE1, L_d=L_D, geometry=Geometry(base_clamp=16.9),

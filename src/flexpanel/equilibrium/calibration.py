@@ -39,6 +39,7 @@ from ..data import DATA_DIR, Poses, pose_arrays, read_table
 from .forward import forward_kinematics
 from .geometry import GEOMETRY_PARAMETERS, IDEALISED, Geometry, as_geometry
 from .numerical_ik import inverse_kinematics_numerical
+from .terms import NO_TERMS, TERM_PARAMETERS, Terms, model_target, observed
 
 __all__ = ["calibrate", "identifiability", "CalibrationResult", "PARAMETER_UNITS", "pose_errors", "ik_length_errors",
            "OBJECTIVES", "pose_error_summary", "checked_poses", "fit_bounds", "linearised_leave_one_out",
@@ -48,10 +49,17 @@ __all__ = ["calibrate", "identifiability", "CalibrationResult", "PARAMETER_UNITS
 #: of the lengths the model's numerical IK returns for the measured poses ("ik_lengths", Figure 6's measure).
 OBJECTIVES = ("pose", "ik_lengths")
 
+#: Every parameter a calibration can fit: the robot's geometry (:class:`flexpanel.Geometry`) and the
+#: measurement's terms (:class:`flexpanel.equilibrium.terms.Terms`).
+PARAMETERS = GEOMETRY_PARAMETERS + TERM_PARAMETERS
 #: Units of the parameters, for tables.
-PARAMETER_UNITS = {"platform_width": "mm", "base_clamp": "mm", "platform_clamp": "mm", "stiffness_ratio": ""}
-#: Typical sizes used to scale the Jacobian's columns (mm, mm, mm, 1) for the singular values.
-_TYPICAL = {"platform_width": 10.0, "base_clamp": 10.0, "platform_clamp": 10.0, "stiffness_ratio": 0.1}
+PARAMETER_UNITS = {"platform_width": "mm", "base_clamp": "mm", "platform_clamp": "mm", "stiffness_ratio": "",
+                   "frame_x": "mm", "frame_z": "mm", "frame_angle": "rad", "offset_a": "mm", "offset_b": "mm",
+                   "marker_normal": "mm", "marker_along": "mm"}
+#: Typical sizes of the parameters, the fit's scales (mm, or 1 for the ratio, rad for the angle).
+_TYPICAL = {"platform_width": 10.0, "base_clamp": 10.0, "platform_clamp": 10.0, "stiffness_ratio": 0.1,
+            "frame_x": 1.0, "frame_z": 1.0, "frame_angle": 0.01, "offset_a": 1.0, "offset_b": 1.0,
+            "marker_normal": 1.0, "marker_along": 1.0}
 
 
 @dataclass(frozen=True)
@@ -63,8 +71,11 @@ class CalibrationResult:
     geometry : Geometry
         The fitted geometry: the fitted parameters' values and the others' fixed values
         (``platform_width`` in mm, never None).
+    terms : Terms
+        The measurement's fitted terms (frame, actuator offsets, tracked point; zero unless
+        fitted or fixed: :mod:`flexpanel.equilibrium.terms`).
     parameters : dict
-        The same four values by name (``geometry.as_dict()``), for tables.
+        Every value by name (the geometry's four and the terms' seven), for tables.
     fitted : tuple of str
         The names of the fitted parameters.
     standard_errors : dict
@@ -104,6 +115,7 @@ class CalibrationResult:
     """
 
     geometry: Geometry
+    terms: Terms
     parameters: dict
     fitted: tuple
     standard_errors: dict
@@ -122,43 +134,61 @@ class CalibrationResult:
 
 
 def _geometry(values, fitted, fixed, L_d):
-    """The Geometry of the fitted ``values`` (in the order of ``fitted``) and the ``fixed`` ones (else idealised)."""
-    return Geometry(**{**IDEALISED.resolved(L_d).as_dict(), **fixed, **dict(zip(fitted, values))})
+    """The Geometry and Terms of the fitted ``values`` (in the order of ``fitted``) and the ``fixed`` ones (else idealised)."""
+    given = {**fixed, **dict(zip(fitted, values))}
+    geometry = Geometry(**{**IDEALISED.resolved(L_d).as_dict(), **{k: v for k, v in given.items()
+                                                                    if k in GEOMETRY_PARAMETERS}})
+    return geometry, Terms(**{k: v for k, v in given.items() if k in TERM_PARAMETERS})
 
 
-def pose_errors(poses, geometry, *, L_d, jacobian=False):
-    """The model at each pose's commanded lengths, minus the measured pose: (dx, dz, dbeta) in mm, mm, rad.
+def pose_errors(poses, geometry, *, L_d, jacobian=False, terms=NO_TERMS):
+    """The model at each pose's commanded lengths, as the tracker sees it, minus the measured pose (mm, mm, rad).
 
     ``poses``: a table as :func:`flexpanel.load_table1`, or its :func:`flexpanel.data.pose_arrays`;
-    ``geometry``: a :class:`flexpanel.Geometry` (None: the idealised robot).
+    ``geometry``: a :class:`flexpanel.Geometry` (None: the idealised robot); ``terms``: the
+    measurement's :class:`~flexpanel.equilibrium.terms.Terms` (default none).
 
     Returns
     -------
     (errors, forward) : (ndarray, shape (n, 3), ForwardResult)
+        The forward model's result in the robot's frame, at the commanded lengths plus the
+        actuator offsets.
     """
-    p = checked_poses(poses)
-    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, jacobian=jacobian, geometry=geometry)
-    if not np.all(forward.success):
-        raise ValueError(f"the forward model fails at the poses' lengths with geometry {geometry}: {forward.message}")
-    errors = np.stack([forward.x_M - p.x_M, forward.z_M - p.z_M, forward.beta - p.beta], axis=-1)
+    errors, forward, _ = _observed_errors(checked_poses(poses), geometry, terms, L_d, jacobian)
     return errors, forward
 
 
-def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
+def _observed_errors(p, geometry, terms, L_d, jacobian):
+    """(errors, forward, d errors / d (geometry, terms) of shape (n, 3, 11) or None)."""
+    forward = forward_kinematics(p.L_a + terms.offset_a, p.L_b + terms.offset_b, L_d=L_d, jacobian=jacobian,
+                                 geometry=geometry)
+    if not np.all(forward.success):
+        raise ValueError(f"the forward model fails at the poses' lengths with geometry {geometry}, terms {terms}: "
+                         f"{forward.message}")
+    pose, derivatives = observed(forward.x_M, forward.z_M, forward.beta, terms,
+                                 (forward.jacobian, forward.geometry_jacobian) if jacobian else None)
+    errors = pose - np.stack([p.x_M, p.z_M, p.beta], axis=-1)
+    full = None if derivatives is None else np.concatenate([derivatives[1], derivatives[2]], axis=-1)
+    return errors, forward, full
+
+
+def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, terms=NO_TERMS):
     """The model's numerical IK of each measured pose (full pose), minus the commanded lengths, in percent.
 
-    ``geometry``: a :class:`flexpanel.Geometry` (None: the idealised robot).
+    ``geometry``: a :class:`flexpanel.Geometry` (None: the idealised robot); ``terms``: the
+    measurement's :class:`~flexpanel.equilibrium.terms.Terms`: the measured pose is taken back
+    into the model's frame (:func:`flexpanel.equilibrium.terms.model_target`), inverted, and
+    the actuator offsets taken off the lengths.
 
     Returns
     -------
     errors : ndarray, shape (n, 2)
         100 (L_IK - L) / L for L_a and L_b.
-    d_errors : ndarray, shape (n, 2, 4), only with ``jacobian``
-        Their derivatives with respect to the geometry parameters (order
-        :data:`~flexpanel.equilibrium.forward.GEOMETRY_PARAMETERS`). The lengths L minimise
-        |W r|^2, r = pose(L, g) - target, so that G(L, g) = J_L^T W^2 r = 0 and
-        dL/dg = -(dG/dL)^-1 dG/dg (implicit functions), with
-        dG/dL = J_L^T W^2 J_L + sum_m (W^2 r)_m d^2 pose_m / dL^2 and
+    d_errors : ndarray, shape (n, 2, 11), only with ``jacobian``
+        Their derivatives with respect to the parameters (order :data:`PARAMETERS`). The
+        lengths L minimise |W r|^2, r = pose(L, g) - target(t), so that G = J_L^T W^2 r = 0
+        and dL/dg = -(dG/dL)^-1 dG/dg, dL/dt = (dG/dL)^-1 J_L^T W^2 (implicit functions),
+        with dG/dL = J_L^T W^2 J_L + sum_m (W^2 r)_m d^2 pose_m / dL^2 and
         dG/dg = J_L^T W^2 J_g + sum_m (W^2 r)_m d^2 pose_m / dL dg: the second derivatives by
         central differences (step :data:`_LENGTH_STEP`) of the model's exact Jacobians. (The
         first terms alone are Gauss-Newton's, exact only where the model reaches the pose: a
@@ -166,18 +196,22 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
     """
     p = checked_poses(poses)
     weights = _weights(weights, L_d)
-    ik = inverse_kinematics_numerical(p.x_M, p.z_M, p.beta, L_d=L_d, angle_weight=weights[2] / weights[0],
-                                      xtol=_IK_XTOL, ftol=_IK_FTOL, geometry=geometry)
+    target, d_target = model_target(p.x_M, p.z_M, p.beta, terms)
+    ik = inverse_kinematics_numerical(target[:, 0], target[:, 1], target[:, 2], L_d=L_d,
+                                      angle_weight=weights[2] / weights[0], xtol=_IK_XTOL, ftol=_IK_FTOL,
+                                      geometry=geometry)
     if not np.all(ik.success):
-        raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}: {ik.message}")
+        raise ValueError(f"the numerical IK fails for a measured pose with geometry {geometry}, terms {terms}: "
+                         f"{ik.message}")
     commanded = np.stack([p.L_a, p.L_b], axis=-1)
     lengths = np.stack([ik.L_a, ik.L_b], axis=-1)
-    errors = 100 * (lengths - commanded) / commanded
+    offsets = np.array([terms.offset_a, terms.offset_b])
+    errors = 100 * (lengths - offsets - commanded) / commanded
     if not jacobian:
         return errors
     forward = forward_kinematics(ik.L_a, ik.L_b, L_d=L_d, jacobian=True, initial=ik.forward, geometry=geometry)
     w2 = (weights**2)[None, :]
-    weighted = w2 * np.stack([forward.x_M - p.x_M, forward.z_M - p.z_M, forward.beta - p.beta], axis=-1)  # W^2 r
+    weighted = w2 * (np.stack([forward.x_M, forward.z_M, forward.beta], axis=-1) - target)  # W^2 r
     d_lengths_L = np.einsum("nmi,nm,nmj->nij", forward.jacobian, w2, forward.jacobian)  # J_L^T W^2 J_L
     d_lengths_g = np.einsum("nmi,nm,nmj->nij", forward.jacobian, w2, forward.geometry_jacobian)  # J_L^T W^2 J_g
     for k in range(2):  # the second-order terms, by central differences of the exact Jacobians along L_k
@@ -193,8 +227,12 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False):
         d2_g = (moved[0].geometry_jacobian - moved[1].geometry_jacobian) / (2 * _LENGTH_STEP)  # d J_g / d L_k
         d_lengths_L[:, :, k] += np.einsum("nm,nmi->ni", weighted, d2_L)
         d_lengths_g[:, k, :] += np.einsum("nm,nmj->nj", weighted, d2_g)
-    d_lengths = -np.linalg.solve(d_lengths_L, d_lengths_g)  # (n, 2, 4)
-    return errors, 100 * d_lengths / commanded[..., None]
+    d_geometry = -np.linalg.solve(d_lengths_L, d_lengths_g)  # (n, 2, 4)
+    to_target = np.linalg.solve(d_lengths_L, np.einsum("nmi,nm->nim", forward.jacobian, w2))  # dL/dt: (n, 2, 3)
+    d_terms = to_target @ d_target  # (n, 2, 7); the offsets come off the lengths:
+    d_terms[:, 0, TERM_PARAMETERS.index("offset_a")] -= 1.0
+    d_terms[:, 1, TERM_PARAMETERS.index("offset_b")] -= 1.0
+    return errors, 100 * np.concatenate([d_geometry, d_terms], axis=-1) / commanded[..., None]
 
 
 #: The IK inside :func:`ik_length_errors` converged to round-off (mm; fraction of the squared error),
@@ -221,19 +259,20 @@ def _fit(poses, fitted, fixed, start, weights, L_d, objective, bounds):
     Returns scipy's result with ``x``, ``fun``, ``jac`` and ``cost`` at the polished point and
     ``blocks``, the residuals and Jacobian per pose there.
     """
-    columns = [GEOMETRY_PARAMETERS.index(name) for name in fitted]
+    columns = [PARAMETERS.index(name) for name in fitted]
     cache = {}
 
     def evaluate(values):
         key = values.tobytes()
         if key not in cache:
             cache.clear()
-            geometry = _geometry(values, fitted, fixed, L_d)
+            geometry, terms = _geometry(values, fitted, fixed, L_d)
             if objective == "pose":
-                errors, forward = pose_errors(poses, geometry, L_d=L_d, jacobian=True)
-                residual, jacobian = errors * weights, forward.geometry_jacobian * weights[:, None]  # (n, 3, 4)
+                errors, _, full = _observed_errors(poses, geometry, terms, L_d, True)
+                residual, jacobian = errors * weights, full * weights[:, None]  # (n, 3, 11)
             else:
-                residual, jacobian = ik_length_errors(poses, geometry, L_d=L_d, weights=weights, jacobian=True)
+                residual, jacobian = ik_length_errors(poses, geometry, L_d=L_d, weights=weights, jacobian=True,
+                                                      terms=terms)
             cache[key] = (residual, jacobian[..., columns])
         residual, jacobian = cache[key]
         return residual.ravel(), jacobian.reshape(-1, len(fitted))
@@ -394,13 +433,13 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     choice("objective", objective, OBJECTIVES)
     flag("leave_one_out", leave_one_out)
     bounds = fit_bounds(fitted, fixed, arrays, L_d)
-    start_geometry = _geometry([], (), fixed, L_d)
-    start = _checked_start(start, fitted, start_geometry, bounds)
-    before, _ = pose_errors(arrays, start_geometry, L_d=L_d)
+    start_geometry, start_terms = _geometry([], (), fixed, L_d)
+    start = _checked_start(start, fitted, {**start_geometry.as_dict(), **start_terms.as_dict()}, bounds)
+    before, _ = pose_errors(arrays, None, L_d=L_d)  # the idealised robot, seen as it is
 
     solution = _fit(arrays, fitted, fixed, start, weights, L_d, objective, bounds)
-    geometry = _geometry(solution.x, fitted, fixed, L_d)
-    after, _ = pose_errors(arrays, geometry, L_d=L_d)
+    geometry, terms = _geometry(solution.x, fitted, fixed, L_d)
+    after, _ = pose_errors(arrays, geometry, L_d=L_d, terms=terms)
     statistics = _statistics(solution, fitted, bounds)
     rows = {"before": before, "after": after}
     loo, jackknife = None, None
@@ -410,7 +449,8 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
             others = _rows(arrays, np.arange(len(arrays.L_a)) != i)
             refit = _fit(others, fitted, fixed, solution.x, weights, L_d, objective, bounds)
             refits.append(dict(zip(fitted, refit.x)))
-            predicted[i] = pose_errors(_rows(arrays, [i]), _geometry(refit.x, fitted, fixed, L_d), L_d=L_d)[0][0]
+            refit_geometry, refit_terms = _geometry(refit.x, fitted, fixed, L_d)
+            predicted[i] = pose_errors(_rows(arrays, [i]), refit_geometry, L_d=L_d, terms=refit_terms)[0][0]
         loo = pd.concat([_frame(predicted), pd.DataFrame(refits)], axis=1)
         rows["leave-one-out"] = predicted
         jackknife = _jackknife(np.array([[r[name] for name in fitted] for r in refits]), fitted,
@@ -420,7 +460,8 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
         [f"the Jacobian has rank {statistics['rank']} in {len(fitted)} parameters: the poses cannot tell them apart"]
         if statistics["rank"] < len(fitted) else [])
     return CalibrationResult(
-        geometry=geometry, parameters=geometry.as_dict(), fitted=fitted, standard_errors=statistics["iid"],
+        geometry=geometry, terms=terms, parameters={**geometry.as_dict(), **terms.as_dict()}, fitted=fitted,
+        standard_errors=statistics["iid"],
         clustered_errors=statistics["clustered"], jackknife_errors=jackknife, correlation=statistics["correlation"],
         on_bound=statistics["on_bound"], rank=statistics["rank"], blocks=solution.blocks, residuals=residuals,
         summary=pose_error_summary(rows), loo=loo, cost=float(solution.cost),
@@ -484,17 +525,17 @@ def _rows(poses, which):
 
 def _checked_parameters(fit, fixed):
     if fit is None or isinstance(fit, str):
-        raise TypeError(f"fit must be a sequence of parameter names of {GEOMETRY_PARAMETERS}; got {fit!r}")
+        raise TypeError(f"fit must be a sequence of parameter names of {PARAMETERS}; got {fit!r}")
     fitted = tuple(fit)
     for name in fitted:
-        choice("fit", name, GEOMETRY_PARAMETERS)
+        choice("fit", name, PARAMETERS)
     if not fitted or len(set(fitted)) != len(fitted):
-        raise ValueError(f"fit must name one or more different parameters of {GEOMETRY_PARAMETERS}; got {fitted}")
+        raise ValueError(f"fit must name one or more different parameters of {PARAMETERS}; got {fitted}")
     if fixed is not None and not isinstance(fixed, dict):
         raise TypeError(f"fixed must be a dict of parameter values; got {type(fixed).__name__}")
     fixed = dict(fixed or {})
     for name, value in fixed.items():
-        choice("fixed", name, GEOMETRY_PARAMETERS)
+        choice("fixed", name, PARAMETERS)
         if name in fitted:
             raise ValueError(f"{name} is both fitted and fixed")
         fixed[name] = real_scalar(f"fixed[{name!r}]", value)
@@ -509,13 +550,17 @@ def fit_bounds(fitted, fixed, poses, L_d):
                                                    for name in ("base_clamp", "platform_clamp") if name not in fitted)
     if clamps and room <= 0:
         raise ValueError(f"the fixed clamps leave no elastic length in the shortest panel ({shortest:g} mm)")
+    offset = (1 - ELASTIC_FRACTION) * shortest / 2  # an actuator's offset keeps its panel an elastic length
     limits = {"platform_width": (1e-3 * L_d, np.inf), "stiffness_ratio": (1e-3, 1e3),
-              **{name: (0.0, room / len(clamps)) for name in clamps}}
+              **{name: (0.0, room / len(clamps)) for name in clamps},
+              "frame_x": (-L_d, L_d), "frame_z": (-L_d, L_d), "frame_angle": (-np.pi / 4, np.pi / 4),
+              "offset_a": (-offset, offset), "offset_b": (-offset, offset),
+              "marker_normal": (-L_d / 2, L_d / 2), "marker_along": (-L_d / 2, L_d / 2)}
     return np.array([limits[name] for name in fitted]).T
 
 
-def _checked_start(start, fitted, start_geometry, bounds):
-    """The start of the fitted parameters (the idealised values where not given), each within the fit's bounds."""
+def _checked_start(start, fitted, defaults, bounds):
+    """The start of the fitted parameters (``defaults`` where not given), each within the fit's bounds."""
     if start is not None and not isinstance(start, dict):
         raise TypeError(f"start must be a dict of parameter values; got {type(start).__name__}")
     given = {}
@@ -523,7 +568,7 @@ def _checked_start(start, fitted, start_geometry, bounds):
         if name not in fitted:
             raise ValueError(f"start names {name!r}, which is not fitted (fit = {fitted})")
         given[name] = real_scalar(f"start[{name!r}]", value)
-    values = {**start_geometry.as_dict(), **given}
+    values = {**defaults, **given}
     for name, (low, high) in zip(fitted, bounds.T):
         if name in given and not low <= given[name] <= high:
             raise ValueError(f"start[{name!r}] = {given[name]!r} lies outside the fit's bounds [{low:g}, {high:g}]")
@@ -597,7 +642,7 @@ def linearised_leave_one_out(result):
 
 
 def geometry_ranges(path=None):
-    """The geometry parameters' nominal values and plausible ranges (``data/geometry_ranges.csv``), indexed by name.
+    """Every parameter's nominal value and plausible range (``data/geometry_ranges.csv``: the geometry and the terms).
 
     >>> geometry_ranges().loc["stiffness_ratio", ["nominal", "low", "high"]].tolist()
     [1.0, 0.5, 2.0]
@@ -606,7 +651,7 @@ def geometry_ranges(path=None):
     numbers = read_table(path, ["nominal", "low", "high"])
     text = pd.read_csv(path, dtype=str, keep_default_na=False)
     table = pd.concat([text[["name", "unit", "basis"]], numbers], axis=1).set_index("name")
-    unknown = sorted(set(GEOMETRY_PARAMETERS) - set(table.index))
+    unknown = sorted(set(PARAMETERS) - set(table.index))
     if unknown:
         raise ValueError(f"{path}: no row for {unknown}")
     bad = table.index[~((table["low"] <= table["nominal"]) & (table["nominal"] <= table["high"]))]
@@ -640,7 +685,7 @@ def identifiability(poses, *, L_d, geometry=None, weights=None, scales=None):
     weights = _weights(weights, L_d)
     if scales is None:
         ranges = geometry_ranges()
-        scales = (ranges["high"] - ranges["low"]).loc[list(GEOMETRY_PARAMETERS)].to_numpy()
+        scales = (ranges["high"] - ranges["low"]).loc[list(GEOMETRY_PARAMETERS)].to_numpy(dtype=float)
     scales = real_array("scales", scales)
     if scales.shape != (len(GEOMETRY_PARAMETERS),) or not np.all(scales > 0):
         raise ValueError(f"scales must be {len(GEOMETRY_PARAMETERS)} positive numbers, one per parameter of "

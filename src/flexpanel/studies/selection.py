@@ -38,6 +38,7 @@ import pandas as pd
 from ..equilibrium.calibration import (calibrate, geometry_ranges, ik_length_errors,
                                        linearised_leave_one_out, pose_errors)
 from ..equilibrium.geometry import IDEALISED
+from ..equilibrium.terms import NO_TERMS
 from ..formatting import on_bound
 
 __all__ = ["CANDIDATES", "MAX_CORRELATION", "MAX_RELATIVE_SE", "PARSIMONY", "NOTHING", "candidate_fits",
@@ -196,7 +197,7 @@ class NestedLeaveOneOut:
     folds : pandas.DataFrame
         One row per pose left out (its position ``fold``, ``L_a``, ``L_b``): ``chosen`` (the
         set the rule chose without it, "+"-joined, "none" for the idealised model), the
-        chosen fit's parameters (one column per geometry parameter) and the pose predicted
+        chosen fit's parameters (one column per parameter, the terms' included) and the pose predicted
         by it: the exact IK's percent errors ``error_a_pct``, ``error_b_pct`` and the forward
         model's pose errors ``dx_mm``, ``dz_mm``, ``dbeta_deg``.
     """
@@ -213,6 +214,14 @@ class NestedLeaveOneOut:
     def pose_errors(self):
         """(n, 3) pose errors (mm, mm, rad), each pose predicted without itself."""
         return np.column_stack([self.folds["dx_mm"], self.folds["dz_mm"], np.radians(self.folds["dbeta_deg"])])
+
+
+def _model(fits, chosen, L_d):
+    """(geometry, terms) of the chosen fit, or of the idealised model when nothing is chosen."""
+    if not chosen:
+        return IDEALISED.resolved(L_d), NO_TERMS
+    result = fits["+".join(chosen)]
+    return result.geometry, result.terms
 
 
 def nested_leave_one_out(poses, *, L_d, objective, candidates=CANDIDATES, starts=None):
@@ -238,16 +247,16 @@ def nested_leave_one_out(poses, *, L_d, objective, candidates=CANDIDATES, starts
         table, fits = candidate_fits(others, L_d=L_d, objective=objective, candidates=candidates, starts=starts)
         held_out = poses.iloc[[i]]
         chosen, without = select_fit(table), select_fit(table, "identified")
-        geometry = fits["+".join(chosen)].geometry if chosen else IDEALISED.resolved(L_d)
-        ik = ik_length_errors(held_out, geometry, L_d=L_d)[0]
-        pose = pose_errors(held_out, geometry, L_d=L_d)[0][0]
-        if without != chosen:
-            other = fits["+".join(without)].geometry if without else IDEALISED.resolved(L_d)
-            ik_without = ik_length_errors(held_out, other, L_d=L_d)[0]
-        else:
+        geometry, terms = _model(fits, chosen, L_d)
+        ik = ik_length_errors(held_out, geometry, L_d=L_d, terms=terms)[0]
+        pose = pose_errors(held_out, geometry, L_d=L_d, terms=terms)[0][0]
+        if without == chosen:
             ik_without = ik
+        else:
+            other_geometry, other_terms = _model(fits, without, L_d)
+            ik_without = ik_length_errors(held_out, other_geometry, L_d=L_d, terms=other_terms)[0]
         rows.append({"fold": i, "L_a": float(held_out["L_a"].iloc[0]), "L_b": float(held_out["L_b"].iloc[0]),
-                     "chosen": "+".join(chosen) or "none", **geometry.as_dict(),
+                     "chosen": "+".join(chosen) or "none", **geometry.as_dict(), **terms.as_dict(),
                      "error_a_pct": ik[0], "error_b_pct": ik[1], "dx_mm": pose[0], "dz_mm": pose[1],
                      "dbeta_deg": float(np.degrees(pose[2])), "chosen_without_ranges": "+".join(without) or "none",
                      "error_a_pct_without_ranges": ik_without[0], "error_b_pct_without_ranges": ik_without[1]})
