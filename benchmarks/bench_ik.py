@@ -38,7 +38,8 @@ from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinema
 from flexpanel import inverse_kinematics_numerical, load_table1
 from flexpanel.data import pose_arrays
 from flexpanel.report.recorded import read_recorded
-from flexpanel.studies.model_ik import closed_form_k_beta, fit_k_beta
+from flexpanel.backbone.ik import closed_form_k_beta
+from flexpanel.backbone.k import fit_k_beta
 from flexpanel.studies.realtime import BENCHMARK_TARGETS as TARGETS
 from flexpanel.studies.realtime import FORWARD_SOLVE_TARGETS, closed_form_vs_numerical, midpoint_line, model_grid
 from flexpanel.studies.realtime import model_trajectory, sample_poses, solve_path

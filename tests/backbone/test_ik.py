@@ -1,4 +1,4 @@
-"""fit_k and its alternatives, and inverse_kinematics, against independent computations."""
+"""fit_k and its alternatives, inverse_kinematics and its k(beta) variant, against independent computations."""
 
 import math
 
@@ -7,7 +7,9 @@ import pytest
 
 from flexpanel import PAPER_L_D, constant_curvature_pose, fit_k, inverse_kinematics, load_table1
 from flexpanel.backbone.printed import centre_offset_eq13, end_angle_eq16, radius_eq14_corrected
-from flexpanel.backbone.k import fit_k_reversed, fit_k_with_intercept, k_mean_ratio, k_standard_error, leave_one_out_k
+from flexpanel.backbone.ik import closed_form_k_beta
+from flexpanel.backbone.k import fit_k_beta, fit_k_reversed, fit_k_with_intercept, k_mean_ratio, k_standard_error, \
+    leave_one_out_k
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
@@ -245,3 +247,17 @@ def test_chunks_broadcasting_and_errors_in_a_late_chunk(monkeypatch):
 def test_quarter_circle_edge_is_accepted_in_arrays():
     L_a, _ = inverse_kinematics(np.array([100.0, 200.0]), np.array([-L_D / 2 - 100.0, -150.0]), 0.0, k=K, L_d=L_D)
     assert L_a[0] == pytest.approx(100.0 * math.pi / 2, rel=1e-15)
+
+
+def test_closed_form_with_constant_k_is_the_simplified_ik():
+    x_M, z_M, beta = TABLE1.x_M.to_numpy(), TABLE1.z_M.to_numpy(), np.radians(TABLE1.beta_deg.to_numpy())
+    a, b = closed_form_k_beta(x_M, z_M, beta, k0=209.4, k2=0.0, L_d=L_D)
+    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=209.4, L_d=L_D)
+    np.testing.assert_allclose(a, L_a, rtol=1e-13)
+    np.testing.assert_allclose(b, L_b, rtol=1e-13)
+
+
+def test_fit_k_beta_recovers_a_quadratic_k():
+    beta = np.linspace(0.2, 1.2, 8)
+    k0, k2 = fit_k_beta((210.0 + 5.0 * beta**2) * beta, beta)
+    assert (k0, k2) == pytest.approx((210.0, 5.0), rel=1e-10)

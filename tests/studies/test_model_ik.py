@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from flexpanel import PAPER_L_D, Geometry, calibrate, forward_kinematics, inverse_kinematics, load_table1
+from flexpanel import PAPER_L_D, Geometry, calibrate, forward_kinematics, load_table1
 from flexpanel.backbone.ik import leave_one_out_errors
 from flexpanel.studies import model_ik, selection
 
@@ -66,20 +66,6 @@ def test_each_fold_chooses_and_fits_without_its_pose():
     assert fold["chosen"] == "+".join(selection.select_fit(table))
     alone = calibrate(others, L_d=L_D, fit=tuple(fold["chosen"].split("+")), leave_one_out=False)
     assert fold[fold["chosen"]] == pytest.approx(alone.parameters[fold["chosen"]], abs=1e-8)
-
-
-def test_closed_form_with_constant_k_is_the_simplified_ik():
-    x_M, z_M, beta = TABLE1.x_M.to_numpy(), TABLE1.z_M.to_numpy(), np.radians(TABLE1.beta_deg.to_numpy())
-    a, b = model_ik.closed_form_k_beta(x_M, z_M, beta, k0=209.4, k2=0.0, L_d=L_D)
-    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=209.4, L_d=L_D)
-    np.testing.assert_allclose(a, L_a, rtol=1e-13)
-    np.testing.assert_allclose(b, L_b, rtol=1e-13)
-
-
-def test_fit_k_beta_recovers_a_quadratic_k():
-    beta = np.linspace(0.2, 1.2, 8)
-    k0, k2 = model_ik.fit_k_beta((210.0 + 5.0 * beta**2) * beta, beta)
-    assert (k0, k2) == pytest.approx((210.0, 5.0), rel=1e-10)
 
 
 def test_the_simplified_row_is_notebook_04s_leave_one_out(study):

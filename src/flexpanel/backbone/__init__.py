@@ -4,8 +4,9 @@
   form), its inverse, the constant-curvature pose and the platform's end points;
 - :mod:`.printed`: Eqs 12-18 exactly as printed, to show which of them reproduce the tables;
 - :mod:`.tables`: Table 1's ratio column and Tables 2-6, recomputed cell by cell;
-- :mod:`.k`: the constant k of Eq 20 and its estimators;
-- :mod:`.ik`: the simplified inverse kinematics (Eqs 19-22) and its errors (Figure 6).
+- :mod:`.k`: the constant k of Eq 20 and its estimators, and k(beta) = k0 + k2 beta^2 fitted;
+- :mod:`.ik`: the simplified inverse kinematics (Eqs 19-22), with a constant k or with k(beta), and its
+  errors (Figure 6).
 
 May import: :mod:`flexpanel._checks`, :mod:`flexpanel.data`.
 """

@@ -12,6 +12,10 @@ determine L_m, and then Equation (22) and Equation (23)") and the sentence "From
 Equations (20) and (21), we can now solve" are each one off: L_m from the pose is
 Eq 18, the relations are Eqs 19-20 and the solution is Eqs 21-22, as numbered in
 the displayed equations. This module uses the displayed numbers.
+
+:func:`closed_form_k_beta` is the same closed form with k growing with the bend,
+k(beta) = k0 + k2 beta^2 (:func:`flexpanel.backbone.k.fit_k_beta`), as the
+equilibrium model shows it (notebooks 03 and 09).
 """
 
 from __future__ import annotations
@@ -28,8 +32,8 @@ from ..data import pose_arrays
 from .arc import arc_length_from_tangent, backbone_arc, half_angle_tangent
 from .k import fit_k, leave_one_out_k
 
-__all__ = ["inverse_kinematics", "OutsideCalibration", "ik_percent_errors", "ik_error_parts", "ik_errors", "leave_one_out_errors",
-           "max_error_vs_k"]
+__all__ = ["inverse_kinematics", "closed_form_k_beta", "OutsideCalibration", "ik_percent_errors", "ik_error_parts",
+           "ik_errors", "leave_one_out_errors", "max_error_vs_k"]
 
 
 class OutsideCalibration(UserWarning):
@@ -119,6 +123,23 @@ def inverse_kinematics(x_M, z_M, beta, *, k, L_d, fitted_on=None):
     if fitted_on is not None:
         _warn_outside(lengths, fitted_on)
     return lengths
+
+
+def closed_form_k_beta(x_M, z_M, beta, *, k0, k2, L_d):
+    """Eqs 18-22 with k(beta) = k0 + k2 beta^2 in Eq 20: the simplified IK plus one cubic term.
+
+    L_a - L_b = (k0 + k2 beta^2) beta, so the lengths are those of
+    :func:`inverse_kinematics` with k = k0, moved apart by k2 beta^3 / 2 each
+    (its fast path for Python floats is kept: a few float operations more).
+    :func:`flexpanel.backbone.k.fit_k_beta` fits k0 and k2.
+
+    >>> a, b = closed_form_k_beta(174.06, -120.79, 0.2335, k0=209.7, k2=2.8, L_d=210.0)
+    >>> print(f"{a:.2f} {b:.2f}")
+    199.51 150.51
+    """
+    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k0, L_d=L_d)  # Eqs 18-22 with k0; raises on bad input
+    cubic = k2 * beta**3 / 2  # the rest of Eq 20 with k(beta), halved
+    return L_a + cubic, L_b - cubic
 
 
 def _warn_outside(lengths, fitted_on):

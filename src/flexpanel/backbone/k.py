@@ -4,7 +4,8 @@ Eq 20 is the paper's second approximation: the panel length difference is
 proportional to the tip angle. The paper does not print k; here it is fitted by
 least squares through the origin (:func:`fit_k`, the estimator used everywhere in
 this project) and compared with the estimators a reader might use instead, and with
-the constant-curvature value k = L_d (:func:`flexpanel.constant_curvature_pose`).
+the constant-curvature value k = L_d (:func:`flexpanel.constant_curvature_pose`). :func:`fit_k_beta` fits
+the growth of k with the bend that the equilibrium model shows, k(beta) = k0 + k2 beta^2 (notebooks 03, 09).
 
 k is in length per radian (mm/rad); the paper's Table 1 ratio column is mm/deg.
 """
@@ -23,6 +24,7 @@ __all__ = [
     "k_mean_ratio",
     "fit_k_with_intercept",
     "fit_k_reversed",
+    "fit_k_beta",
     "leave_one_out_k",
     "calibrate_k",
     "k_estimates",
@@ -187,6 +189,19 @@ def fit_k_reversed(delta_L, beta):
     if cross == 0:
         raise ValueError("sum(delta_L * beta) is zero: the reversed fit is undetermined")
     return _in_range("k", np.dot(delta_L, delta_L) / cross, factor)
+
+
+def fit_k_beta(delta_L, beta):
+    """(k0, k2) of L_a - L_b = (k0 + k2 beta^2) beta by least squares: Eq 20 with the growth of k that the model shows.
+
+    >>> k0, k2 = fit_k_beta([50.0, 100.0, 150.0], [0.2381, 0.4755, 0.7104])
+    >>> print(f"{k0:.1f} {k2:.1f}")
+    209.7 2.8
+    """
+    delta_L, beta = np.asarray(delta_L, float), np.asarray(beta, float)
+    design = np.column_stack([beta, beta**3])
+    k0, k2 = np.linalg.lstsq(design, delta_L, rcond=None)[0]
+    return float(k0), float(k2)
 
 
 def leave_one_out_k(delta_L, beta):

@@ -35,11 +35,10 @@ import pandas as pd
 from .._checks import (broadcast_shape, count, flag, one_dimensional, positive_array, positive_scalar, real_array,
                        refuse_where, unwrap)
 from ..backbone.arc import constant_curvature_pose
-from ..backbone.k import MM_PER_RAD_TO_MM_PER_DEG, fit_k, k_by_series, k_standard_error
+from ..backbone.k import MM_PER_RAD_TO_MM_PER_DEG, fit_k, fit_k_beta, k_by_series, k_standard_error
 from ..data import pose_arrays
 from ..equilibrium.forward import forward_kinematics
 from ..equilibrium.geometry import IDEALISED, Geometry, as_geometry
-from .model_ik import fit_k_beta
 
 __all__ = [
     "small_bend_k", "model_k", "k_over_workspace", "k_vs_stiffness_ratio", "model_k_at_poses", "model_k_fit",
@@ -462,7 +461,7 @@ class KGrowth:
 def fit_k_growth(delta_L, beta):
     """Eq 20 with k(β) = k0 + k2 β²: ΔL = k0 β + k2 β³ by least squares, with standard errors.
 
-    The values are :func:`flexpanel.studies.model_ik.fit_k_beta`'s; the standard errors
+    The values are :func:`flexpanel.backbone.k.fit_k_beta`'s; the standard errors
     are those of ordinary least squares, s² (XᵀX)⁻¹ with X = [β, β³] and
     s² = RSS / (n - 2). A k2 many standard errors from 0 says that ΔL/β changes with the
     bend; Eq 20's constant k is k2 = 0.

@@ -25,13 +25,14 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..backbone.ik import inverse_kinematics, leave_one_out_errors
+from ..backbone.ik import closed_form_k_beta, leave_one_out_errors
+from ..backbone.k import fit_k_beta
 from ..data import pose_arrays
 from ..equilibrium.calibration import calibrate, pose_error_summary, pose_errors
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 from .selection import CANDIDATES, candidate_fits, nested_leave_one_out, select_fit
 
-__all__ = ["fit_k_beta", "closed_form_k_beta", "ik_comparison", "paired_comparison", "METHODS", "COMPARED",
+__all__ = ["ik_comparison", "paired_comparison", "METHODS", "COMPARED",
            "VERDICTS", "calibration_table", "candidate_table", "fold_table", "OBJECTIVE_LABELS", "STAGES",
            "BOOTSTRAP_SAMPLES", "BOOTSTRAP_SEED", "CONFIDENCE", "model_ik_study", "ModelIKStudy", "reading"]
 
@@ -54,35 +55,6 @@ BOOTSTRAP_SAMPLES, BOOTSTRAP_SEED, CONFIDENCE = 10_000, 20230104, 0.95
 #: What :func:`paired_comparison` can say about a difference (first method minus second).
 VERDICTS = {"smaller": "smaller for the first", "larger": "larger for the first",
             "unresolved": "not resolved by these poses"}
-
-
-def fit_k_beta(delta_L, beta):
-    """(k0, k2) of L_a - L_b = (k0 + k2 beta^2) beta by least squares: Eq 20 with the growth of k that the model shows.
-
-    >>> k0, k2 = fit_k_beta([50.0, 100.0, 150.0], [0.2381, 0.4755, 0.7104])
-    >>> print(f"{k0:.1f} {k2:.1f}")
-    209.7 2.8
-    """
-    delta_L, beta = np.asarray(delta_L, float), np.asarray(beta, float)
-    design = np.column_stack([beta, beta**3])
-    k0, k2 = np.linalg.lstsq(design, delta_L, rcond=None)[0]
-    return float(k0), float(k2)
-
-
-def closed_form_k_beta(x_M, z_M, beta, *, k0, k2, L_d):
-    """Eqs 18-22 with k(beta) = k0 + k2 beta^2 in Eq 20: the simplified IK plus one cubic term.
-
-    L_a - L_b = (k0 + k2 beta^2) beta, so the lengths are those of
-    :func:`flexpanel.inverse_kinematics` with k = k0, moved apart by k2 beta^3 / 2 each
-    (its fast path for Python floats is kept: a few float operations more).
-
-    >>> a, b = closed_form_k_beta(174.06, -120.79, 0.2335, k0=209.7, k2=2.8, L_d=210.0)
-    >>> print(f"{a:.2f} {b:.2f}")
-    199.51 150.51
-    """
-    L_a, L_b = inverse_kinematics(x_M, z_M, beta, k=k0, L_d=L_d)  # Eqs 18-22 with k0; raises on bad input
-    cubic = k2 * beta**3 / 2  # the rest of Eq 20 with k(beta), halved
-    return L_a + cubic, L_b - cubic
 
 
 def _percent(lengths, p):
