@@ -12,8 +12,9 @@ Newton iterations it took (both carry over to other machines):
 - plain scipy shooting (solve_ivp inside least_squares) for one pose: the yardstick of
   the machine (``timing.shooting``).
 
-With --record it writes the medians, with the date and the machine, to
-benchmarks/results_forward.csv (the README's speed table is rendered from it).
+The targets are data, ``benchmarks/targets.csv`` (with the reason for each). With --record it
+writes the medians, with the date and the machine, to benchmarks/results_forward.csv (the
+README's speed table is rendered from it).
 
 Usage: python benchmarks/bench_forward.py [--quick] [--record]   (--quick: rough, never recorded)
 """
@@ -23,12 +24,11 @@ import sys
 import numpy as np
 
 from flexpanel import PAPER_L_D, forward_kinematics
+from flexpanel.data.recorded import BENCHMARK_TARGETS as TARGETS
 from flexpanel.studies.realtime import line_in_lengths
 from timing import BENCHMARKS_DIR, machine, median_time, result_row, shooting, with_forward_solves, write_results
 
 RESULTS_FILE = BENCHMARKS_DIR / "results_forward.csv"
-#: This benchmark's targets, wall time per pose (s).
-TARGETS = {"forward_cold": 2e-3, "forward_warm_fine": 0.5e-3, "forward_warm_coarse": 0.5e-3, "forward_batch": 1 / 20_000}
 
 L_D = PAPER_L_D
 

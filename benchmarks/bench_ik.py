@@ -22,10 +22,12 @@ took: both carry over to other machines, where the times in milliseconds do not.
   on the 15 Table 1 poses and on the model's poses over a 10 mm grid of lengths, and the
   numerical IK's own error on model poses (deterministic).
 
-Prints a table. With --record it also writes the medians, with the date and the machine,
-to benchmarks/results_ik.csv, which notebook 07, the overview and the README show (they
-time nothing themselves); `make bench-record` records, rewrites the README's speed table
-from the file and reruns the notebooks.
+The targets are data, ``benchmarks/targets.csv`` (with the reason for each), which notebooks
+07 and 09 read too (:mod:`flexpanel.data.recorded`). Prints a table. With --record it also
+writes the medians, with the date and the machine, to benchmarks/results_ik.csv, which
+notebooks 07 and 09, the overview's claims and the README show (they time nothing
+themselves); `make bench-record` records, rewrites the README's speed table from the file
+and reruns the notebooks.
 
 Usage: python benchmarks/bench_ik.py [--quick] [--record]   (--quick: rough, never recorded)
 """
@@ -37,11 +39,11 @@ import numpy as np
 from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinematics
 from flexpanel import inverse_kinematics_numerical, load_table1
 from flexpanel.data import pose_arrays
-from flexpanel.report.recorded import read_recorded
+from flexpanel.data.recorded import BENCHMARK_TARGETS as TARGETS
+from flexpanel.data.recorded import FORWARD_SOLVE_TARGETS, read_recorded
 from flexpanel.backbone.ik import closed_form_k_beta
 from flexpanel.backbone.k import fit_k_beta
-from flexpanel.studies.realtime import BENCHMARK_TARGETS as TARGETS
-from flexpanel.studies.realtime import FORWARD_SOLVE_TARGETS, closed_form_vs_numerical, midpoint_line, model_grid
+from flexpanel.studies.realtime import closed_form_vs_numerical, midpoint_line, model_grid
 from flexpanel.studies.realtime import model_trajectory, sample_poses, solve_path
 from timing import BENCHMARKS_DIR, machine, median_time, result_row, shooting, with_forward_solves, write_results
 

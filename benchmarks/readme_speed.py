@@ -1,9 +1,9 @@
 """Rewrite the README's speed tables from the recorded results (run by `make bench-record`).
 
 The block between ``<!-- speed:start -->`` and ``<!-- speed:end -->`` in README.md is
-:func:`flexpanel.report.recorded.speed_markdown` of ``benchmarks/results_forward.csv`` and
-``benchmarks/results_ik.csv``; nothing in it is typed by hand (tests/benchmarks checks that
-the README shows what the files hold).
+:func:`speed_markdown` of ``benchmarks/results_forward.csv`` and ``benchmarks/results_ik.csv``
+(read by :func:`flexpanel.data.recorded.read_recorded`); nothing in it is typed by hand
+(tests/benchmarks checks that the README shows what the files hold).
 
 Usage: python benchmarks/readme_speed.py
 """
@@ -11,12 +11,61 @@ Usage: python benchmarks/readme_speed.py
 import re
 import sys
 
-from flexpanel.report.recorded import read_recorded, speed_markdown
+import pandas as pd
+
+from flexpanel.data.recorded import read_recorded
 from timing import BENCHMARKS_DIR
 
 README = BENCHMARKS_DIR.parent / "README.md"
 FILES = ("results_forward.csv", "results_ik.csv")
 START, END = "<!-- speed:start -->", "<!-- speed:end -->"
+
+
+def _value(row):
+    """A recorded median in its unit, for reading: poses/s with thousands separators, times to three digits."""
+    value, unit = float(row["wall"]), row["unit"]
+    if unit == "poses/s":
+        return f"{value:,.0f} poses/s"
+    return f"{value:.3g} {'µs' if unit == 'us' else unit}"
+
+
+def speed_markdown(*recorded):
+    """The README's speed tables, rendered from recorded results files (no number typed by hand).
+
+    Parameters
+    ----------
+    *recorded : pandas.DataFrame
+        :func:`flexpanel.data.recorded.read_recorded` of each results file
+        (``benchmarks/results_forward.csv``, ``benchmarks/results_ik.csv``), in the order to show them.
+
+    Returns
+    -------
+    str
+        Markdown: the machine and date of each file, one table of its timings (median
+        wall time, the multiple of one cold forward solve timed in the same run, model
+        evaluations per pose, this benchmark's target, met), its accuracy rows (unit mm)
+        as a list.
+    """
+    parts = []
+    for table in recorded:
+        where = table.iloc[0]
+        parts.append(f"Recorded {where['date']} on {where['machine']} ({where['cpus']} CPUs; Python "
+                     f"{where['python']}, NumPy {where['numpy']}):")
+        lines = ["| measurement | median (wall) | × one forward solve | evaluations per pose | target | met |",
+                 "|---|---|---|---|---|---|"]
+        timed = table[table["seconds_per_pose"].notna()]
+        for _, row in timed.iterrows():
+            ratio = "" if pd.isna(row["forward_solves"]) else f"{row['forward_solves']:.3g}"
+            evaluations = "" if pd.isna(row["evaluations"]) else f"{row['evaluations']:.3g}"
+            target = row["target"].replace("<=", "≤").replace(">=", "≥").replace(" us", " µs")
+            description = row["description"].replace("|", "\\|")  # a bar inside a cell would end it
+            lines.append(f"| {description} | {_value(row)} | {ratio} | {evaluations} | {target} | {row['met']} |")
+        parts.append("\n".join(lines))
+        accuracy = table[table["seconds_per_pose"].isna()]
+        if len(accuracy):
+            parts.append("\n".join(f"- {row['description']}: {float(row['wall']):.2g} {row['unit']}"
+                                   for _, row in accuracy.iterrows()))
+    return "\n\n".join(parts)
 
 
 def rendered():

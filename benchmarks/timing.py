@@ -5,7 +5,9 @@ side: on a machine shared with other work the wall time includes waiting for a
 core, the CPU time is what the code itself costs. Recorded results live in
 ``benchmarks/results_*.csv`` with the date and the machine, so that a notebook can
 show them without measuring (a strict nbval run compares stored outputs); the
-package reads them with :func:`flexpanel.report.recorded.read_recorded`.
+package reads them with :func:`flexpanel.data.recorded.read_recorded`. What each benchmark aims at is
+data too, ``benchmarks/targets.csv`` (:func:`flexpanel.data.recorded.benchmark_targets`), which the
+notebooks read beside the medians.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
 
 from flexpanel import PAPER_L_D
-from flexpanel.report.recorded import RESULT_COLUMNS
+from flexpanel.data.recorded import RESULT_COLUMNS
 
 __all__ = ["BENCHMARKS_DIR", "median_time", "machine", "write_results", "shooting", "L_D", "result_row",
            "with_forward_solves"]

@@ -1,13 +1,15 @@
-"""The benchmark helpers (benchmarks/timing.py) and the IK benchmark's driver (benchmarks/bench_ik.py)."""
+"""The benchmark helpers (benchmarks/timing.py), the IK benchmark's driver (benchmarks/bench_ik.py), its targets
+(benchmarks/targets.csv) and the README's speed tables (benchmarks/readme_speed.py)."""
 
 import sys
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from flexpanel import PAPER_L_D, inverse_kinematics
 from flexpanel.data.paths import BENCHMARKS_DIR
-from flexpanel.report.recorded import RESULT_COLUMNS, read_recorded
+from flexpanel.data.recorded import RESULT_COLUMNS, benchmark_targets, read_recorded, real_time_budgets
 from flexpanel.studies.realtime import sample_poses
 
 sys.path.insert(0, str(BENCHMARKS_DIR))
@@ -85,3 +87,26 @@ def test_a_target_in_forward_solves_is_met_only_with_the_time_target():
 def test_the_readme_speed_tables_are_the_recorded_files():
     # The README's block is rendered from benchmarks/results_*.csv (make bench-record): no typed copy of a timing.
     assert readme_speed.block(readme_speed.README.read_text(encoding="utf-8")) == readme_speed.rendered()
+
+
+def test_the_speed_tables_render_a_recorded_row():
+    row = {"quantity": "q", "description": "one thing", "wall": 0.5, "cpu": 0.5, "unit": "ms",
+           "seconds_per_pose": 5e-4, "forward_solves": 1.0, "evaluations": 3.0, "target": "<= 2 ms",
+           "met": "yes", "repeats": "5", "date": "2026-01-01 00:00 UTC", "machine": "Linux x86_64, a CPU",
+           "cpus": "2", "python": "3.11.7", "numpy": "2.4.6"}
+    assert readme_speed.speed_markdown(pd.DataFrame([row])) == (
+        "Recorded 2026-01-01 00:00 UTC on Linux x86_64, a CPU (2 CPUs; Python 3.11.7, NumPy 2.4.6):\n\n"
+        "| measurement | median (wall) | × one forward solve | evaluations per pose | target | met |\n"
+        "|---|---|---|---|---|---|\n"
+        "| one thing | 0.5 ms | 1 | 3 | ≤ 2 ms | yes |")
+
+
+def test_every_recorded_target_is_in_the_targets_file():
+    # The text target each recorded row carries was made from benchmarks/targets.csv, and every target there says why.
+    targets = benchmark_targets()
+    assert targets["basis"].str.len().gt(20).all() and (targets["seconds_per_pose"] > 0).all()
+    for name in ("results_ik.csv", "results_forward.csv"):
+        recorded = read_recorded(BENCHMARKS_DIR / name)
+        with_target = set(recorded.loc[recorded["target"] != "", "quantity"])
+        assert with_target <= set(targets.index), name
+    assert list(real_time_budgets()) == ["1 kHz control loop", "100 Hz control loop"]

@@ -1,7 +1,7 @@
 """Every claim's status and reason follow its results: a result moved across the criterion flips both.
 
 Each case alters one result table of the fresh results (computed by the package, no
-notebook run) so that the claim's deciding number crosses this project's criterion
+notebook run), or the recorded timings, so that the claim's deciding number crosses this project's criterion
 (``data/claim_criteria.csv``), and checks that the status changes as the criterion says
 and that the reason, formatted from the numbers, changes with it.
 """
@@ -12,6 +12,7 @@ import pytest
 
 from flexpanel.backbone.k import K_THROUGH_ORIGIN
 from flexpanel.data import claim_criteria
+from flexpanel.data.recorded import read_recorded
 from flexpanel.report import STATUSES, claims_table, reading
 from flexpanel.report.claims import EXTENSIONS
 from flexpanel.report.results import Results
@@ -26,10 +27,12 @@ def table(fresh):
 
 
 def altered(fresh, changes):
+    """The claims table of the fresh results with tables changed; "timings" changes the recorded timings."""
     frames = {key: value.copy() for key, value in fresh.items()}
+    timings = read_recorded()
     for name, change in changes.items():
-        change(frames[name])
-    return claims_table(Results(frames=frames))
+        change(timings if name == "timings" else frames[name])
+    return claims_table(Results(frames=frames, timings=timings))
 
 
 def _e_L_large(frame):
@@ -82,10 +85,10 @@ def _mobility_two(mob):
     ("k_linear", {"k_estimates": _not_linear}, "contradicted"),
     ("ik_under_2pct", {"ik_errors": _ik_over}, "contradicted"),
     ("mobility", {"mobility": _mobility_two}, "contradicted"),
-    ("real_time", {"realtime": _slow_closed_form}, "contradicted"),
-    ("real_time", {"realtime": _middling_closed_form}, "not checkable"),
-    ("numerical_not_real_time", {"realtime": _slow_numerical}, "reproduced"),
-    ("numerical_not_real_time", {"realtime": _middling_numerical}, "not checkable"),
+    ("real_time", {"timings": _slow_closed_form}, "contradicted"),
+    ("real_time", {"timings": _middling_closed_form}, "not checkable"),
+    ("numerical_not_real_time", {"timings": _slow_numerical}, "reproduced"),
+    ("numerical_not_real_time", {"timings": _middling_numerical}, "not checkable"),
     ("forward_model", {"paper_printed_form_verdicts": _printed_forms_right, "paper_model_vs_equilibrium": _all_solved},
      "reproduced"),
     ("end_force", {"paper_model_vs_equilibrium": _force_along_x}, "reproduced"),
@@ -202,7 +205,7 @@ def test_the_numerical_ik_is_judged_at_both_budgets(fresh, table):
     def fast(timings):
         timings.loc[timings["quantity"] == "numerical_single", "seconds_per_pose"] = 5e-5  # 20x within 1 ms
 
-    after = altered(fresh, {"realtime": fast}).loc["numerical_not_real_time", "reason"]
+    after = altered(fresh, {"timings": fast}).loc["numerical_not_real_time", "reason"]
     assert "fits 20.0 times" in after and "within the criterion" in after
 
 

@@ -321,13 +321,10 @@ def test_morphing_figures(tmp_path):
 
 
 def test_realtime_chart_says_what_it_shows_and_names_the_targets():
-    from flexpanel.data import BENCHMARKS_DIR
-    from flexpanel.report.recorded import read_recorded
-    from flexpanel.studies.realtime import BENCHMARK_TARGETS, REAL_TIME_BUDGETS
+    from flexpanel.data.recorded import BENCHMARK_TARGETS, REAL_TIME_BUDGETS, read_recorded
     from flexpanel.viz.timing import timing_chart
 
-    fig = timing_chart(read_recorded(BENCHMARKS_DIR / "results_ik.csv"), budgets=REAL_TIME_BUDGETS,
-                       targets=BENCHMARK_TARGETS)
+    fig = timing_chart(read_recorded(), budgets=REAL_TIME_BUDGETS, targets=BENCHMARK_TARGETS)
     ax, = fig.axes
     what, when = ax.get_title().split("\n")
     assert what.startswith("Wall time per pose") and when.startswith("recorded ")

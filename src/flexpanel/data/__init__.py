@@ -9,7 +9,11 @@
 - :mod:`.paths`: the repository's folders, found from the package's location, and
   :func:`repo_path` (``repo_path("data/table1.csv")``), the repository's own files from any folder;
 - :mod:`.numbers` and :mod:`.csvgrid`: how :func:`read_table` reads a cell as a number and finds
-  the cells of a file.
+  the cells of a file;
+- :mod:`.recorded`: the benchmarks' recorded medians (``benchmarks/results_*.csv``), their targets
+  (``benchmarks/targets.csv``) and the real-time budgets (``data/realtime_budgets.csv``): the one
+  reader of the timings;
+- :mod:`.perturbation`: the data moved by a few ulps, for the machine test (``FLEXPANEL_ULPS``).
 
 May import: :mod:`flexpanel._checks` only.
 """

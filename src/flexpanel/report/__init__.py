@@ -5,8 +5,9 @@
 - :mod:`.claims`: the claims table (paper value, reproduced value, status, reason);
 - :mod:`.errata`: every error found in the paper, its wording in ``data/errata.csv`` filled by
   :mod:`.templates` with the values that :mod:`.errata_section4` and :mod:`.errata_section2` read
-  from the results (through :mod:`.evidence`);
-- :mod:`.recorded`: the benchmark medians recorded by ``make bench-record``.
+  from the results (through :mod:`.evidence`).
+
+The recorded timings that the claims judge are data (:mod:`flexpanel.data.recorded`).
 
 May import: every other subpackage (it reads the labels their result tables use).
 """

@@ -2,7 +2,8 @@
 
 The overview notebook (``notebooks/00_overview.ipynb``) builds its claims table from
 the result tables that the other notebooks write into ``figures/``
-(:mod:`flexpanel.report.results`), from the paper's claims transcribed in
+(:mod:`flexpanel.report.results`), from the recorded timings and the real-time budgets
+(:mod:`flexpanel.data.recorded`), from the paper's claims transcribed in
 ``data/claims.csv`` and from this project's criterion for each claim,
 ``data/claim_criteria.csv`` (the rule in words and its threshold, as data). No
 reproduced number here is typed in: each ``_claim_*`` function reads the results, applies
@@ -30,13 +31,13 @@ import numpy as np
 import pandas as pd
 
 from ..data import claim_criteria, load_tables2_6, paper_count, paper_value
+from ..data.recorded import real_time_budgets
 from ..data import claims as paper_claims
 from ..prbm.mobility import FIGURE3_LABEL, FIGURE3_PRBM
 from ..studies.k_model import (K_DATA, K_DATA_GROWTH, K_MODEL_FIT, K_MODEL_LARGEST, K_MODEL_SMALLEST,
                                K_SMALL_BEND, K_STIFFNESS, STIFFNESS_RATIOS)
 from ..studies.model_ik import METHODS
 from ..studies.noise import RUN_K_REFITTED
-from ..studies.realtime import REAL_TIME_BUDGETS  # one cycle of a control loop, s
 from ..studies.paper_model import FORCE_RATIO_TOL
 from ..studies.workspace import REGION_WHOLE, REGION_WHOLE_MODEL_K
 from ..formatting import power
@@ -258,7 +259,7 @@ def _full_pose_control(results, criterion):
 
 
 def _timing(results, quantity):
-    return labelled_row(results["realtime"], "quantity", quantity, result="realtime")
+    return labelled_row(results.timings, "quantity", quantity, result="benchmarks/results_ik.csv")
 
 
 def _machine(row):
@@ -268,7 +269,7 @@ def _machine(row):
 def _real_time(results, criterion):
     single, batch = _timing(results, "closed_form_single"), _timing(results, "closed_form_batch")
     label = "1 kHz control loop"
-    margin = REAL_TIME_BUDGETS[label] / single.seconds_per_pose
+    margin = real_time_budgets()[label] / single.seconds_per_pose
     holds, fails = margin >= criterion.threshold, margin < 1
     status = "reproduced" if holds else ("contradicted" if fails else "not checkable")
     yardstick = _timing(results, "shooting_reference").seconds_per_pose
@@ -287,8 +288,9 @@ def _real_time(results, criterion):
 def _numerical_not_real_time(results, criterion):
     cold, warm = _timing(results, "numerical_single"), _timing(results, "numerical_warm")
     label = "100 Hz control loop"
-    margin = REAL_TIME_BUDGETS[label] / cold.seconds_per_pose
-    fast_label, fast = next(iter(REAL_TIME_BUDGETS.items()))
+    budgets = real_time_budgets()  # one cycle of a control loop, s
+    margin = budgets[label] / cold.seconds_per_pose
+    fast_label, fast = next(iter(budgets.items()))
     fast_cold, fast_warm = fast / cold.seconds_per_pose, fast / warm.seconds_per_pose
     yardstick = _timing(results, "shooting_reference").seconds_per_pose
     if margin >= criterion.threshold:
@@ -440,9 +442,9 @@ def claims_table(results=None):
 
     Parameters
     ----------
-    results : Results or mapping of name to DataFrame, optional
-        The result tables (:class:`flexpanel.report.results.Results`); default: read
-        from ``figures/``.
+    results : Results, optional
+        The result tables and the timings (:class:`flexpanel.report.results.Results`);
+        default: read from ``figures/`` and ``benchmarks/results_ik.csv``.
 
     Returns
     -------

@@ -3,8 +3,8 @@
 :func:`compute_results` is the recipe of ``make reproduce`` without the notebooks: the
 same package functions on the same data, so that the claims table and the errata can be
 built (and tested) from fresh results in seconds. The notebooks show and save the same
-tables; the timings come from ``benchmarks/results_ik.csv`` (recorded by ``make
-bench-record``), never measured here.
+tables; the timings are not a result table (``benchmarks/results_ik.csv``, recorded by
+``make bench-record``, :mod:`flexpanel.data.recorded`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from ..backbone.k import calibrate_k, k_estimates
 from ..backbone.printed import printed_forms as arc_printed_forms
 from ..backbone.tables import arc_forms_by_pose, check_tables2_6, misprint_evidence, platform_points_table, \
     recompute_tables2_6, table1_ratio_check, tables2_6_results, theta_vs_beta
-from ..data import BENCHMARKS_DIR, load_table1, load_tables2_6, paper_parameter, paper_value
+from ..data import load_table1, load_tables2_6, paper_parameter, paper_value
 from ..paper_fk.eq4 import paper_model_table
 from ..paper_fk.printed import EQ4_DEMO, eq4_printed_table, printed_form_verdicts
 from ..paper_fk.printed import printed_forms as paper_printed_forms
@@ -29,7 +29,6 @@ from ..studies.morphing import PATH_END, PATH_POINTS, PATH_START, morphing_table
 from ..studies.paper_model import paper_model_vs_equilibrium
 from ..studies.validation import fk_vs_table1
 from ..studies.workspace import GRID_LINES, ik_error_grid, ik_workspace_summary
-from .recorded import read_recorded
 
 __all__ = ["compute_results"]
 
@@ -88,7 +87,6 @@ def compute_results(*, n_samples=noise.N_SAMPLES, grid_lines=GRID_LINES, seed=no
     rounded = noise.rounding_montecarlo(table1, rng=np.random.default_rng(seed + 1), n_samples=n_samples, L_d=L_d)
     results["ik_noise_montecarlo"] = noise.noise_table(noise.noise_bands(runs[noise.RUN_K_REFITTED], table1),
                                                        noise.noise_bands(rounded, table1))
-    results["realtime"] = read_recorded(BENCHMARKS_DIR / "results_ik.csv")
     path, _, s = straight_midpoint_path(PATH_START, PATH_END, PATH_POINTS, k=k, L_d=L_d, shapes=False)
     results["morphing_path"] = morphing_table(path, s)
     study = model_ik_study(table1, L_d=L_d) if study is None else study

@@ -19,6 +19,7 @@ import pandas as pd
 from ..backbone.k import K_GEOMETRY, K_THROUGH_ORIGIN
 from ..data.paths import FIGURES_DIR
 from ..data.perturbation import output_folder
+from ..data.recorded import read_recorded
 from ..formatting import no_negative_zero
 from ..prbm.mobility import FIGURE3_LABEL
 
@@ -30,9 +31,8 @@ class ResultTable(NamedTuple):
 
     notebook: str
     builder: str
-    #: Decimals of every float column, in the column's unit (mm, deg, %, mm/rad ... or m in
-    #: Tables 2-6); None: the values are written as they were recorded (timings).
-    decimals: int | None = 6
+    #: Decimals of every float column, in the column's unit (mm, deg, %, mm/rad ... or m in Tables 2-6).
+    decimals: int = 6
     #: Columns written with other decimals than ``decimals``.
     columns: Mapping[str, int] = {}
 
@@ -71,8 +71,6 @@ RESULTS = {
     "ik_error_sources": ResultTable("06_ik_workspace", "flexpanel.studies.error_sources.ik_error_sources"),
     "ik_noise_montecarlo": ResultTable("06_ik_workspace", "flexpanel.studies.noise.noise_table"),
     "ik_noise_summary": ResultTable("06_ik_workspace", "flexpanel.studies.noise.noise_summary"),
-    "realtime": ResultTable("07_realtime", "flexpanel.report.recorded.read_recorded (benchmarks/results_ik.csv)",
-                            None),
     "morphing_path": ResultTable("08_shape_morphing", "flexpanel.studies.morphing.morphing_table"),
     "ik_model_vs_simplified": ResultTable("09_model_ik", "flexpanel.studies.model_ik.ik_comparison"),
     "calibration": ResultTable("09_model_ik", "flexpanel.studies.model_ik.calibration_table"),
@@ -102,8 +100,6 @@ def stated_precision(frame, name):
     """
     spec = _known(name)
     table = frame.reset_index() if frame.index.name is not None else frame.copy()
-    if spec.decimals is None:
-        return table
     unknown = sorted(set(spec.columns) - set(table.columns))
     if unknown:
         raise ValueError(f"{name}: RESULTS states the precision of columns it does not have: {unknown}")
@@ -130,8 +126,7 @@ def save_result(frame, name, folder=None):
     folder = output_folder(folder)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{name}.csv"
-    float_format = "%.10g" if _known(name).decimals is None else "%.15g"  # rounded: the shortest exact text
-    table.to_csv(path, index=False, float_format=float_format, lineterminator="\n")
+    table.to_csv(path, index=False, float_format="%.15g", lineterminator="\n")  # rounded: the shortest exact text
     return path
 
 
@@ -151,16 +146,30 @@ def read_result(name, folder=None):
 
 
 class Results(Mapping):
-    """The result tables by name: read lazily from a folder, or given as frames (e.g. freshly computed).
+    """The result tables by name, read lazily from a folder or given as frames (e.g. freshly computed), and the timings.
+
+    The timings are not a result table: ``make bench-record`` records them in
+    ``benchmarks/results_ik.csv``, and :attr:`timings` reads them there
+    (:func:`flexpanel.data.recorded.read_recorded`) unless they are given.
 
     >>> results = Results()             # figures/
     >>> len(results["table1"])
     15
+    >>> results.timings.set_index("quantity").loc["closed_form_single", "unit"]
+    'us'
     """
 
-    def __init__(self, folder=None, frames=None):
+    def __init__(self, folder=None, frames=None, timings=None):
         self.folder = folder
         self._frames = dict(frames or {})
+        self._timings = timings
+
+    @property
+    def timings(self):
+        """The IK benchmark's recorded medians (:func:`flexpanel.data.recorded.read_recorded`), or those given."""
+        if self._timings is None:
+            self._timings = read_recorded()
+        return self._timings
 
     def __getitem__(self, name):
         if name not in self._frames:

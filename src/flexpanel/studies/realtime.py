@@ -4,7 +4,8 @@ The closed form is :func:`flexpanel.inverse_kinematics` (Eqs 18-22) with k fitte
 Table 1 (Eq 20, :func:`flexpanel.calibrate_k`); the numerical IK is
 :func:`flexpanel.inverse_kinematics_numerical`, which inverts the forward model (Eqs
 1-10) and is therefore exact for the model. Accuracies are deterministic; the timings
-are measured by ``benchmarks/bench_ik.py`` and recorded in ``benchmarks/results_ik.csv``.
+are measured by ``benchmarks/bench_ik.py``, recorded in ``benchmarks/results_ik.csv`` and
+read, with the benchmarks' targets and the real-time budgets, by :mod:`flexpanel.data.recorded`.
 """
 
 from __future__ import annotations
@@ -16,13 +17,11 @@ from .._checks import count, positive_scalar, real_array
 from ..formatting import below
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.ik import ik_error_parts, inverse_kinematics
+from ..data.recorded import real_time_budgets
 from ..equilibrium.forward import forward_kinematics
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 
 __all__ = [
-    "REAL_TIME_BUDGETS",
-    "BENCHMARK_TARGETS",
-    "FORWARD_SOLVE_TARGETS",
     "model_trajectory",
     "midpoint_line",
     "timing_reading",
@@ -38,33 +37,6 @@ __all__ = [
     "accuracy_by_bend",
     "path_accuracy",
 ]
-
-#: Real-time budgets per pose, seconds: one cycle of a control loop at these rates.
-REAL_TIME_BUDGETS = {"1 kHz control loop": 1e-3, "100 Hz control loop": 1e-2}
-
-#: The targets of this project's IK benchmark (``benchmarks/bench_ik.py``), as wall time per pose (s), on the
-#: 2-core development machine: 50 million poses/s for a batch and 5 us per call of the closed form; for the
-#: exact numerical IK, 0.5 ms per pose warm-started along a trajectory in 1 mm steps (a 1 kHz loop with margin),
-#: 2 ms from a cold start (the closed form), and 5,000 poses/s for a batch of 10,000.
-BENCHMARK_TARGETS = {
-    "closed_form_batch": 1 / 50e6,
-    "closed_form_single": 5e-6,
-    "closed_form_k_beta_single": 5e-6,
-    "numerical_warm": 0.5e-3,
-    "numerical_warm_position": 0.5e-3,
-    "numerical_single": 2e-3,
-    "numerical_single_position": 2e-3,
-    "numerical_batch": 1 / 5000,
-}
-
-#: The same targets as multiples of one cold forward solve timed in the same run (``forward_single``), which
-#: carry over to any machine: at most 1.5 forward solves' time per warm pose and 5 per cold pose.
-FORWARD_SOLVE_TARGETS = {
-    "numerical_warm": 1.5,
-    "numerical_warm_position": 1.5,
-    "numerical_single": 5.0,
-    "numerical_single_position": 5.0,
-}
 
 #: A looser tolerance for trajectories (mm): along a finely sampled path, one
 #: Gauss-Newton step from the previous solution already lands this close, so each pose
@@ -325,15 +297,16 @@ def path_accuracy(L_a, L_b, forward, *, L_d, tolerances=(1e-9, PATH_XTOL)):
     return pd.DataFrame(rows).set_index("xtol mm")
 
 
-def timing_reading(recorded, *, budgets=REAL_TIME_BUDGETS):
+def timing_reading(recorded, *, budgets=None):
     """What the recorded timings say against the real-time budgets, as sentences formatted from the numbers.
 
     Parameters
     ----------
     recorded : pandas.DataFrame
-        :func:`flexpanel.report.recorded.read_recorded` of ``benchmarks/results_ik.csv``.
-    budgets : dict of str to float
-        Label -> one cycle of a control loop (s); the first is the fastest loop.
+        :func:`flexpanel.data.recorded.read_recorded` of ``benchmarks/results_ik.csv``.
+    budgets : dict of str to float, optional
+        Label -> one cycle of a control loop (s); the first is the fastest loop. Default:
+        :func:`flexpanel.data.recorded.real_time_budgets`.
 
     Returns
     -------
@@ -343,6 +316,7 @@ def timing_reading(recorded, *, budgets=REAL_TIME_BUDGETS):
         much slower another machine would have to be for the cold exact IK to miss each
         budget (the margin, which is what carries over); the recording machine.
     """
+    budgets = real_time_budgets() if budgets is None else budgets
     rows = recorded.set_index("quantity")
     per_pose = rows["seconds_per_pose"]
     (fast_label, fast), *others = budgets.items()

@@ -47,11 +47,11 @@ def timing_chart(recorded, *, budgets, targets):
     Parameters
     ----------
     recorded : pandas.DataFrame
-        :func:`flexpanel.report.recorded.read_recorded`.
+        :func:`flexpanel.data.recorded.read_recorded`.
     budgets : dict of str to float
-        Label -> seconds (one cycle of a control loop).
+        Label -> seconds (one cycle of a control loop; :data:`flexpanel.data.recorded.REAL_TIME_BUDGETS`).
     targets : dict of str to float
-        Quantity -> the benchmark's target, seconds per pose.
+        Quantity -> the benchmark's target, seconds per pose (:data:`flexpanel.data.recorded.BENCHMARK_TARGETS`).
 
     Returns
     -------
