@@ -72,7 +72,6 @@ from flexpanel.backbone.tables import (  # noqa: E402
     classify_cells,
     table1_ratio_check,
     tables2_6_results,
-    theta_vs_beta,
 )
 
 #: Every printed cell of Tables 2-6 that does not round from Table 1, with its source: the independent
@@ -135,9 +134,7 @@ def test_a_sound_input_makes_a_consequence_an_own_input_cell():
 
 
 def test_results_frames_carry_the_sources_of_all_90_cells():
-    t1 = load_table1()
-    check = check_tables2_6(load_tables2_6(), recompute_tables2_6(t1, L_d=210.0), L_d=210.0)
-    frames = tables2_6_results(check, theta_vs_beta(t1, L_d=210.0))
+    frames = tables2_6_results(load_table1(), load_tables2_6(), L_d=210.0)
     sources = [c for c in frames["table2"].columns if c.endswith("_source")]
     assert sources == [f"{c}_source" for c in ("delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")]
     counts = pd.concat([f[sources] for f in frames.values()]).stack().value_counts()

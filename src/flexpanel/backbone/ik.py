@@ -30,7 +30,7 @@ from .._checks import (broadcast_shape, finite_result, positive_array, positive_
                        typed_array, unwrap)
 from ..data import pose_arrays
 from .arc import arc_length_from_tangent, backbone_arc, half_angle_tangent
-from .k import fit_k, leave_one_out_k
+from .k import calibrate_k, fit_k, leave_one_out_k
 
 __all__ = ["inverse_kinematics", "closed_form_k_beta", "OutsideCalibration", "ik_percent_errors", "ik_error_parts",
            "ik_errors", "leave_one_out_errors", "max_error_vs_k"]
@@ -314,17 +314,18 @@ def leave_one_out_errors(poses, *, L_d):
     return k_loo, error_a, error_b
 
 
-def ik_errors(poses, *, k, L_d):
+def ik_errors(poses, *, L_d, k=None):
     """Figure 6 recomputed, pose by pose (``figures/ik_errors.csv``).
 
     Parameters
     ----------
     poses : pandas.DataFrame
         Measured poses, as :func:`flexpanel.load_table1`.
-    k : float, keyword-only
-        Eq 20's k (mm/rad), fitted to all poses in the paper's validation.
     L_d : float, keyword-only
         Panel separation (mm).
+    k : float, optional
+        Eq 20's k (mm/rad); default :func:`flexpanel.calibrate_k` of the poses, fitted to
+        all of them as in the paper's validation.
 
     Returns
     -------
@@ -344,6 +345,7 @@ def ik_errors(poses, *, k, L_d):
     1.60 %, leave-one-out 1.81 %
     """
     p = pose_arrays(poses)
+    k = calibrate_k(poses) if k is None else k
     ik_a, ik_b = inverse_kinematics(p.x_M, p.z_M, p.beta, k=k, L_d=L_d)
     e_L, half_residual = ik_error_parts(p.x_M, p.z_M, p.beta, p.L_a, p.L_b, k=k, L_d=L_d)
     theta = backbone_arc(p.x_M, p.z_M, L_d).theta

@@ -462,20 +462,27 @@ def theta_vs_beta(table1, *, L_d):
     })
 
 
-def tables2_6_results(check, angles):
-    """Tables 2-6, each printed cell beside its recomputation and its source, one frame per table (figures/table*.csv).
+def tables2_6_results(table1, printed, *, L_d):
+    """Tables 2-6, each printed cell beside its recomputation from Table 1 and its source, one frame per table.
+
+    The cells are recomputed (:func:`recompute_tables2_6`), set beside the printed ones
+    (:func:`check_tables2_6`) and classified (:func:`classify_cells`); the arc's end angle
+    theta is set beside the measured beta (:func:`theta_vs_beta`).
 
     Parameters
     ----------
-    check : pandas.DataFrame
-        :func:`check_tables2_6` (classified here by :func:`classify_cells`).
-    angles : pandas.DataFrame
-        :func:`theta_vs_beta`, in Table 1's order (that of Tables 2-6).
+    table1 : pandas.DataFrame
+        :func:`flexpanel.load_table1` (mm).
+    printed : pandas.DataFrame
+        :func:`flexpanel.data.load_tables2_6`, in Table 1's order.
+    L_d : float, keyword-only
+        Panel separation (mm).
 
     Returns
     -------
     dict of str to pandas.DataFrame
-        ``"table2"`` ... ``"table6"``: ``delta_L_m`` (the printed Delta L) and, for each
+        ``"table2"`` ... ``"table6"`` (``figures/table2.csv`` ... ``table6.csv``):
+        ``delta_L_m`` (the printed Delta L) and, for each
         printed column c of :data:`TABLES2_6_VALUES` but Delta L, ``c_printed``,
         ``c_recomputed`` (metres, unrounded) and ``c_differs``; for Delta L
         ``delta_L_recomputed`` and ``delta_L_differs``; for every printed column c
@@ -490,12 +497,12 @@ def tables2_6_results(check, angles):
     Examples
     --------
     >>> from flexpanel.data import load_table1, load_tables2_6
-    >>> table1 = load_table1()
-    >>> check = check_tables2_6(load_tables2_6(), recompute_tables2_6(table1, L_d=210.0), L_d=210.0)
-    >>> frames = tables2_6_results(check, theta_vs_beta(table1, L_d=210.0))
+    >>> frames = tables2_6_results(load_table1(), load_tables2_6(), L_d=210.0)
     >>> frames["table4"].loc[1, ["Z_m_source", "L_m_source", "e_L_source"]].tolist()  # Delta L = 0.10
     ['misprint', 'Table 1', 'misprint']
     """
+    check = check_tables2_6(printed, recompute_tables2_6(table1, L_d=L_d), L_d=L_d)
+    angles = theta_vs_beta(table1, L_d=L_d)
     cells = classify_cells(check)
     by_column = {column: cells[cells["column"] == column].reset_index(drop=True) for column in TABLES2_6_VALUES}
     candidates = [("L_m", "from_printed_xz"), ("e_L", "from_printed_xz"), ("e_L", "from_printed_cells"),
@@ -559,26 +566,18 @@ def _one_digit_apart(here, above):
     return len(here) == len(above) and sum(a != b for a, b in zip(here, above)) == 1
 
 
-def misprint_evidence(tables, printed, *, L_d):
+def misprint_evidence(table1, printed, *, L_d):
     """What each misprinted cell of Tables 2-6 could have come from (``figures/tables2_6_misprints.csv``).
 
-    For every cell that :func:`classify_cells` calls :data:`SOURCE_MISPRINT`: for a
+    For every cell of :func:`tables2_6_results` that :func:`classify_cells` calls
+    :data:`SOURCE_MISPRINT`: for a
     printed X_m or Z_m, the interval of that coordinate over which the arc through it
     (the row's other coordinate as printed) rounds to the row's printed L_m, beside the
     interval the printed cell itself stands for, and whether the cell is Table 1's value
     truncated instead of rounded; for a printed L_m, the interval of L_d over which the
     arc through Table 1's point rounds to it; for every cell, the cell above it in the
     same table where the two differ in one digit, and the other tables that print the
-    same value at the same row.
-
-    Parameters
-    ----------
-    tables : dict of str to pandas.DataFrame
-        :func:`tables2_6_results` (``"table2"`` ... ``"table6"``).
-    printed : pandas.DataFrame
-        :func:`flexpanel.data.load_tables2_6`, in the same order.
-    L_d : float, keyword-only
-        Panel separation (mm).
+    same value at the same row. Parameters as :func:`tables2_6_results`.
 
     Returns
     -------
@@ -595,20 +594,16 @@ def misprint_evidence(tables, printed, *, L_d):
     Examples
     --------
     >>> from flexpanel.data import load_table1, load_tables2_6
-    >>> table1, printed = load_table1(), load_tables2_6()
-    >>> check = check_tables2_6(printed, recompute_tables2_6(table1, L_d=210.0), L_d=210.0)
-    >>> evidence = misprint_evidence(tables2_6_results(check, theta_vs_beta(table1, L_d=210.0)), printed, L_d=210.0)
+    >>> evidence = misprint_evidence(load_table1(), load_tables2_6(), L_d=210.0)
     >>> row = evidence[evidence.column == "X_m"].iloc[0]
     >>> print(f"Table {row.table}: [{row.low_mm:.2f}, {row.high_mm:.2f}] mm; one digit from the row above: "
     ...       f"{row.one_digit_from_row_above}")
     Table 2: [219.99, 220.10] mm; one digit from the row above: True
     """
     L_d = positive_scalar("L_d", L_d, "mm")
+    tables = tables2_6_results(table1, printed, L_d=L_d)
     frame = pd.concat([tables[f"table{n}"].assign(table=n) for n in range(2, 7)], ignore_index=True)
     printed = printed.reset_index(drop=True)
-    if not (len(frame) == len(printed) and (frame.table.to_numpy() == printed.table.to_numpy()).all()
-            and np.allclose(frame.delta_L_m.to_numpy(float), printed.delta_L.to_numpy(float))):
-        raise ValueError("tables and printed do not list the same rows of Tables 2-6 in the same order")
     text = {column: [f"{printed[column].iloc[i]:.{places}f}" for i, places in
                      enumerate(printed.attrs["cell_decimals"][column])] for column in TABLES2_6_VALUES}
     position = printed.groupby("table").cumcount().to_numpy()

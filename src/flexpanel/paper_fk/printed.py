@@ -404,22 +404,22 @@ def printed_forms(*, L_d, f=SAMPLE_F, theta=SAMPLE_THETA, lambda_1=SAMPLE_LAMBDA
     return table
 
 
-def printed_form_verdicts(forms):
+def printed_form_verdicts(*, L_d):
     """Each distinct printed form of Eqs 2-8, once: is its value wrong, does its printed domain hold it (``figures/paper_printed_form_verdicts.csv``).
 
-    Read from :func:`printed_forms`, grouped by :data:`PRINTED_FORMS` (the row of Eqs 7
-    and 8 together is left out: it is no printed form of its own).
+    Read from :func:`printed_forms` at its sample points, grouped by :data:`PRINTED_FORMS`
+    (the row of Eqs 7 and 8 together is left out: it is no printed form of its own).
 
     Parameters
     ----------
-    forms : pandas.DataFrame
-        :func:`printed_forms`.
+    L_d : float, keyword-only
+        Panel separation (mm), for Eq 8.
 
     Returns
     -------
     pandas.DataFrame
         One row per printed form, in the order of :data:`PRINTED_FORMS`: ``form``,
-        ``samples`` (rows of ``forms`` that evaluate it), ``value_wrong`` (at some sample
+        ``samples`` (rows of :func:`printed_forms` that evaluate it), ``value_wrong`` (at some sample
         point where both the printed form and the first form's quadrature are real, the
         two differ), ``domain_not_real`` (some sample point inside the printed domain
         has no real first form: the printed domain admits points where the integral it
@@ -427,10 +427,11 @@ def printed_form_verdicts(forms):
 
     Examples
     --------
-    >>> verdicts = printed_form_verdicts(printed_forms(L_d=210.0)).set_index("form")
+    >>> verdicts = printed_form_verdicts(L_d=210.0).set_index("form")
     >>> verdicts.index[verdicts.value_wrong].tolist(), verdicts.index[verdicts.domain_not_real].tolist()
     (['Eq 3', 'Eq 5', 'Eq 6, second branch', 'Eq 8'], ['Eq 2'])
     """
+    forms = printed_forms(L_d=L_d)
     rows = []
     for form in dict.fromkeys(PRINTED_FORMS.values()):
         block = forms[forms["equation"].map(PRINTED_FORMS) == form]
@@ -576,13 +577,13 @@ def eq4_printed_sign_zero_force(L_a, L_b, *, L_d):
             "AB": float(np.hypot(*(A - B)))}
 
 
-def eq4_printed_table(L_a, L_b, *, L_d):
+def eq4_printed_table(L_a=EQ4_DEMO[0], L_b=EQ4_DEMO[1], *, L_d):
     """Eq 4 as printed at one input: its one-parameter family and its objective met without force (``figures/eq4_printed.csv``).
 
     Parameters
     ----------
-    L_a, L_b : float
-        Panel lengths (mm), L_a != L_b (notebook 05b: :data:`EQ4_DEMO`).
+    L_a, L_b : float, optional
+        Panel lengths (mm), L_a != L_b; default :data:`EQ4_DEMO`, notebook 05b's input.
     L_d : float, keyword-only
         Panel separation (mm).
 

@@ -1,15 +1,21 @@
 """The result tables: what each ``figures/<name>.csv`` is, which notebook writes it and which function builds it.
 
-Every result table is the return value of one documented package function; the
-notebook that owns it calls the function, shows the table and saves it with
-:func:`save_result`; the report reads it back by the same name (:class:`Results`).
-Row labels that the report looks up are named constants of the building modules
-(for example :data:`flexpanel.backbone.k.K_THROUGH_ORIGIN`), and :func:`labelled_row`
-fails loudly, naming the table and the label, when one is missing.
+Every result table comes from one documented package function, its builder
+(:data:`RESULTS`): it takes what a caller cannot avoid choosing (the Table 1 frame, L_d,
+a sample count) and returns the table, or, where it builds several or the notebook also
+shows what it computed on the way, a dict or an object holding the table under a name
+(``part``). The notebook that owns the table calls the builder, shows the table and saves
+it with :func:`save_result`; :func:`flexpanel.report.compute.compute_results` calls the
+same builders and takes the tables from what they return (:func:`result_tables`); the
+report reads them back by name (:class:`Results`). Row labels that the report looks up
+are named constants of the building modules (for example
+:data:`flexpanel.backbone.k.K_THROUGH_ORIGIN`), and :func:`labelled_row` fails loudly,
+naming the table and the label, when one is missing.
 """
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import NamedTuple
@@ -23,18 +29,24 @@ from ..data.recorded import read_recorded
 from ..formatting import no_negative_zero
 from ..prbm.mobility import FIGURE3_LABEL
 
-__all__ = ["RESULTS", "ResultTable", "stated_precision", "save_result", "read_result", "Results", "labelled_row", "ResultMissing", "k_fit_rows",
-           "figure3_mobility", "tables2_6_frame"]
+__all__ = ["RESULTS", "ResultTable", "builder_function", "result_tables", "stated_precision", "save_result",
+           "read_result", "Results", "labelled_row", "ResultMissing", "k_fit_rows", "figure3_mobility",
+           "tables2_6_frame"]
+
 
 class ResultTable(NamedTuple):
     """What one ``figures/<name>.csv`` is: who writes it, what builds it, and the precision it is written at."""
 
     notebook: str
+    #: The builder, ``module.function``.
     builder: str
     #: Decimals of every float column, in the column's unit (mm, deg, %, mm/rad ... or m in Tables 2-6).
     decimals: int = 6
     #: Columns written with other decimals than ``decimals``.
     columns: Mapping[str, int] = {}
+    #: Where the table is in the builder's return value: None, the value itself; else its key (a dict of
+    #: tables) or attribute (a study that also holds what the notebook shows on the way).
+    part: str | None = None
 
 
 #: Six decimals in the column's unit: 1e-6 mm, 1e-6 deg, 1e-6 % ... is far below what any result
@@ -44,11 +56,14 @@ class ResultTable(NamedTuple):
 #: Tables 2-6 are in metres, so nine decimals there are the same 1e-6 mm.
 IN_METRES = 9
 
+_MODEL_IK = "flexpanel.studies.model_ik.model_ik_study"
+_NOISE = "flexpanel.studies.noise.noise_study"
+
 #: name -> :class:`ResultTable`.
 RESULTS = {
     "table1": ResultTable("01_table1", "flexpanel.backbone.tables.table1_ratio_check"),
     **{f"table{n}": ResultTable("02_backbone_arc", "flexpanel.backbone.tables.tables2_6_results", IN_METRES,
-                                {"theta_deg": 6, "beta_deg": 6}) for n in range(2, 7)},
+                                {"theta_deg": 6, "beta_deg": 6}, part=f"table{n}") for n in range(2, 7)},
     "arc_printed_forms": ResultTable("02_backbone_arc", "flexpanel.backbone.printed.printed_forms",
                                      columns={"first_pose_L_m_m": IN_METRES}),
     "arc_forms_by_pose": ResultTable("02_backbone_arc", "flexpanel.backbone.tables.arc_forms_by_pose",
@@ -65,19 +80,70 @@ RESULTS = {
                                                "flexpanel.paper_fk.printed.printed_form_verdicts"),
     "eq4_printed": ResultTable("05b_paper_model_and_mobility", "flexpanel.paper_fk.printed.eq4_printed_table"),
     "paper_model_vs_equilibrium": ResultTable("05b_paper_model_and_mobility",
-                                              "flexpanel.studies.paper_model.paper_model_vs_equilibrium"),
+                                              "flexpanel.studies.paper_model.paper_model_study", part="comparison"),
     "mobility": ResultTable("05b_paper_model_and_mobility", "flexpanel.prbm.mobility.mobility_table"),
-    "ik_workspace_summary": ResultTable("06_ik_workspace", "flexpanel.studies.workspace.ik_workspace_summary"),
+    "ik_workspace_summary": ResultTable("06_ik_workspace", "flexpanel.studies.workspace.ik_workspace",
+                                        part="summary"),
     "ik_error_sources": ResultTable("06_ik_workspace", "flexpanel.studies.error_sources.ik_error_sources"),
-    "ik_noise_montecarlo": ResultTable("06_ik_workspace", "flexpanel.studies.noise.noise_table"),
-    "ik_noise_summary": ResultTable("06_ik_workspace", "flexpanel.studies.noise.noise_summary"),
+    "ik_noise_montecarlo": ResultTable("06_ik_workspace", _NOISE, part="per_pose"),
+    "ik_noise_summary": ResultTable("06_ik_workspace", _NOISE, part="summary"),
     "morphing_path": ResultTable("08_shape_morphing", "flexpanel.studies.morphing.morphing_table"),
-    "ik_model_vs_simplified": ResultTable("09_model_ik", "flexpanel.studies.model_ik.ik_comparison"),
-    "calibration": ResultTable("09_model_ik", "flexpanel.studies.model_ik.calibration_table"),
-    "calibration_candidates": ResultTable("09_model_ik", "flexpanel.studies.model_ik.candidate_table"),
-    "calibration_folds": ResultTable("09_model_ik", "flexpanel.studies.model_ik.fold_table"),
-    "ik_paired_comparison": ResultTable("09_model_ik", "flexpanel.studies.model_ik.paired_comparison"),
+    "ik_model_vs_simplified": ResultTable("09_model_ik", _MODEL_IK, part="comparison"),
+    "calibration": ResultTable("09_model_ik", _MODEL_IK, part="calibration"),
+    "calibration_candidates": ResultTable("09_model_ik", _MODEL_IK, part="candidate_table"),
+    "calibration_folds": ResultTable("09_model_ik", _MODEL_IK, part="folds"),
+    "ik_paired_comparison": ResultTable("09_model_ik", _MODEL_IK, part="paired"),
 }
+
+
+def builder_function(builder):
+    """The function a :data:`RESULTS` builder string (``module.function``) names.
+
+    >>> builder_function(RESULTS["k_estimates"].builder).__name__
+    'k_estimates'
+    """
+    module, _, name = builder.rpartition(".")
+    return getattr(importlib.import_module(module), name)
+
+
+def _part(value, part, name):
+    if part is None:
+        table = value
+    elif isinstance(value, Mapping):
+        table = value[part]
+    else:
+        table = getattr(value, part)
+    if not isinstance(table, pd.DataFrame):
+        raise TypeError(f"{name}: the builder's {part or 'return value'} is a {type(table).__name__}, not a DataFrame")
+    return table
+
+
+def result_tables(returned):
+    """Every result table of :data:`RESULTS`, taken from its builder's return value (its ``part``).
+
+    Parameters
+    ----------
+    returned : mapping of function to object
+        Each registered builder -> what it returned; exactly the builders of :data:`RESULTS`.
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        By name, in the order of :data:`RESULTS`; a named index is made a column, as
+        :func:`save_result` writes it.
+
+    Raises
+    ------
+    ValueError
+        Naming a builder that builds no table of :data:`RESULTS`, or one that is missing.
+    """
+    given = {f"{function.__module__}.{function.__qualname__}": value for function, value in returned.items()}
+    registered = {spec.builder for spec in RESULTS.values()}
+    if set(given) != registered:
+        raise ValueError(f"not the builders of RESULTS: {sorted(set(given) - registered)} build no result table; "
+                         f"missing: {sorted(registered - set(given))}")
+    tables = {name: _part(given[spec.builder], spec.part, name) for name, spec in RESULTS.items()}
+    return {name: frame.reset_index() if frame.index.name is not None else frame for name, frame in tables.items()}
 
 
 class ResultMissing(ValueError):

@@ -17,23 +17,24 @@ import numpy as np
 import pandas as pd
 
 from ..backbone.ik import ik_percent_errors, inverse_kinematics
+from ..backbone.k import calibrate_k
 from ..data import pose_arrays
 from ..equilibrium.forward import forward_kinematics
 
 __all__ = ["ik_error_sources"]
 
 
-def ik_error_sources(table1, *, k, L_d, geometry=None):
-    """Per Table 1 pose: IK vs measurement, IK vs model, and model vs measurement.
+def ik_error_sources(table1, *, L_d, k=None, geometry=None):
+    """Per Table 1 pose: IK vs measurement, IK vs model, and model vs measurement (``figures/ik_error_sources.csv``).
 
     Parameters
     ----------
     table1 : pandas.DataFrame
         :func:`flexpanel.load_table1`.
-    k : float, keyword-only
-        Eq 20's constant (mm/rad), > 0.
     L_d : float, keyword-only
         Panel separation (mm), > 0.
+    k : float, optional
+        Eq 20's constant (mm/rad), > 0; default :func:`flexpanel.calibrate_k` of ``table1``.
 
     geometry : Geometry, optional
         The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
@@ -66,6 +67,7 @@ def ik_error_sources(table1, *, k, L_d, geometry=None):
     -1.60 = -2.02 + +0.42 %
     """
     L_a, L_b, x_M, z_M, beta = pose_arrays(table1)
+    k = calibrate_k(table1) if k is None else k
     model = forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
     if not np.all(model.success):
         raise ValueError(f"forward_kinematics failed for Table 1 inputs: {model.message}")

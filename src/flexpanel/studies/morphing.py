@@ -16,8 +16,9 @@ import numpy as np
 
 import pandas as pd
 
-from .._checks import count, one_dimensional, positive_array, real_array
+from .._checks import count, positive_array, real_array
 from ..backbone.ik import inverse_kinematics
+from ..backbone.k import calibrate_k
 from ..equilibrium.forward import ForwardResult, forward_kinematics
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 
@@ -182,14 +183,28 @@ def straight_midpoint_path(start_lengths, end_lengths, n_points, *, k, L_d, shap
     return path, (line_x, line_z), np.hypot(line_x - line_x[0], line_z - line_z[0])
 
 
-def morphing_table(path, s):
-    """Per path point: target pose, exact and IK lengths, reached pose and errors (``figures/morphing_path.csv``).
+def morphing_table(table1, *, L_d):
+    """Notebook 08's path, tracked by the closed form, per point (``figures/morphing_path.csv``).
 
-    Columns ``s_mm``, ``target_x_M``, ``target_z_M``, ``target_beta_deg``, ``exact_L_a``,
-    ``exact_L_b``, ``ik_L_a``, ``ik_L_b``, ``reached_x_M``, ``reached_z_M``,
-    ``reached_beta_deg``, ``position_error_mm``, ``beta_error_deg`` (mm and degrees).
+    The path is :func:`straight_midpoint_path` from :data:`PATH_START` to :data:`PATH_END`
+    in :data:`PATH_POINTS` points, with k fitted to ``table1`` (:func:`flexpanel.calibrate_k`).
+
+    Parameters
+    ----------
+    table1 : pandas.DataFrame
+        :func:`flexpanel.load_table1`.
+    L_d : float, keyword-only
+        Panel separation (mm).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``s_mm``, ``target_x_M``, ``target_z_M``, ``target_beta_deg``, ``exact_L_a``,
+        ``exact_L_b``, ``ik_L_a``, ``ik_L_b``, ``reached_x_M``, ``reached_z_M``,
+        ``reached_beta_deg``, ``position_error_mm``, ``beta_error_deg`` (mm and degrees).
     """
-    s = one_dimensional("s", real_array("s", s))
+    path, _, s = straight_midpoint_path(PATH_START, PATH_END, PATH_POINTS, k=calibrate_k(table1), L_d=L_d,
+                                        shapes=False)
     return pd.DataFrame({
         "s_mm": s, "target_x_M": path.target_x_M, "target_z_M": path.target_z_M,
         "target_beta_deg": np.degrees(path.target_beta),

@@ -14,7 +14,8 @@ The same machinery, with a uniform perturbation of each printed value within hal
 unit of its last printed digit, measures what Table 1's rounding alone can do.
 
 Randomness comes only from the ``rng`` argument (a :class:`numpy.random.Generator`),
-so a seed reproduces a run exactly.
+so a seed reproduces a run exactly. :func:`noise_study` is notebook 06's set of runs,
+seeded, and its two result tables.
 """
 
 from __future__ import annotations
@@ -28,10 +29,10 @@ from .._checks import count, flag, positive_scalar
 from ..backbone.arc import platform_points
 from ..backbone.ik import ik_percent_errors
 from ..backbone.k import fit_k
-from ..data import half_unit, pose_arrays
+from ..data import half_unit, paper_value, pose_arrays
 
 __all__ = ["PerturbedErrors", "tracker_noise_montecarlo", "rounding_montecarlo", "noise_bands", "noise_summary",
-           "noise_level_sweep", "noise_table", "RUN_K_REFITTED", "RUN_K_FIXED",
+           "noise_level_sweep", "noise_table", "noise_study", "NoiseStudy", "RUN_K_REFITTED", "RUN_K_FIXED",
            "TRACKER_SIGMA_MM", "SEED", "N_SAMPLES"]
 
 #: Assumed tracker noise, mm RMS per coordinate (NDI Polaris Vicra class; an
@@ -267,3 +268,67 @@ def noise_table(bands, rounding_bands):
     for panel in "ab":
         out[f"rounding_sd_{panel}_pct"] = rounding_bands[f"sd_{panel}_pct"]
     return out
+
+
+@dataclass(frozen=True)
+class NoiseStudy:
+    """Notebook 06's Monte Carlo (:func:`noise_study`): its runs, their bands and its two result tables.
+
+    Attributes
+    ----------
+    runs : dict of str to PerturbedErrors
+        Tracker noise of :data:`TRACKER_SIGMA_MM`, k refitted (:data:`RUN_K_REFITTED`) and
+        k fixed (:data:`RUN_K_FIXED`), both drawn from the same seed.
+    rounding : PerturbedErrors
+        Table 1's rounding (:func:`rounding_montecarlo`, the seed + 1).
+    bands, rounding_bands : pandas.DataFrame
+        :func:`noise_bands` of the k-refitted tracker run and of the rounding run.
+    summary : pandas.DataFrame
+        :func:`noise_summary` of ``runs`` against the paper's bound (``figures/ik_noise_summary.csv``).
+    per_pose : pandas.DataFrame
+        :func:`noise_table` of the two bands (``figures/ik_noise_montecarlo.csv``).
+    """
+
+    runs: dict
+    rounding: PerturbedErrors
+    bands: pd.DataFrame
+    rounding_bands: pd.DataFrame
+    summary: pd.DataFrame
+    per_pose: pd.DataFrame
+
+
+def noise_study(table1, *, L_d, n_samples=N_SAMPLES, seed=SEED):
+    """Tracker noise (k refitted and k fixed) and Table 1's rounding, seeded, with their tables.
+
+    Parameters
+    ----------
+    table1 : pandas.DataFrame
+        :func:`flexpanel.load_table1`; its poses are taken as the true ones.
+    L_d : float, keyword-only
+        Platform width |AB| = panel separation (mm), > 0.
+    n_samples : int, optional
+        Samples of each run (default :data:`N_SAMPLES`; fewer for a quick test).
+    seed : int, optional
+        The tracker runs' seed; the rounding run's is ``seed + 1`` (default :data:`SEED`).
+
+    Returns
+    -------
+    NoiseStudy
+
+    Examples
+    --------
+    >>> from flexpanel import load_table1
+    >>> study = noise_study(load_table1(), L_d=210.0, n_samples=200)
+    >>> study.summary["run"].tolist(), study.per_pose.shape
+    (['k refitted', 'k fixed'], (15, 15))
+    """
+    runs = {RUN_K_REFITTED: tracker_noise_montecarlo(table1, rng=np.random.default_rng(seed), n_samples=n_samples,
+                                                     sigma=TRACKER_SIGMA_MM, L_d=L_d),
+            RUN_K_FIXED: tracker_noise_montecarlo(table1, rng=np.random.default_rng(seed), n_samples=n_samples,
+                                                  sigma=TRACKER_SIGMA_MM, L_d=L_d, refit_k=False)}
+    rounding = rounding_montecarlo(table1, rng=np.random.default_rng(seed + 1), n_samples=n_samples, L_d=L_d)
+    bands, rounding_bands = noise_bands(runs[RUN_K_REFITTED], table1), noise_bands(rounding, table1)
+    return NoiseStudy(runs=runs, rounding=rounding, bands=bands, rounding_bands=rounding_bands,
+                      summary=noise_summary(runs, sigma=TRACKER_SIGMA_MM, seed=seed,
+                                            limit=paper_value("ik_under_2pct")),
+                      per_pose=noise_table(bands, rounding_bands))

@@ -3,18 +3,22 @@
 The paper's Eq 1 loads each panel with an axial force F_x only; the equilibrium model
 (:func:`flexpanel.forward_kinematics`) lets the force have the transverse component the
 equilibrium needs. :func:`paper_model_vs_equilibrium` sets the two side by side on
-Table 1's inputs, with the measured poses.
+Table 1's inputs, with the measured poses; :func:`paper_model_study` solves the x-force
+model there and builds that table (``figures/paper_model_vs_equilibrium.csv``).
 """
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from ..data import pose_arrays
 from ..equilibrium.forward import forward_kinematics
+from ..paper_fk.eq4 import PaperModelResult, paper_model_table
 
-__all__ = ["paper_model_vs_equilibrium", "PAIRS", "FORCE_RATIO_TOL"]
+__all__ = ["paper_model_vs_equilibrium", "paper_model_study", "PaperModelStudy", "PAIRS", "FORCE_RATIO_TOL"]
 
 #: A stated tolerance (far above round-off) for F_z/F_x = -tan(beta/2), which the equilibrium model with the
 #: platform as wide as the rollers are apart meets to round-off.
@@ -67,3 +71,38 @@ def paper_model_vs_equilibrium(poses, paper, *, L_d):
                                                     table[f"z_M_{left}"] - table[f"z_M_{right}"])
         table[f"dbeta_{left}_{right}_deg"] = table[f"beta_{left}_deg"] - table[f"beta_{right}_deg"]
     return table
+
+
+class PaperModelStudy(NamedTuple):
+    """Notebook 05b's x-force model on Table 1's inputs (:func:`paper_model_study`).
+
+    Attributes
+    ----------
+    paper : pandas.DataFrame
+        :func:`flexpanel.paper_fk.eq4.paper_model_table`: the completed Eq 4 per input.
+    runs : list of PaperModelResult
+        Its SLSQP results, one per input.
+    comparison : pandas.DataFrame
+        :func:`paper_model_vs_equilibrium` (``figures/paper_model_vs_equilibrium.csv``).
+    """
+
+    paper: pd.DataFrame
+    runs: list[PaperModelResult]
+    comparison: pd.DataFrame
+
+
+def paper_model_study(poses, *, L_d):
+    """The completed Eq 4 solved at the poses' commanded lengths and set beside the equilibrium and the measurements.
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        :func:`flexpanel.load_table1`.
+    L_d : float, keyword-only
+
+    Returns
+    -------
+    PaperModelStudy
+    """
+    paper, runs = paper_model_table(poses, L_d=L_d)
+    return PaperModelStudy(paper, runs, paper_model_vs_equilibrium(poses, paper, L_d=L_d))

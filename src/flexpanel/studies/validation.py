@@ -136,7 +136,7 @@ def curvature_ratios(forward):
     return tuple(ratios)
 
 
-def fk_vs_table1(poses, *, L_d, forward=None, geometry=None):
+def fk_vs_table1(poses, *, L_d, geometry=None):
     """The 15 measured poses against the equilibrium model and the constant-curvature model (``figures/fk_vs_table1.csv``).
 
     Parameters
@@ -144,9 +144,6 @@ def fk_vs_table1(poses, *, L_d, forward=None, geometry=None):
     poses : pandas.DataFrame
         :func:`flexpanel.load_table1`.
     L_d : float, keyword-only
-    forward : ForwardResult, optional
-        The model at the poses' lengths, if already solved.
-
     geometry : Geometry, optional
         The robot's geometry (:class:`flexpanel.Geometry`), passed on to the models;
         default: the idealised robot.
@@ -162,8 +159,7 @@ def fk_vs_table1(poses, *, L_d, forward=None, geometry=None):
         (:func:`curvature_ratios`: 1 where the panel is a circular arc).
     """
     p = pose_arrays(poses)
-    if forward is None or forward.shape_A is None:
-        forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, shapes=True, geometry=geometry)
+    forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, shapes=True, geometry=geometry)
     ratio_A, ratio_B = curvature_ratios(forward)
     cc_x, cc_z, cc_beta = constant_curvature_pose(p.L_a, p.L_b, L_d=L_d)
     beta_deg = np.degrees(p.beta)

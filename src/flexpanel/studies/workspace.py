@@ -6,23 +6,28 @@ Eqs 1-10) plays the robot: for each pair of commanded lengths (L_a, L_b) it give
 the pose (x_M, z_M, beta) the lengths produce, the IK is applied to that pose, and
 the lengths it returns are compared with the commanded ones. The only error left is
 then the IK's own (Eqs 19 and 20 as approximations of the model), free of
-measurement noise.
+measurement noise. :func:`ik_workspace` is notebook 06's map and its summary
+(``figures/ik_workspace_summary.csv``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
 
 from .._checks import broadcast, one_dimensional, positive_array, positive_scalar, real_array
 from ..backbone.ik import ik_error_parts, inverse_kinematics
+from ..backbone.k import calibrate_k
+from ..data import paper_value
 from ..equilibrium.forward import forward_kinematics
+from .k_model import model_k_fit
 
 __all__ = ["IKOnModel", "ik_on_model", "ik_error_grid", "with_k", "table1_hull", "table1_hull_vertices",
-           "ik_workspace_summary", "REGION_WHOLE", "REGION_TABLE1", "REGION_MIRRORED", "REGION_WHOLE_MODEL_K",
-           "GRID_LINES"]
+           "ik_workspace_summary", "ik_workspace", "IKWorkspace", "REGION_WHOLE", "REGION_TABLE1",
+           "REGION_MIRRORED", "REGION_WHOLE_MODEL_K", "GRID_LINES"]
 
 #: The grid lines of notebook 06's map (mm): L_a and L_b each on 101 values from 150 to 400 mm, 2.5 mm apart.
 GRID_LINES = np.linspace(150.0, 400.0, 101)
@@ -307,3 +312,44 @@ def ik_workspace_summary(grid, table1, *, limit, model_k=None):
             "max_abs_half_Eq20_residual_mm": float(np.abs(grid.half_residual[mask]).max()),
         })
     return pd.DataFrame(rows).set_index("region")
+
+
+class IKWorkspace(NamedTuple):
+    """Notebook 06's map of the simplified IK over the workspace (:func:`ik_workspace`).
+
+    Attributes
+    ----------
+    grid : IKOnModel
+        :func:`ik_error_grid` with k fitted to Table 1 (:func:`flexpanel.calibrate_k`).
+    model_k : float
+        The k the model itself gives at Table 1's inputs (:func:`flexpanel.studies.k_model.model_k_fit`), mm/rad.
+    summary : pandas.DataFrame
+        :func:`ik_workspace_summary` of the grid against the paper's bound, with ``model_k``
+        (``figures/ik_workspace_summary.csv``).
+    """
+
+    grid: IKOnModel
+    model_k: float
+    summary: pd.DataFrame
+
+
+def ik_workspace(table1, *, L_d, grid_lines=GRID_LINES):
+    """The simplified IK, with k fitted to ``table1``, over a grid of the model's poses, and its summary.
+
+    Parameters
+    ----------
+    table1 : pandas.DataFrame
+        :func:`flexpanel.load_table1`: k is fitted to it, and its range marks a region.
+    L_d : float, keyword-only
+        Panel separation (mm).
+    grid_lines : array_like, optional
+        The lengths of the grid, both panels (mm); default :data:`GRID_LINES`.
+
+    Returns
+    -------
+    IKWorkspace
+    """
+    grid = ik_error_grid(grid_lines, grid_lines, k=calibrate_k(table1), L_d=L_d)
+    model_k = model_k_fit(table1, L_d=L_d)
+    return IKWorkspace(grid, model_k, ik_workspace_summary(grid, table1, limit=paper_value("ik_under_2pct"),
+                                                           model_k=model_k))
