@@ -225,7 +225,7 @@ def test_platform_points_invert_eqs_9_and_10():
 
 
 def test_a_radius_that_overflows_is_refused_but_the_straight_arc_keeps_its_infinite_radius():
-    # Found by the property test: x_M = 1.27e155 bends the arc by 7e-154 rad, whose radius overflows.
+    # x_M = 1.27e155 bends the arc by 7e-154 rad, whose radius overflows (an extreme input of the property tests).
     with pytest.raises(ValueError, match="radius"):
         backbone_arc(1.2719763446605773e155, -150.0, 210.0)
     straight = backbone_arc(180.0, -105.0, 210.0)

@@ -8,8 +8,8 @@ from flexpanel.backbone.k import fit_k, k_mean_ratio
 @pytest.mark.parametrize("delta_L, beta", [([50.0, 100.0], [1.7976931348623153e308, 1.0]),
                                             ([1e300, 1e300], [1e-300, 1.0])])
 def test_a_mean_ratio_out_of_range_is_refused_by_name(delta_L, beta):
-    # Found by the property test: a scaled ratio overflows for betas 308 decades apart, or the mean does once
-    # scaled back.
+    # A scaled ratio overflows for betas 308 decades apart, or the mean does once scaled back (extreme inputs of the
+    # property tests).
     with pytest.raises(ValueError, match="the mean ratio"):
         k_mean_ratio(delta_L, beta)
 
