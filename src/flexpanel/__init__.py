@@ -6,14 +6,16 @@ Machines 2023, 11, 104, doi:10.3390/machines11010104.
 
 The package is arranged as the paper is (each subpackage says which section it is):
 
-- :mod:`flexpanel.data`: the paper's tables and parameters, read from ``data/``;
+- :mod:`flexpanel.data`: the paper's tables and parameters, read from ``data/``, and the recorded timings;
 - :mod:`flexpanel.backbone`: Section 4, the virtual backbone arc, k and the closed-form IK;
 - :mod:`flexpanel.paper_fk`: Section 2.2, the paper's own forward model (elliptic integrals, SQP);
 - :mod:`flexpanel.equilibrium`: Section 2 solved as an equilibrium, its numerical IK;
 - :mod:`flexpanel.prbm`: Section 3, the pseudo-rigid-body model and its mobility count;
 - :mod:`flexpanel.studies`: analyses beyond the paper (workspace, noise, real time, morphing ...);
 - :mod:`flexpanel.report`: the claims table and the errata, from the result tables;
-- :mod:`flexpanel.viz`: house style, drawings and animations (presentation only).
+- :mod:`flexpanel.viz`: house style, drawings and animations (presentation only);
+- :mod:`flexpanel.formatting`: numbers as text at the precision their computation guarantees
+  (``"below 1e-9 mm"``), for the notebooks and the report.
 
 Conventions: lengths in mm and angles in radians in every function (degrees only in
 tables and plot labels, as the paper prints them); L_d is a required keyword wherever it

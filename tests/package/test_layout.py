@@ -104,6 +104,13 @@ def test_every_room_says_what_it_is_and_what_it_may_import(room):
     assert doc and "May import" in doc
 
 
+@pytest.mark.parametrize("room", sorted(ALLOWED))
+def test_every_room_names_each_of_its_modules(room):
+    doc = ast.get_docstring(ast.parse((PACKAGE / room / "__init__.py").read_text()))
+    modules = {path.stem for path in (PACKAGE / room).glob("*.py") if path.name != "__init__.py"}
+    assert {name for name in modules if f":mod:`.{name}`" not in doc} == set()
+
+
 def test_every_imported_name_is_exported_by_its_module():
     """A name imported from a module of the package is in that module's ``__all__``: its public API or, for the
     modules of a room, the internal API its docstring lists (a module without ``__all__`` exports nothing)."""

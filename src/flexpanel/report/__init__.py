@@ -1,7 +1,8 @@
 """The reproduction report: the paper's claims against the regenerated results, and the paper's errata.
 
 - :mod:`.results`: the result tables by name (which notebook writes each, which
-  function builds it), saved and read back;
+  builder builds it), saved and read back;
+- :mod:`.compute`: every result table afresh from its builder, without the notebooks (for the tests);
 - :mod:`.claims`: the claims table (paper value, reproduced value, status, reason);
 - :mod:`.errata`: every error found in the paper, its wording in ``data/errata.csv`` filled by
   :mod:`.templates` with the values that :mod:`.errata_section4` and :mod:`.errata_section2` read

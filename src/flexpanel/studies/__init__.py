@@ -8,7 +8,16 @@
 - :mod:`.error_sources`: Figure 6's errors split into the IK's own and the model's (06);
 - :mod:`.noise`: Monte Carlo of tracker noise and of Table 1's rounding (06);
 - :mod:`.realtime`: accuracies of the closed form against the numerical IK (notebook 07);
-- :mod:`.morphing`: a path tracked with the closed-form IK (notebook 08).
+- :mod:`.morphing`: a path tracked with the closed-form IK (notebook 08);
+- :mod:`.selection`: the stated rule that chooses which geometry parameters to fit, and the nested
+  leave-one-out that repeats the choice (notebook 09);
+- :mod:`.model_ik`: the exact model calibrated on Table 1 and inverted, against the simplified IK (notebook 09).
+
+Each result table of a study comes from one builder of its module, named in
+:data:`flexpanel.report.results.RESULTS`; where the notebook also shows what the builder
+computed on the way (a Monte Carlo's runs, a map's grid), the builder returns an object
+that holds the tables beside it (:func:`.noise.noise_study`, :func:`.workspace.ik_workspace`,
+:func:`.paper_model.paper_model_study`, :func:`.model_ik.model_ik_study`).
 
 May import: every model subpackage (:mod:`flexpanel.backbone`, :mod:`flexpanel.equilibrium`,
 :mod:`flexpanel.paper_fk`, :mod:`flexpanel.prbm`), :mod:`flexpanel.data`, :mod:`flexpanel._checks`.

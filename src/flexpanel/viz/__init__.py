@@ -3,6 +3,8 @@
 - :mod:`.style`: :func:`use_style`, :func:`savefig` (byte-identical files), :func:`html_table`, and the
   symbols as mathtext (:data:`SYMBOLS`, :func:`axis_label`, :func:`series_label`; :func:`plain_symbols`
   finds a symbol a figure writes in plain text);
+- :mod:`.precision`: every coordinate of a figure rounded to a millionth of its axis before it is saved,
+  so that the files are the same on every machine;
 - :mod:`.backbone`: Figure 4a and θ against β (notebook 02);
 - :mod:`.figure5`: Figure 5 (notebook 03);
 - :mod:`.figure6`: Figure 6, the maximum error against k (notebook 04), Figure 6 with noise bands (notebook 06);
