@@ -15,9 +15,7 @@ MODULE_LINES = 900
 FUNCTION_LINES = 120
 
 #: Known offenders outside the rooms restructured so far (to be split; remove a line when its file is).
-ALLOWED = {
-    "report/errata.py": 929,        # the errata's wording
-}
+ALLOWED = {}
 
 
 def body_lines(function):
