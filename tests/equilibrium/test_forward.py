@@ -243,6 +243,10 @@ def test_bad_options_are_refused():
         forward_kinematics(300.0, 200.0, L_d=L_D, n_nodes=2)
     with pytest.raises(ValueError, match="tol"):
         forward_kinematics(300.0, 200.0, L_d=L_D, tol=0.0)
+    # Above the residual check's 1e-8, Newton stops where that check fails: refused, not "not converged".
+    with pytest.raises(ValueError, match=r"tol must be <= 1e-08"):
+        forward_kinematics(300.0, 200.0, L_d=L_D, tol=1e-2)
+    assert forward_kinematics(np.array([300.0, 200.0]), 150.0, L_d=L_D, tol=1e-8).success.all()
     with pytest.raises(ValueError, match="max_iter"):
         forward_kinematics(300.0, 200.0, L_d=L_D, max_iter=0)
     with pytest.raises(ValueError, match="initial"):
@@ -251,3 +255,14 @@ def test_bad_options_are_refused():
     with pytest.raises(ValueError, match="initial"):
         forward_kinematics([300.0, 310.0, 320.0], 200.0, L_d=L_D, initial=pair)
     assert isinstance(pair, ForwardResult)
+
+
+@pytest.mark.parametrize("options", [{}, {"jacobian": True, "shapes": True}, {"check": "always", "branch": "nearest"}])
+def test_empty_inputs_give_empty_results(options):
+    """As the closed form does: no pose in, arrays of no pose out (a warm start from them too)."""
+    empty = forward_kinematics(np.ones((0, 3)), np.ones((0, 3)), L_d=L_D, **options)
+    assert empty.x_M.shape == empty.success.shape == (0, 3) and empty.phi_nodes.shape == (0, 3, 2, 21)
+    if options.get("jacobian"):
+        assert empty.jacobian.shape == (0, 3, 3, 2) and empty.shape_A.x.shape == (0, 3, 101)
+    again = forward_kinematics(np.ones((0, 3)), np.ones((0, 3)), L_d=L_D, initial=empty)
+    assert again.beta.shape == (0, 3)

@@ -7,6 +7,7 @@ import pytest
 from scipy.optimize import least_squares
 
 from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics, inverse_kinematics_numerical, load_table1
+from flexpanel.equilibrium import levenberg_marquardt
 
 L_D = PAPER_L_D
 TABLE1 = load_table1()
@@ -117,7 +118,11 @@ def test_failures_are_reported():
         ((200.0, -150.0, math.nan), {}, "beta must be finite"),
         ((200.0, -150.0, 0.2), {"L_d": 0.0}, "L_d must be > 0"),
         ((200.0, -150.0, 0.2), {"L_d": [210.0, 210.0]}, (TypeError, "L_d must be a single number")),
+        ((200.0, -150.0, 0.2), {"L_d": np.array([210.0])}, (TypeError, "L_d must be a single number")),
+        ((200.0, -150.0, 0.2), {"k": np.array([210.0])}, (TypeError, "k must be a single number")),
         ((200.0, -150.0, 0.2), {"angle_weight": -1.0}, "angle_weight must be > 0"),
+        ((200.0, -150.0, 0.2), {"angle_weight": 1e300}, "angle_weight / L_d"),
+        ((200.0, -150.0, 0.2), {"angle_weight": 1e-300}, "angle_weight / L_d"),
         ((200.0, -150.0, 0.2), {"xtol": 0.0}, "xtol must be > 0"),
         ((200.0, -150.0, 0.2), {"max_iter": 0}, "max_iter must be an integer >= 1"),
         ((200.0, -150.0, 0.2), {"max_iter": 2.5}, (TypeError, "max_iter must be an integer")),
@@ -127,10 +132,25 @@ def test_failures_are_reported():
         ((-5.0, -150.0, 0.2), {}, "x_M must be > 0"),
     ],
 )
-def test_bad_input(args, kwargs, message):
+def test_bad_input(args, kwargs, message, monkeypatch):
+    """Refused by name before any solve (the model is never evaluated)."""
     error, message = message if isinstance(message, tuple) else (ValueError, message)
+    monkeypatch.setattr(levenberg_marquardt, "linearise_state", _never)
     with pytest.raises(error, match=message):
         inverse_kinematics_numerical(*args, **{"L_d": L_D, **kwargs})
+
+
+def _never(*args, **kwargs):
+    raise AssertionError("the model was evaluated before the inputs were checked")
+
+
+@pytest.mark.parametrize("beta", [np.array([]), None], ids=["full pose", "position"])
+def test_empty_targets_give_empty_results(beta):
+    """As the closed form does: an empty batch is solved to empty arrays, with a warm start from it too."""
+    empty = inverse_kinematics_numerical(np.array([]), np.array([]), beta, L_d=L_D)
+    assert empty.L_a.shape == empty.partner.shape[:1] == (0,) and empty.jacobian.shape == (0, 3, 2)
+    again = inverse_kinematics_numerical(np.array([]), np.array([]), beta, L_d=L_D, initial=empty)
+    assert again.L_b.shape == (0,) and again.success.shape == (0,)
 
 
 def test_targets_the_closed_form_refuses_get_a_start():

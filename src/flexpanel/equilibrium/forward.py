@@ -33,6 +33,7 @@ model on checked inputs), :func:`initial_state`, :func:`forward_result`,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,13 +44,13 @@ from .branches import CONTINUATION_STEP, continue_lengths, verified_limit, verif
 from .collocation import chebyshev_grid
 from .contact import contact_flags
 from .geometry import GEOMETRY_PARAMETERS, as_geometry, model_inputs
-from .solver import (BASE_Z, constant_curvature, newton_states, panel_sums, physical_jacobians, residual_limit,
+from .solver import (BASE_Z, RESIDUAL_LIMIT, constant_curvature, newton_states, panel_sums, physical_jacobians, residual_limit,
                      residuals, sensitivities, state_parts)
 from .stability import stability_index
 
 __all__ = [
     "forward_kinematics", "ForwardResult", "PanelShape", "DEFAULT_NODES", "STATUS_MESSAGES", "CONVERGED_STATUS",
-    "solve", "initial_state", "forward_result", "continuation_data", "as_batch", "batch_message", "shaped",
+    "solve", "newton_tol", "initial_state", "forward_result", "continuation_data", "as_batch", "batch_message", "shaped",
 ]
 
 #: Collocation nodes per panel (the pose converged to about 2e-11 mm over Table 1's inputs; docs/verification.md).
@@ -249,7 +250,8 @@ def forward_kinematics(
     tol : float
         A pose has converged when the error left after the last Newton update, estimated
         from the quadratic convergence, is below ``tol`` (dimensionless: radians, and
-        lengths in units of L_d; 1e-12 is 2e-10 mm for L_d = 210 mm).
+        lengths in units of L_d; 1e-12 is 2e-10 mm for L_d = 210 mm); at most 1e-8, the
+        residual a converged pose is checked against.
     max_iter : int
         Newton iterations at most.
     jacobian : bool
@@ -286,7 +288,8 @@ def forward_kinematics(
     ValueError
         If a length is not finite or not positive, a panel is not longer than its clamps,
         or a length or the geometry is beyond the scales the model is solved for
-        (1e-3 to 1e3 L_d), naming it and its value; or for an ``initial`` that does not fit.
+        (1e-3 to 1e3 L_d), naming it and its value; for ``tol`` not in (0, 1e-8]; or for an
+        ``initial`` that does not fit.
     TypeError
         For a ``geometry`` that is not a :class:`flexpanel.Geometry`.
 
@@ -353,7 +356,7 @@ def forward_kinematics(
     >>> print(f"{clamped.x_M - shorter.x_M:.9f} {abs(clamped.z_M - shorter.z_M):.9f} {clamped.beta - shorter.beta:.9f}")
     20.000000000 0.000000000 0.000000000
     """
-    positive_scalar("tol", tol)
+    newton_tol(tol)
     count("max_iter", max_iter, 1)
     flag("jacobian", jacobian)
     branch = choice("branch", branch, ("primary", "nearest"))
@@ -364,6 +367,19 @@ def forward_kinematics(
     inputs = model_inputs(L_a, L_b, L_d, as_geometry(geometry))
     return solve(inputs, grid, initial=initial, shapes=shapes, tol=tol, max_iter=max_iter, jacobian=jacobian,
                  branch=branch, check=check)
+
+
+def newton_tol(tol):
+    """``tol`` checked: a number in (0, :data:`.solver.RESIDUAL_LIMIT`].
+
+    A Newton iteration stopped at an error estimate above the residual check's limit (1e-8)
+    leaves equations that fail that check: easy poses would come out "not converged" (status 3).
+    """
+    tol = positive_scalar("tol", tol)
+    if tol > RESIDUAL_LIMIT:
+        raise ValueError(f"tol must be <= {RESIDUAL_LIMIT:g} (the residual a converged pose is checked against); "
+                         f"got tol = {tol!r}")
+    return tol
 
 
 def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, jacobian=False, branch="primary",
@@ -595,8 +611,8 @@ def _predict(phi, globals_, lam, L_d, geometry, continuation, shape):
     change = lam - previous_lam
     near = (_max(np.abs(change), axis=1) <= 0.25) & (previous_L_d == L_d)
     near &= _all(previous_geometry == geometry, axis=1)
-    usable = near & _all(np.isfinite(d_globals).reshape(lam.shape[0], -1), axis=1)
-    usable &= _all(np.isfinite(d_phi).reshape(lam.shape[0], -1), axis=1)
+    usable = near & _all(np.isfinite(d_globals).reshape(lam.shape[0], 6), axis=1)
+    usable &= _all(np.isfinite(d_phi).reshape(lam.shape[0], math.prod(d_phi.shape[1:])), axis=1)
     if usable.all():
         phi += (d_phi @ change[:, None, :, None])[..., 0]
         globals_ += (d_globals @ change[:, :, None])[..., 0]

@@ -245,7 +245,7 @@ class _Iteration:
         newton_step = _max(np.abs(directions[:, 0]), axis=1)
         weighted = (pose[:, :self.m] - self.target) * self.scale
         t_merit = _add(weighted[..., 0] * weighted[..., 0], axis=1)
-        tangent_globals = directions[:, 1:, size - 3:].reshape(n_poses, -1)
+        tangent_globals = directions[:, 1:, size - 3:].reshape(n_poses, 6)
         finite = np.isfinite(t_merit + _add(tangent_globals, axis=1))
         finite &= np.maximum(newton_step, _max(np.abs(t_state[:, size - 3:]), axis=1)) < RUNAWAY
         new = [t_state, t_lam, directions, pose, weighted, newton_step]

@@ -226,13 +226,15 @@ def inverse_kinematics_numerical(
     Raises
     ------
     ValueError
-        Naming the input: non-finite targets; L_d, k, angle_weight, xtol, ftol or
-        reach_tol not a positive number; max_iter not a positive integer, starting
+        Naming the input, before any solve: non-finite targets; L_d, k, angle_weight, xtol,
+        ftol or reach_tol not a positive number; angle_weight / L_d outside [1e-3, 1e3];
+        max_iter not a positive integer, starting
         lengths <= 0 (or not longer than the clamps), or, for the closed-form start, x_M
         not beyond the base clamp or a target tip angle of more than a turn (see
         :func:`flexpanel.inverse_kinematics`).
     TypeError
-        For a ``geometry`` that is not a :class:`flexpanel.Geometry` of single numbers.
+        For a ``geometry`` that is not a :class:`flexpanel.Geometry` of single numbers, or
+        an array (even of one entry) for L_d, k, angle_weight, xtol, ftol or reach_tol.
 
     Notes
     -----
@@ -325,6 +327,10 @@ class _Problem:
 def _problem(x_M, z_M, beta, L_d, geometry, initial, k, angle_weight, xtol, ftol, max_iter, n_nodes, reach_tol,
              partner_search):
     """Check every input of :func:`inverse_kinematics_numerical` (naming the one at fault) and find the start."""
+    for name, value in (("L_d", L_d), ("k", k), ("angle_weight", angle_weight), ("xtol", xtol), ("ftol", ftol),
+                        ("reach_tol", reach_tol)):
+        if np.ndim(value) != 0:                              # before any work: the solve needs single numbers
+            raise TypeError(f"{name} must be a single number; got an array of shape {np.shape(value)}")
     reach_tol = positive_scalar("reach_tol", reach_tol, "mm")
     flag("partner_search", partner_search)
     x_M, z_M = real_array("x_M", x_M), real_array("z_M", z_M)
@@ -336,6 +342,8 @@ def _problem(x_M, z_M, beta, L_d, geometry, initial, k, angle_weight, xtol, ftol
     numbers = single_numbers(geometry, L_d)
     k = L_d if k is None else positive_scalar("k", k)
     weight = L_d / 2 if angle_weight is None else positive_scalar("angle_weight", angle_weight)
+    # The weighted angle error enters squared, in units of L_d: beyond these scales it overflows.
+    within_scale("angle_weight", weight, L_d, "L_d")
     xtol, ftol = positive_scalar("xtol", xtol), positive_scalar("ftol", ftol)
     max_iter = count("max_iter", max_iter, 1)
     grid = chebyshev_grid(n_nodes)

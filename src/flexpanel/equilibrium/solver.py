@@ -60,7 +60,7 @@ from .collocation import chebyshev_grid
 _solve = _umath_linalg.solve
 
 __all__ = [
-    "RUNAWAY", "PANEL_SIGN", "BASE_Z", "CHUNK", "constant_curvature", "collocation_equations", "linear_solve",
+    "RUNAWAY", "RESIDUAL_LIMIT", "PANEL_SIGN", "BASE_Z", "CHUNK", "constant_curvature", "collocation_equations", "linear_solve",
     "newton", "newton_states", "residuals", "residual_limit", "panel_sums", "pose_change", "linearise", "linearise_state",
     "sensitivities", "physical_jacobians", "stacked_solve", "chunks", "as_state", "state_parts", "tangents_of",
 ]
@@ -502,7 +502,7 @@ def _eliminate(equations, ops, workspace, kappa_factor=None, directions=None):
     eliminated = workspace.eliminated                         # (M, 2, n, columns), over all nodes
     _solve(dF, rhs, out=eliminated[:, :, 1:-1])
     # dG dF^-1 [F, dF/dglobals, ...], summed over the panels in one product.
-    reduced = workspace.dG_nodes.reshape(n_poses, 3, -1) @ eliminated.reshape(n_poses, 2 * n, -1)
+    reduced = workspace.dG_nodes.reshape(n_poses, 3, 2 * n) @ eliminated.reshape(n_poses, 2 * n, -1)
     right = workspace.right
     np.subtract(reduced[..., 0], G, out=right[..., 0])
     if n_params:
@@ -573,7 +573,7 @@ def newton_states(state, lam, geo, grid, tol, max_iter, tangents=None, with_resi
     status, nit = np.empty(n_poses, dtype=int), np.empty(n_poses, dtype=int)
     residual, sums = (np.empty(n_poses), np.empty((n_poses, 2, 3))) if with_residuals else (None, None)
     with np.errstate(all="ignore"):
-        for part in chunks(n_poses) if n_poses > CHUNK else (slice(None),):
+        for part in chunks(n_poses) if n_poses > CHUNK or n_poses == 0 else (slice(None),):   # none for no pose
             sub_tangents = None if tangents is None else (tangents[0][part], tangents[1][part])
             results = None if residual is None else (residual[part], sums[part])
             status[part], nit[part] = _newton_chunk(state[part], lam[part], geo[part], ops, tol, max_iter,
@@ -691,7 +691,7 @@ def pose_change(trig, sums, pose_weights, directions, lengths=None, tip=None):
     if tip is not None:
         rows[:, :, 0, -1] += tip * trig[:, 0, ::-1, -1]
     change = np.empty((n_poses, 3, k))
-    np.matmul(rows.reshape(n_poses, 2, -1), directions[..., :size - 3].swapaxes(1, 2), out=change[:, :2])
+    np.matmul(rows.reshape(n_poses, 2, size - 3), directions[..., :size - 3].swapaxes(1, 2), out=change[:, :2])
     if lengths is not None:
         change[:, :2, lengths] += 0.5 * sums[:, :, :2].swapaxes(1, 2)
     change[:, 2] = directions[..., size - 3]
