@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_bvp
 
-from flexpanel import PAPER_L_D, forward_kinematics, load_table1
+from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics_numerical, load_table1
 from flexpanel.equilibrium.forward import DEFAULT_NODES, ForwardResult
 from flexpanel.studies.validation import convergence_study
 
@@ -266,3 +266,27 @@ def test_empty_inputs_give_empty_results(options):
         assert empty.jacobian.shape == (0, 3, 3, 2) and empty.shape_A.x.shape == (0, 3, 101)
     again = forward_kinematics(np.ones((0, 3)), np.ones((0, 3)), L_d=L_D, initial=empty)
     assert again.beta.shape == (0, 3)
+
+
+@pytest.mark.parametrize("L_d", [1e-100, 1e100, 1e-300, 1e308])
+def test_far_scales_are_finite_or_refused_by_name(L_d):
+    """The model is scale-free, its outputs in mm, 1/mm and 1/mm^2 are not: within L_D_RANGE every output of
+    a success is finite and nonzero where it should be (the midpoint as A/2 + B/2, the force as p / L_d / L_d);
+    beyond it L_d is refused by name, never a success with inf or 0."""
+    lengths = (1.0 * L_d, 0.9 * L_d)
+    if not 1e-100 <= L_d <= 1e100:
+        with pytest.raises(ValueError, match=r"L_d = .* mm is outside \[1e-100, 1e\+100\] mm"):
+            forward_kinematics(*lengths, L_d=L_d)
+        with pytest.raises(ValueError, match=r"L_d = .* mm is outside"):
+            forward_kinematics(np.array(lengths), 0.9 * L_d, L_d=np.array(L_d))
+        with pytest.raises(ValueError, match=r"L_d = .* mm is outside"):
+            inverse_kinematics_numerical(0.5 * L_d, -0.5 * L_d, 0.1, L_d=L_d)
+        return
+    with np.errstate(all="raise"):
+        r = forward_kinematics(*lengths, L_d=L_d, jacobian=True)
+    reference = forward_kinematics(1.0 * 210.0, 0.9 * 210.0, L_d=210.0)
+    assert r.success
+    for name, power in (("x_M", 1), ("z_M", 1), ("A", 1), ("B", 1), ("force", -2), ("moment_A", -1)):
+        np.testing.assert_allclose(np.asarray(getattr(r, name)) / L_d ** power,
+                                   np.asarray(getattr(reference, name)) / 210.0 ** power, rtol=1e-9)
+    assert abs(r.beta - reference.beta) < 1e-12

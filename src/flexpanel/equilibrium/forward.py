@@ -288,7 +288,8 @@ def forward_kinematics(
     ValueError
         If a length is not finite or not positive, a panel is not longer than its clamps,
         or a length or the geometry is beyond the scales the model is solved for
-        (1e-3 to 1e3 L_d), naming it and its value; for ``tol`` not in (0, 1e-8]; or for an
+        (1e-3 to 1e3 L_d) or L_d beyond [1e-100, 1e100] mm (where the outputs overflow or
+        underflow), naming it and its value; for ``tol`` not in (0, 1e-8]; or for an
         ``initial`` that does not fit.
     TypeError
         For a ``geometry`` that is not a :class:`flexpanel.Geometry`.
@@ -679,11 +680,11 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, r
         tips[..., 0] += (base + tip * np.cos(end))[:, None]
         tips[..., 1] -= (tip * np.sin(end))[:, None]
     A, B = tips[:, 0], tips[:, 1]
-    midpoint = (A + B) / 2                                    # Eq 9
+    midpoint = A / 2 + B / 2                                  # Eq 9, in a form that cannot overflow
     chord = A - B
     beta = np.arctan2(chord[:, 0], chord[:, 1])               # Eq 10
     moments = sums[..., 2] / length                           # phi'(l) = phi_sigma(1) / l
-    force = globals_[:, 1:] / (L_d * L_d)[:, None]
+    force = globals_[:, 1:] / L_d[:, None] / L_d[:, None]     # L_d^2 itself may overflow
 
     shape_A = shape_B = None
     if shapes:

@@ -27,11 +27,15 @@ import numpy as np
 
 from .._checks import SCALE_RANGE, broadcast_shape, nonnegative_array, positive_array, within_scale
 
-__all__ = ["Geometry", "GEOMETRY_PARAMETERS", "IDEALISED", "as_geometry", "resolved_geometry", "check_scale",
-           "single_numbers", "model_inputs", "ModelInputs"]
+__all__ = ["Geometry", "GEOMETRY_PARAMETERS", "IDEALISED", "L_D_RANGE", "as_geometry", "resolved_geometry",
+           "check_scale", "check_L_d", "single_numbers", "model_inputs", "ModelInputs"]
 
 #: The names of the geometry parameters, in the order of ``ForwardResult.geometry_jacobian``'s last axis.
 GEOMETRY_PARAMETERS = ("platform_width", "base_clamp", "platform_clamp", "stiffness_ratio")
+#: The roller separations (mm) a model is solved for: with lengths within 1e3 L_d, the outputs in mm, the
+#: moments per unit EI (1/mm) and the force per unit EI (1/mm^2, ~ 1 / L_d^2) stay finite and nonzero;
+#: near the ends of the float range they overflow to inf or underflow to 0.
+L_D_RANGE = (1e-100, 1e100)
 #: The stiffness ratios a model is solved for (the equations scale panel B's load by 1 / kappa).
 RATIO_RANGE = (1e-6, 1e6)
 
@@ -193,17 +197,31 @@ class ModelInputs(NamedTuple):
     geometry: np.ndarray    #: (M, 4) (w, c_0, c_1, kappa), mm and the ratio
 
 
+def check_L_d(L_d):
+    """ValueError naming L_d unless every entry is within :data:`L_D_RANGE` (mm).
+
+    >>> check_L_d(1e308)
+    Traceback (most recent call last):
+    ...
+    ValueError: L_d = 1e+308 mm is outside [1e-100, 1e+100] mm, where the model's outputs (force per unit EI in 1/mm^2) are representable
+    """
+    if not np.all((np.asarray(L_d) >= L_D_RANGE[0]) & (np.asarray(L_d) <= L_D_RANGE[1])):
+        bad = np.ravel(L_d)[~((np.ravel(L_d) >= L_D_RANGE[0]) & (np.ravel(L_d) <= L_D_RANGE[1]))][0]
+        raise ValueError(f"L_d = {float(bad):g} mm is outside [{L_D_RANGE[0]:g}, {L_D_RANGE[1]:g}] mm, where the "
+                         "model's outputs (force per unit EI in 1/mm^2) are representable")
+
+
 def model_inputs(L_a, L_b, L_d, geometry, names=("L_a", "L_b")):
     """Panel lengths (clamps included) and L_d checked, the geometry checked against L_d; flattened to a batch.
 
     The lengths must be real, finite and positive, within the scales of a model in units
-    of L_d (:data:`flexpanel._checks.SCALE_RANGE`), and longer than the clamps (each
+    of L_d (:data:`flexpanel._checks.SCALE_RANGE`), L_d within :data:`L_D_RANGE`, and longer than the clamps (each
     panel's elastic part L - c_0 - c_1 > 0); everything broadcasts together. A ValueError
     or TypeError names the failing input (``names`` for the two lengths). Single numbers
     take a short way through the same checks. Returns :class:`ModelInputs`.
     """
     if (isinstance(L_a, float) and isinstance(L_b, float) and isinstance(L_d, float) and geometry.shape == ()
-            and 0.0 < L_d < math.inf):
+            and L_D_RANGE[0] <= L_d <= L_D_RANGE[1]):
         L_a, L_b, L_d = float(L_a), float(L_b), float(L_d)
         width, base, tip, ratio = geometry.values(L_d)
         low, high = SCALE_RANGE[0] * L_d, SCALE_RANGE[1] * L_d
@@ -214,6 +232,7 @@ def model_inputs(L_a, L_b, L_d, geometry, names=("L_a", "L_b")):
                                np.array([[width / L_d, 1.0, ratio]]), np.array([[width, base, tip, ratio]]))
     L_a, L_b = positive_array(names[0], L_a, "mm"), positive_array(names[1], L_b, "mm")
     L_d = positive_array("L_d", L_d, "mm")
+    check_L_d(L_d)
     width, base, tip, ratio = (np.asarray(value, dtype=float) for value in geometry.values(L_d))
     for name, value in zip(names, (L_a, L_b)):
         within_scale(name, value, L_d, "L_d")

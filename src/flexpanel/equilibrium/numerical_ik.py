@@ -41,7 +41,7 @@ from . import forward as fk
 from .branches import verified_limit
 from .collocation import chebyshev_grid
 from .forward import DEFAULT_NODES, ForwardResult, batch_message
-from .geometry import Geometry, ModelInputs, as_geometry, resolved_geometry, single_numbers
+from .geometry import Geometry, ModelInputs, as_geometry, check_L_d, resolved_geometry, single_numbers
 from .levenberg_marquardt import STATE_TOL, solve_lengths
 from .solver import newton, residual_limit, residuals, state_parts
 from .uniqueness import REACH_TOL, fold_partner_start
@@ -227,7 +227,8 @@ def inverse_kinematics_numerical(
     ------
     ValueError
         Naming the input, before any solve: non-finite targets; L_d, k, angle_weight, xtol,
-        ftol or reach_tol not a positive number; angle_weight / L_d outside [1e-3, 1e3];
+        ftol or reach_tol not a positive number; L_d outside [1e-100, 1e100] mm
+        (:data:`flexpanel.equilibrium.geometry.L_D_RANGE`); angle_weight / L_d outside [1e-3, 1e3];
         max_iter not a positive integer, starting
         lengths <= 0 (or not longer than the clamps), or, for the closed-form start, x_M
         not beyond the base clamp or a target tip angle of more than a turn (see
@@ -337,6 +338,7 @@ def _problem(x_M, z_M, beta, L_d, geometry, initial, k, angle_weight, xtol, ftol
     position_only = beta is None
     beta = np.zeros(()) if position_only else real_array("beta", beta)
     L_d = positive_scalar("L_d", L_d)
+    check_L_d(L_d)
     for name, value in (("x_M", x_M), ("z_M", z_M)):
         within_scale(name, value, L_d, "L_d", low=0.0)
     numbers = single_numbers(geometry, L_d)
