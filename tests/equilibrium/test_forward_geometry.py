@@ -221,6 +221,29 @@ def test_stiffness_ratio_symmetry_under_swapping_the_panels(ratio):
     np.testing.assert_allclose(swapped.force * [-1.0, 1.0], r.force / ratio, rtol=1e-9, atol=1e-16)
 
 
+def test_the_mirror_of_every_success_succeeds():
+    """Over random geometries (seeded): the mirror image of a pose (lengths swapped, stiffness ratio inverted) is
+    a success exactly when the pose is, and mirrors it. A stiff panel B makes the force large in units of EI_A:
+    (153.414, 105.859) mm at kappa = 2.7641 was judged a runaway (status 2) while its mirror converged."""
+    rng = np.random.default_rng(20261222)
+    n = 400
+    width = rng.uniform(0.3, 2.5, n) * L_D
+    base = np.where(rng.random(n) < 0.5, rng.uniform(0.0, 20.0, n), 0.0)
+    tip = np.where(rng.random(n) < 0.5, rng.uniform(0.0, 20.0, n), 0.0)
+    ratio = np.exp(rng.uniform(np.log(0.2), np.log(5.0), n))
+    L_a, L_b = rng.uniform(base + tip + 20.0, 600.0, (2, n))
+    L_a[0], L_b[0], width[0], base[0], tip[0], ratio[0] = 153.414, 105.859, 106.325, 0.0, 8.574, 2.7641
+    shared = dict(platform_width=width, base_clamp=base, platform_clamp=tip)
+    r = forward_kinematics(L_a, L_b, L_d=L_D, geometry=Geometry(stiffness_ratio=ratio, **shared))
+    mirror = forward_kinematics(L_b, L_a, L_d=L_D, geometry=Geometry(stiffness_ratio=1 / ratio, **shared))
+    np.testing.assert_array_equal(r.success, mirror.success)
+    assert r.success[0] and r.success.mean() > 0.5
+    ok = r.success
+    np.testing.assert_allclose(mirror.x_M[ok], r.x_M[ok], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(mirror.z_M[ok], -L_D - r.z_M[ok], rtol=0, atol=1e-7)
+    np.testing.assert_allclose(mirror.beta[ok], -r.beta[ok], rtol=0, atol=1e-9)
+
+
 def test_stiffness_ratio_effects_are_sane():
     L_a, L_b = 300.0, 200.0
     base = forward_kinematics(L_a, L_b, L_d=L_D)

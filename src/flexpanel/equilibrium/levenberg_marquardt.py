@@ -25,7 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .solver import RUNAWAY, as_state, chunks, linearise_state, state_parts, tangents_of
+from .solver import (RUNAWAY, as_state, chunks, linearise_state, runaway_size, runaway_weights, state_parts,
+                     tangents_of)
 
 __all__ = ["solve_lengths", "Solution", "lm_step", "STATE_TOL"]
 
@@ -247,7 +248,7 @@ class _Iteration:
         t_merit = _add(weighted[..., 0] * weighted[..., 0], axis=1)
         tangent_globals = directions[:, 1:, size - 3:].reshape(n_poses, 6)
         finite = np.isfinite(t_merit + _add(tangent_globals, axis=1))
-        finite &= np.maximum(newton_step, _max(np.abs(t_state[:, size - 3:]), axis=1)) < RUNAWAY
+        finite &= runaway_size(directions[:, 0], t_state, runaway_weights(self.geo, size), newton_step) < RUNAWAY
         new = [t_state, t_lam, directions, pose, weighted, newton_step]
         if self.base is None:
             self.base = new                                     # a cold start's first point (phase 1: taken)

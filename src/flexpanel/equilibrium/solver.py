@@ -32,6 +32,8 @@ Internal API (for the modules of :mod:`flexpanel.equilibrium`):
 - :func:`linear_solve`: the Newton step by block elimination of the panels, and du/dtheta
   by the implicit-function theorem;
 - :func:`newton`, :func:`newton_states`: Newton's method on a batch, each pose to its own tolerance;
+  :func:`runaway_weights`, :func:`runaway_size`: what a runaway iteration is judged by (forces in units of
+  the stiffer panel's EI, so that a pose and its mirror image are judged alike);
 - :func:`residuals`, :func:`residual_limit`: the largest equation residual and what converged means;
   :func:`panel_sums`: the sums of the panels' angles the pose is made of;
 - :func:`pose_change`: the derivatives of the platform pose along directions of the state;
@@ -42,7 +44,7 @@ Internal API (for the modules of :mod:`flexpanel.equilibrium`):
 - :func:`sensitivities`, :func:`physical_jacobians`: the exact pose Jacobians in mm;
 - :func:`stacked_solve`: stacked linear solves (numpy's, without its wrapper);
 - :func:`chunks`: the slices in which large batches are solved;
-- :data:`RUNAWAY`, :data:`PANEL_SIGN`, :data:`BASE_Z`.
+- :data:`RUNAWAY`, :data:`RESIDUAL_LIMIT`, :data:`PANEL_SIGN`, :data:`BASE_Z`.
 """
 
 from __future__ import annotations
@@ -60,9 +62,10 @@ from .collocation import chebyshev_grid
 _solve = _umath_linalg.solve
 
 __all__ = [
-    "RUNAWAY", "RESIDUAL_LIMIT", "PANEL_SIGN", "BASE_Z", "CHUNK", "constant_curvature", "collocation_equations", "linear_solve",
-    "newton", "newton_states", "residuals", "residual_limit", "panel_sums", "pose_change", "linearise", "linearise_state",
-    "sensitivities", "physical_jacobians", "stacked_solve", "chunks", "as_state", "state_parts", "tangents_of",
+    "RUNAWAY", "RESIDUAL_LIMIT", "PANEL_SIGN", "BASE_Z", "CHUNK", "constant_curvature", "collocation_equations",
+    "linear_solve", "newton", "newton_states", "runaway_weights", "runaway_size", "residuals", "residual_limit",
+    "panel_sums", "pose_change", "linearise", "linearise_state", "sensitivities", "physical_jacobians",
+    "stacked_solve", "chunks", "as_state", "state_parts", "tangents_of",
 ]
 
 #: The force on panel B is minus the force on A; the closure A - B enters with the same signs.
@@ -598,6 +601,7 @@ def _newton_chunk(state, lam, geo, ops, tol, max_iter, tangents, results=None):
     directions = np.empty((n_poses, 1 + n_params, ops.size))
     previous = np.full(n_poses, np.inf)
     floor = max(tol, FLOOR)
+    weights = runaway_weights(geo, ops.size)
     for iteration in range(1, max_iter + 1):
         equations = _equations(_angles(current, ops), current[:, ops.nodes:], coefficients, ops, workspace,
                                n_params)
@@ -605,7 +609,7 @@ def _newton_chunk(state, lam, geo, ops, tol, max_iter, tangents, results=None):
         step_ = directions[:, 0]
         current += step_                                       # the boundary conditions move with the state
         step = _max(np.abs(step_), axis=1)
-        runaway = ~(np.maximum(step, _max(np.abs(current[:, ops.nodes:]), axis=1)) < RUNAWAY)  # nan: runaway
+        runaway = ~(runaway_size(step_, current, weights, step) < RUNAWAY)     # nan: runaway
         # Error left ~ C step^2 with C = max(1, step / previous^2) (1 at the first step).
         left = np.maximum(step * step, step**3 / (previous * previous))
         done = ((step <= 0.5 * previous) & (left <= tol)) | (step <= floor)
@@ -631,11 +635,40 @@ def _newton_chunk(state, lam, geo, ops, tol, max_iter, tangents, results=None):
                 return status, nit
             keep = ~finished
             index, current, previous, directions = index[keep], current[keep], step[keep], directions[keep]
+            weights = None if weights is None else weights[keep]
             coefficients = coefficients.subset(keep)
             workspace = _workspace(index.size, ops, n_params, coefficients)
         else:
             previous = step
     return status, nit
+
+
+def runaway_weights(geo, size):
+    """Weights (M, size) of a state's entries in the runaway test, or None where they are all 1.
+
+    The forces are in units of EI_A / L_d^2; the test takes them in units of the stiffer panel's
+    EI (weight 1 / max(1, kappa)), so that a pose and its mirror image (lengths swapped, kappa
+    inverted, whose forces in its own units are those divided by kappa) are judged alike.
+    """
+    kappa = geo[:, 2]
+    if not (kappa > 1.0).any():
+        return None
+    weights = np.ones((geo.shape[0], size))
+    weights[:, size - 2:] = (1.0 / np.maximum(kappa, 1.0))[:, None]
+    return weights
+
+
+def runaway_size(step, state, weights, step_size=None):
+    """The size (M,) a runaway is judged by: the larger of the step's and the globals' largest entries (weighted).
+
+    ``step_size`` the step's unweighted largest entry, if known (used where ``weights`` is None).
+    """
+    size = step.shape[1]
+    if weights is None:
+        step_size = _max(np.abs(step), axis=1) if step_size is None else step_size
+        return np.maximum(step_size, _max(np.abs(state[:, size - 3:]), axis=1))
+    return np.maximum(_max(np.abs(step) * weights, axis=1),
+                      _max(np.abs(state[:, size - 3:]) * weights[:, size - 3:], axis=1))
 
 
 def residuals(phi, globals_, lam, geo, grid, with_sums=False):
