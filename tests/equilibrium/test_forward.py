@@ -290,3 +290,23 @@ def test_far_scales_are_finite_or_refused_by_name(L_d):
         np.testing.assert_allclose(np.asarray(getattr(r, name)) / L_d ** power,
                                    np.asarray(getattr(reference, name)) / 210.0 ** power, rtol=1e-9)
     assert abs(r.beta - reference.beta) < 1e-12
+
+
+
+def test_a_warm_start_that_fails_falls_back_to_the_cold_solve():
+    """From the straight pose, Newton's method diverges at (1500, 100) and (900, 150) mm (lengths far beyond the
+    warm-start rule's L_d / 4); those poses are solved cold instead (continued from the verified region), the
+    others of the batch stay warm."""
+    straight = forward_kinematics(np.full(3, 200.0), 200.0, L_d=L_D)
+    L_a, L_b = np.array([1500.0, 900.0, 210.0]), np.array([100.0, 150.0, 200.0])
+    warm = forward_kinematics(L_a, L_b, L_d=L_D, initial=straight, jacobian=True)
+    cold = forward_kinematics(L_a, L_b, L_d=L_D, jacobian=True)
+    assert warm.success.all() and warm.primary[:2].all()
+    np.testing.assert_allclose(warm.beta, cold.beta, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(warm.jacobian, cold.jacobian, rtol=1e-9, atol=1e-12)
+    np.testing.assert_array_equal(warm.continuation_steps, cold.continuation_steps)
+    assert (warm.nit[:2] > cold.nit[:2]).all()                                  # both attempts count
+    alone = forward_kinematics(210.0, 200.0, L_d=L_D, initial=forward_kinematics(200.0, 200.0, L_d=L_D))
+    assert warm.nit[2] == alone.nit and warm.beta[2] == alone.beta                 # the third stays warm
+    single = forward_kinematics(1500.0, 100.0, L_d=L_D, initial=forward_kinematics(200.0, 200.0, L_d=L_D))
+    assert single.success and single.message == "converged" and np.ndim(single.x_M) == 0

@@ -34,7 +34,7 @@ model on checked inputs), :func:`initial_state`, :func:`forward_result`,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.polynomial import chebyshev
@@ -43,7 +43,7 @@ from .._checks import choice, count, flag, positive_scalar
 from .branches import CONTINUATION_STEP, continue_lengths, verified_limit, verified_nodes
 from .collocation import chebyshev_grid
 from .contact import contact_flags
-from .geometry import GEOMETRY_PARAMETERS, as_geometry, model_inputs
+from .geometry import GEOMETRY_PARAMETERS, ModelInputs, as_geometry, model_inputs
 from .solver import (BASE_Z, RESIDUAL_LIMIT, constant_curvature, newton_states, panel_sums, physical_jacobians, residual_limit,
                      residuals, sensitivities, state_parts)
 from .stability import stability_index
@@ -312,7 +312,8 @@ def forward_kinematics(
     a continued pose that comes out unstable continued again in steps 4x smaller). A warm
     start is the caller's path and is not moved to the primary branch; its result is
     checked, except where it follows a primary-branch pose by at most L_d / 4 inside the
-    region. The sweeps behind these rules: docs/verification.md.
+    region. A warm start that does not converge (say, from a solution far away, where
+    Newton's method may diverge) falls back to the cold solve, as if without ``initial``. The sweeps behind these rules: docs/verification.md.
 
     Examples
     --------
@@ -446,9 +447,44 @@ def solve(inputs, grid, *, initial=None, shapes=False, tol=1e-12, max_iter=30, j
         status[failing & panels] = 6
         status[failing & selfc] = 5                            # the first failing check names the status
     extra = _derivatives(phi, globals_, inputs, grid, converged, jacobian, tangents)
-    return forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
-                          checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=extra,
-                          sums=sums)
+    result = forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, residual, nit, shape, shapes,
+                            checks=(selfc, panels, platform, stable, index, checked, steps, primary), extra=extra,
+                            sums=sums)
+    retry = ~(cold | converged)                                # warm starts that did not converge
+    if retry.any():
+        result = _cold_retry(result, inputs, grid, np.flatnonzero(retry), nit,
+                             dict(shapes=shapes, tol=tol, max_iter=max_iter, jacobian=jacobian, branch=branch,
+                                  check=check))
+    return result
+
+
+def _cold_retry(result, inputs, grid, rows, nit, options):
+    """``result`` with the poses ``rows`` solved again cold (the region rule, continuation beyond it).
+
+    A warm start is taken as the caller's path, whatever the rule of :func:`initial_state`
+    says of it; one that did not converge (from a previous solution far away, Newton's method
+    may diverge where the cold solve converges) falls back to what a cold solve gives there.
+    Their iterations count both attempts.
+    """
+    shape, L_d, lam, geo, geometry = inputs
+    cold = solve(ModelInputs((rows.size,), L_d[rows], lam[rows], geo[rows], geometry[rows]), grid, **options)
+    n_poses = lam.shape[0]
+
+    def merged(value, again):
+        if value is None or isinstance(value, str):
+            return value
+        if isinstance(value, tuple):
+            return tuple(merged(part, other) for part, other in zip(value, again))
+        if isinstance(value, PanelShape):
+            return PanelShape(*(merged(getattr(value, name), getattr(again, name)) for name in ("s", "x", "z", "phi")))
+        flat = np.array(value).reshape((n_poses,) + np.shape(value)[len(shape):])
+        flat[rows] = np.reshape(again, (rows.size,) + flat.shape[1:])
+        return shaped(flat, shape)
+
+    changes = {name: merged(getattr(result, name), getattr(cold, name)) for name in _MERGED_FIELDS}
+    changes["nit"] = shaped(nit + np.bincount(rows, np.ravel(cold.nit), n_poses).astype(int), shape)
+    changes["message"] = batch_message(np.reshape(changes["status"], n_poses), STATUS_MESSAGES)
+    return replace(result, **changes)
 
 
 def _retry_unstable(phi, globals_, inputs, solve_lam, grid, tol, max_iter, alive, boundary, checks, nit, steps,
@@ -719,6 +755,11 @@ def forward_result(phi, globals_, lam, L_d, geometry, grid, converged, status, r
     )
 
 
+#: The ForwardResult fields a cold retry (:func:`_cold_retry`) replaces at its poses.
+_MERGED_FIELDS = ("x_M", "z_M", "beta", "success", "status", "residual", "force", "moment_A", "moment_B", "A", "B",
+                  "shape_A", "shape_B", "phi_nodes", "continuation", "jacobian", "geometry_jacobian", "converged",
+                  "self_contact", "panel_contact", "platform_contact", "stable", "stability_index", "checked",
+                  "continuation_steps", "primary")
 #: The ForwardResult fields of :func:`forward_result`'s ``checks``, in order.
 _CHECK_FIELDS = ("self_contact", "panel_contact", "platform_contact", "stable", "stability_index", "checked",
                  "continuation_steps", "primary")
