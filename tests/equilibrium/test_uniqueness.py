@@ -7,7 +7,7 @@ the fold table: docs/verification.md).
 import numpy as np
 import pytest
 
-from flexpanel import PAPER_L_D, forward_kinematics, inverse_kinematics_numerical, load_table1
+from flexpanel import PAPER_L_D, Geometry, forward_kinematics, inverse_kinematics_numerical, load_table1
 from flexpanel.equilibrium import uniqueness
 
 L_D = PAPER_L_D
@@ -65,13 +65,67 @@ def test_two_length_pairs_reach_the_same_pose(beta):
 
 
 def test_the_paper_range_is_unique():
+    """No two pairs of the paper's box reach one pose; two of its most bent poses have a partner far outside it
+    (the longer panel over 2 m), which the IK names, and the rest are decided unique (the far-side table, or
+    the ray along which the far side ends before coming back down to their tip angle)."""
     poses = forward_kinematics(T1_A, T1_B, L_d=L_D)
     r = inverse_kinematics_numerical(poses.x_M, poses.z_M, None, L_d=L_D)
-    assert r.success.all() and r.reached.all() and not r.ambiguous.any() and np.isnan(r.partner).all()
+    assert r.success.all() and r.reached.all()
+    np.testing.assert_allclose(r.L_a, T1_A, atol=1e-6)
     assert r.position_det.min() > 0.4
+    found = np.isfinite(r.partner[:, 0])
+    np.testing.assert_allclose(r.partner[found], [[2664.1, 150.1], [2034.5, 150.2]], atol=0.1)  # (350|400, 150)
+    assert all(r.ambiguous[found]) and not any(r.ambiguous[~found]) and None not in list(r.ambiguous)
+    assert set(r.uniqueness[~found]) <= {"table", "ended"}
+    other = forward_kinematics(r.partner[found, 0], r.partner[found, 1], L_d=L_D)
+    assert other.success.all()
+    np.testing.assert_allclose(np.hypot(other.x_M - poses.x_M[found], other.z_M - poses.z_M[found]), 0.0, atol=1e-6)
     assert uniqueness.range_is_unique((150.0, 400.0), (150.0, 400.0), L_d=L_D)
     assert not uniqueness.range_is_unique((50.0, 800.0), (50.0, 800.0), L_d=L_D)
     assert not uniqueness.range_is_unique((5.0, 100.0), (5.0, 100.0), L_d=L_D)   # outside the fold table
+
+
+def test_a_partner_far_beyond_the_fold_band_is_found():
+    """(891.303, 55.082) and (306.154, 55.064) mm reach the same pose; from the near pair |theta| = 0.59 theta_f,
+    below the fold band, and the far one lies outside the [50, 800]^2 mm box where the band was verified: the
+    search along the ray of the shorter length finds it."""
+    far = forward_kinematics(891.303, 55.082, L_d=L_D)
+    r = inverse_kinematics_numerical(far.x_M, far.z_M, far.beta, L_d=L_D)
+    assert r.success and r.position_det > 0
+    np.testing.assert_allclose([r.L_a, r.L_b], [306.154, 55.064], atol=1e-3)
+    assert r.ambiguous is True and r.uniqueness == "found"
+    np.testing.assert_allclose(r.partner, [891.303, 55.082], atol=1e-6)
+    back = inverse_kinematics_numerical(far.x_M, far.z_M, far.beta, L_d=L_D, initial=(891.0, 55.0))
+    assert back.ambiguous is True and back.position_det < 0
+    np.testing.assert_allclose(back.partner, [r.L_a, r.L_b], atol=1e-6)
+
+
+@pytest.mark.parametrize("geometry", [Geometry(), Geometry(base_clamp=6.0, platform_clamp=9.0),
+                                      Geometry(platform_width=150.0, stiffness_ratio=1.3),
+                                      Geometry(platform_width=260.0, base_clamp=4.0, stiffness_ratio=0.8)],
+                         ids=["paper", "clamps", "narrow, stiff B", "wide, soft B"])
+def test_the_ik_of_a_pose_reports_the_other_physical_pair(geometry):
+    """Property over random physical length pairs on both sides of the fold (seeded): when the IK of their pose
+    returns another pair, it names theirs as the partner, or says it has not decided (never "unique"). With
+    the tables' geometry (w = L_d, equal stiffnesses, any clamps) it always names it."""
+    rng = np.random.default_rng(11)
+    n = 16
+    short = rng.uniform(20.0, 300.0, n) + geometry.base_clamp + geometry.platform_clamp
+    longer = short + rng.uniform(0.2, 1.0, n) * (3.5 + 0.045 * short) * L_D   # up to the far side's end
+    swap = rng.random(n) < 0.5
+    L_a, L_b = np.where(swap, short, longer), np.where(swap, longer, short)
+    pose = forward_kinematics(L_a, L_b, L_d=L_D, geometry=geometry)
+    ok = pose.success
+    assert ok.sum() >= 6
+    r = inverse_kinematics_numerical(pose.x_M[ok], pose.z_M[ok], pose.beta[ok], L_d=L_D, geometry=geometry)
+    assert r.success.all()
+    pairs = np.stack([L_a[ok], L_b[ok]], axis=1)
+    other = np.abs(np.stack([r.L_a, r.L_b], axis=1) - pairs).max(axis=1) > 1e-3
+    named = np.abs(r.partner - pairs).max(axis=1) < 1e-6
+    tables = geometry.platform_width is None and geometry.stiffness_ratio == 1.0
+    assert (named | ~other).all() if tables else (named | ~other | (r.ambiguous == None)).all()  # noqa: E711
+    assert all(r.ambiguous[other & named]) and not any(r.ambiguous[other] == False)  # noqa: E712
+    assert other.sum() >= 3 and (named.sum() >= 3 or not tables)
 
 
 def test_position_fold_table():

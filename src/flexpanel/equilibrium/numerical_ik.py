@@ -44,7 +44,7 @@ from .forward import DEFAULT_NODES, ForwardResult, batch_message
 from .geometry import Geometry, ModelInputs, as_geometry, check_L_d, resolved_geometry, single_numbers
 from .levenberg_marquardt import STATE_TOL, solve_lengths
 from .solver import newton, residual_limit, residuals, state_parts
-from .uniqueness import REACH_TOL, fold_partner_start
+from .uniqueness import REACH_TOL, far_partner_excluded, fold_partner_start, partner_rays
 
 __all__ = ["NumericalIKResult", "inverse_kinematics_numerical", "NUMERICAL_IK_STATUS"]
 
@@ -118,18 +118,24 @@ class NumericalIKResult:
         It changes sign on the fold of the position map |theta| = theta_f(lambda_s)
         (:data:`flexpanel.equilibrium.uniqueness.FOLD_TABLE`); beyond the fold (det < 0)
         the same pose is reached by a second length pair on the near side.
-    ambiguous : ndarray of bool
-        The length pair is not unique: a second solution was found (``partner``), or the
-        solution lies beyond the fold (det < 0, at a reached target).
+    ambiguous : ndarray of object (True, False or None)
+        True: the length pair is not unique (a second solution was found, ``partner``, or
+        the solution lies beyond the fold, det < 0, at a reached target); False: unique,
+        decided by having looked (the far-side table, or the forward model along the ray of
+        the solution's shorter length); None: not decided (``uniqueness`` says why).
     partner : ndarray, shape (..., 2)
-        (L_a, L_b) of the second solution, mm, nan where none was found. Searched (one
-        more IK run from the solution reflected across the fold, see
-        :func:`flexpanel.equilibrium.uniqueness.fold_partner_start`) where one is
-        possible: det < 0, |theta| > 0.6 theta_f, or lambda_s outside the fold table;
-        never in the paper's range (|theta| <= 0.41 theta_f there, every two-solution
-        target of [50, 800]^2 mm had |theta| >= 0.71 theta_f on the near side). A
-        partner counts if it converges with a residual within ``reach_tol`` of the
-        solution's and lengths at least 1e-3 L_d away.
+        (L_a, L_b) of the second solution, mm, nan where none was found. Beyond the fold
+        (det < 0) searched from the solution reflected across it
+        (:func:`flexpanel.equilibrium.uniqueness.fold_partner_start`), then along the ray;
+        on the near side wherever :data:`flexpanel.equilibrium.uniqueness.FAR_SIDE_TABLE` does
+        not rule a partner out: along the ray of the solution's shorter length, where the far
+        side's tip angle comes back down to the solution's
+        (:func:`flexpanel.equilibrium.uniqueness.partner_rays`). A partner may lie far outside
+        the lengths asked about: Table 1's (400, 150) mm has one near (2035, 150) mm. A partner
+        counts if it converges with a residual within ``reach_tol`` of the solution's and
+        lengths at least 1e-3 L_d away.
+    uniqueness : ndarray of str
+        Why ``ambiguous`` is what it is: a key of :data:`UNIQUENESS`.
     reach_tol : float
         The tolerance of ``reached``, mm.
     """
@@ -154,6 +160,7 @@ class NumericalIKResult:
     position_det: np.ndarray | None = None
     ambiguous: np.ndarray | None = None
     partner: np.ndarray | None = None
+    uniqueness: np.ndarray | None = None
     reach_tol: float = REACH_TOL
 
 
@@ -212,8 +219,11 @@ def inverse_kinematics_numerical(
         accurate to ~1e-10 mm in the paper's range and xtol is 1e-9 mm, so a target the
         model reaches is met to < 1e-8 mm.
     partner_search : bool
-        Look for a second length pair where one is possible (beyond or near the fold of
-        the position map; never in the paper's range): ``ambiguous`` and ``partner``.
+        Look for a second length pair where one is possible (on the other side of the fold of
+        the position map): ``ambiguous``, ``partner`` and ``uniqueness``. Where the far-side
+        table rules a partner out (the paper's range but for its most bent poses) this costs
+        nothing; a search along the ray costs about 50 forward solves, continued out to
+        |theta| = 64 (tens of milliseconds per pose).
 
     Returns
     -------
@@ -263,7 +273,9 @@ def inverse_kinematics_numerical(
     tip angle does not resolve it). Beyond the fold a second length pair reaches the same
     pose; ``position_det`` gives the side, ``partner`` the other pair where found. For a
     whole range of lengths, :func:`flexpanel.equilibrium.uniqueness.range_is_unique`
-    tells whether it is free of the fold (the paper's box [150, 400]^2 mm is).
+    tells whether it is free of the fold (the paper's box [150, 400]^2 mm is: a partner of
+    one of its poses, where there is one, has a far longer panel).
+
 
     Examples
     --------
@@ -296,6 +308,14 @@ def inverse_kinematics_numerical(
     >>> back = inverse_kinematics_numerical(pose.x_M, pose.z_M, pose.beta, L_d=210.0, geometry=geometry)
     >>> print(f"L_a = {back.L_a:.6f} mm, L_b = {back.L_b:.6f} mm")
     L_a = 300.000000 mm, L_b = 200.000000 mm
+
+    Two length pairs for one pose, on either side of the fold: from the pose of
+    (891.303, 55.082) mm the IK finds the near-side pair and names the other.
+
+    >>> near = forward_kinematics(891.303, 55.082, L_d=210.0)
+    >>> other = inverse_kinematics_numerical(near.x_M, near.z_M, near.beta, L_d=210.0)
+    >>> print(f"{other.L_a:.3f} {other.L_b:.3f}", other.ambiguous, np.round(other.partner, 3), other.uniqueness)
+    306.154 55.064 True [891.303  55.082] found
     """
     geometry = as_geometry(geometry)
     problem = _problem(x_M, z_M, beta, L_d, geometry, initial, k, angle_weight, xtol, ftol, max_iter, n_nodes,
@@ -667,33 +687,97 @@ def _assess(result, problem):
         forward = _with_checks(forward, rows, primary, same, n_poses)
     if position_only:
         status[(status == 0) & ~reached] = 4
-    partner = np.full((n_poses, 2), np.nan)
-    if problem.partner_search:
-        unit = min(width / L_d, 1.0)                            # the fold table in units of min(w, L_d)
-        search, start = fold_partner_start(lam / unit, det)
-        start = start * unit
-        rows = np.flatnonzero((status == 0) & search)
-        if rows.size:
-            starts = (start[rows, 0] * L_d + clamps, start[rows, 1] * L_d + clamps)
-            other = _solve(replace(problem, shape=(rows.size,), x_M=problem.x_M[rows], z_M=problem.z_M[rows],
-                                   beta=None if position_only else problem.beta[rows], partner_search=False,
-                                   previous=None, start=starts))
-            found = np.stack([np.ravel(other.L_a), np.ravel(other.L_b)], axis=1)
-            with np.errstate(invalid="ignore"):
-                good = ((np.ravel(other.status) == 0)
-                        & (np.abs(found - lengths[rows]).max(axis=1) > _SAME_SOLUTION * L_d)
-                        & (np.ravel(other.residual) <= residual[rows] + reach_tol))
-            partner[rows[good]] = found[good]
+    ambiguous, partner, uniqueness = _uniqueness(problem, status == 0, lam, det, reached, residual, lengths,
+                                                 np.reshape(forward.beta, n_poses))
     success = status == 0
-    ambiguous = success & (np.isfinite(partner).all(axis=1) | (reached & (det < 0)))
 
     def shaped(value):
         return unwrap(value.reshape(shape + value.shape[1:]))
 
     return replace(result, status=shaped(status), success=shaped(success),
                    message=batch_message(status, NUMERICAL_IK_STATUS), reached=shaped(reached),
-                   position_det=shaped(det), ambiguous=shaped(ambiguous), partner=shaped(partner), forward=forward,
-                   reach_tol=reach_tol)
+                   position_det=shaped(det), ambiguous=shaped(ambiguous), partner=shaped(partner),
+                   uniqueness=shaped(uniqueness), forward=forward, reach_tol=reach_tol)
+
+
+#: What ``uniqueness`` says of a pose (see :class:`NumericalIKResult`).
+UNIQUENESS = {
+    "found": "not unique: a second length pair reaches the pose (partner)",
+    "beyond": "not unique: beyond the fold (det < 0), a near-side pair reaches the pose",
+    "table": "unique: the far side of the fold ends in self-contact before its tip angle comes down to this "
+             "pose's (FAR_SIDE_TABLE)",
+    "ended": "unique: along the ray of this shorter length the far side ends (not physical) before its tip angle "
+             "comes down to this pose's",
+    "open": "not decided: the far side is physical up to |theta| = RAY_THETA_CAP, or the other side has a pose "
+            "that is not physical",
+    "missed": "not decided: the IK from the other side's pose of this tip angle converged to no second solution",
+    "geometry": "not decided: the fold and far-side tables are for w = L_d and equal stiffnesses, and the fold "
+                "table in units of min(w, L_d) puts the solution far from the fold",
+    "failed": "not decided: no solution",
+    "off": "not decided: not searched (partner_search=False)",
+}
+
+
+def _uniqueness(problem, converged, lam, det, reached, residual, lengths, beta):
+    """``ambiguous`` (True, False or None per pose), ``partner`` (M, 2) and ``uniqueness`` (keys of :data:`UNIQUENESS`).
+
+    Beyond the fold (det < 0) the partner is searched from the solution reflected across the
+    fold (:func:`.uniqueness.fold_partner_start`), then along the ray of its shorter length; on
+    the near side :func:`.uniqueness.far_partner_excluded` decides from the far-side table where it
+    applies, and :func:`.uniqueness.partner_rays` looks along the ray elsewhere (for other
+    geometries only where the scaled fold table puts the solution near or beyond the fold).
+    """
+    n_poses = lam.shape[0]
+    L_d = problem.L_d
+    width, base, tip, ratio = problem.geometry
+    partner = np.full((n_poses, 2), np.nan)
+    key = np.full(n_poses, "failed" if problem.partner_search else "off", dtype=object)
+    if problem.partner_search and converged.any():
+        unit = min(width / L_d, 1.0)                            # the fold table in units of min(w, L_d)
+        hint, reflected = fold_partner_start(lam / unit, det)
+        beyond = converged & (det < 0)
+        rows = np.flatnonzero(beyond)
+        partner[rows] = _partners(problem, rows, reflected[rows] * unit, lengths, residual)
+        table = width == L_d and ratio == 1.0
+        near = converged & ~beyond
+        excluded = near & far_partner_excluded(lam, beta, np.full(n_poses, table))
+        key[excluded] = "table"
+        key[near & ~excluded & ~hint & (not table)] = "geometry"
+        ray = np.flatnonzero((beyond & ~np.isfinite(partner[:, 0])) | (near & ~excluded & (hint | table)))
+        if ray.size:
+            geometry = np.tile(np.asarray(problem.geometry, dtype=float), (ray.size, 1))
+            starts, code = partner_rays(lam[ray], beta[ray], det[ray], L_d, geometry, problem.grid)
+            key[ray] = np.where(code == 1, "ended", np.where(code == 2, "open", "missed"))
+            started = ray[code == 0]
+            partner[started] = _partners(problem, started, starts[code == 0], lengths, residual)
+        key[beyond & ~np.isfinite(partner[:, 0]) & reached] = "beyond"
+        key[converged & np.isfinite(partner[:, 0])] = "found"
+    ambiguous = np.full(n_poses, None, dtype=object)
+    ambiguous[np.isin(key, ("found", "beyond"))] = True
+    ambiguous[np.isin(key, ("table", "ended"))] = False
+    return ambiguous, partner, key.astype(str)
+
+
+def _partners(problem, rows, start, lengths, residual):
+    """The IK of the targets ``rows`` from ``start`` (elastic lengths in units of L_d): (K, 2) partners, nan where none.
+
+    A partner converges, lies at least 1e-3 L_d from the solution, and has a residual within
+    ``reach_tol`` of the solution's.
+    """
+    found = np.full((rows.size, 2), np.nan)
+    if rows.size == 0:
+        return found
+    clamps = problem.geometry[1] + problem.geometry[2]
+    starts = (start[:, 0] * problem.L_d + clamps, start[:, 1] * problem.L_d + clamps)
+    other = _solve(replace(problem, shape=(rows.size,), x_M=problem.x_M[rows], z_M=problem.z_M[rows],
+                           beta=None if problem.beta is None else problem.beta[rows], partner_search=False,
+                           previous=None, start=starts))
+    pairs = np.stack([np.ravel(other.L_a), np.ravel(other.L_b)], axis=1)
+    with np.errstate(invalid="ignore"):
+        good = ((np.ravel(other.status) == 0) & (np.abs(pairs - lengths[rows]).max(axis=1) > _SAME_SOLUTION * problem.L_d)
+                & (np.ravel(other.residual) <= residual[rows] + problem.reach_tol))
+    found[good] = pairs[good]
+    return found
 
 
 def _with_checks(forward, rows, primary, same, n_poses):
