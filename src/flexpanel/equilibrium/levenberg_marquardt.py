@@ -173,7 +173,8 @@ def _solve_chunk(out, part, lam, geo, clamps, target, scale, grid, warm, start, 
        most (status 1), damping beyond 1e10 status 3.
     """
     n_poses = lam.shape[0]
-    it = _Iteration(n_poses, np.arange(part.start, part.start + n_poses), geo, clamps, target, scale)
+    it = _Iteration(n_poses, np.arange(part.start, part.start + n_poses), geo, clamps, target, scale,
+                    start["state"].shape[1])
     status, nit = out.status[part], out.nit[part]
     nfev = 0
     if warm:
@@ -206,10 +207,11 @@ def _solve_chunk(out, part, lam, geo, clamps, target, scale, grid, warm, start, 
 class _Iteration:
     """The per-pose state of :func:`_solve_chunk` (base point, merit, damping, phase), compacted as poses finish."""
 
-    def __init__(self, n_poses, where, geo, clamps, target, scale):
+    def __init__(self, n_poses, where, geo, clamps, target, scale, size):
         self.index = np.arange(n_poses)
         self.where = where
         self.geo, self.clamps = geo, clamps
+        self.weights = runaway_weights(geo, size)              # of the runaway test (None: all 1)
         self.m = target.shape[1]
         # The target as the first column of [h~ | J] (the pose's linearisation), and the weights of its rows.
         self.target = np.zeros((n_poses, self.m, 3))
@@ -248,7 +250,7 @@ class _Iteration:
         t_merit = _add(weighted[..., 0] * weighted[..., 0], axis=1)
         tangent_globals = directions[:, 1:, size - 3:].reshape(n_poses, 6)
         finite = np.isfinite(t_merit + _add(tangent_globals, axis=1))
-        finite &= runaway_size(directions[:, 0], t_state, runaway_weights(self.geo, size), newton_step) < RUNAWAY
+        finite &= runaway_size(directions[:, 0], t_state, self.weights, newton_step) < RUNAWAY
         new = [t_state, t_lam, directions, pose, weighted, newton_step]
         if self.base is None:
             self.base = new                                     # a cold start's first point (phase 1: taken)
@@ -334,6 +336,7 @@ class _Iteration:
         if not keep.any():
             return False
         self.index, self.geo, self.clamps = self.index[keep], self.geo[keep], self.clamps[keep]
+        self.weights = None if self.weights is None else self.weights[keep]
         self.target, self.free, self.trials = self.target[keep], self.free[keep], self.trials[keep]
         self.base = [value[keep] for value in self.base]
         self.damping, self.merit = self.damping[keep], self.merit[keep]

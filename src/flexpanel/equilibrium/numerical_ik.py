@@ -658,8 +658,9 @@ def _assess(result, problem):
     width, base, tip, ratio = problem.geometry
     clamps = base + tip
     shape = np.shape(result.L_a)
-    n_poses = int(np.prod(shape, dtype=int))
-    lengths = np.stack([np.reshape(result.L_a, n_poses), np.reshape(result.L_b, n_poses)], axis=1)
+    n_poses = math.prod(shape)
+    lengths = np.empty((n_poses, 2))
+    lengths[:, 0], lengths[:, 1] = np.reshape(result.L_a, n_poses), np.reshape(result.L_b, n_poses)
     status = np.array(np.reshape(result.status, n_poses))
     residual = np.reshape(result.residual, n_poses)
     J = np.reshape(result.jacobian, (n_poses, 3, 2))
@@ -734,11 +735,13 @@ def _uniqueness(problem, converged, lam, det, reached, residual, lengths, beta):
     key = np.full(n_poses, "failed" if problem.partner_search else "off", dtype=object)
     if problem.partner_search and converged.any():
         unit = min(width / L_d, 1.0)                            # the fold table in units of min(w, L_d)
-        hint, reflected = fold_partner_start(lam / unit, det)
         beyond = converged & (det < 0)
-        rows = np.flatnonzero(beyond)
-        partner[rows] = _partners(problem, rows, reflected[rows] * unit, lengths, residual)
         table = width == L_d and ratio == 1.0
+        hint, reflected = (fold_partner_start(lam / unit, det) if beyond.any() or not table
+                           else (np.zeros(n_poses, dtype=bool), None))
+        rows = np.flatnonzero(beyond)
+        if rows.size:
+            partner[rows] = _partners(problem, rows, reflected[rows] * unit, lengths, residual)
         near = converged & ~beyond
         excluded = near & far_partner_excluded(lam, beta, np.full(n_poses, table))
         key[excluded] = "table"
