@@ -8,10 +8,10 @@ OVERVIEW  := $(wildcard notebooks/00_*.ipynb)
 NOTEBOOKS := $(filter-out $(OVERVIEW),$(sort $(wildcard notebooks/[0-9]*.ipynb))) $(OVERVIEW)
 # Reading order (make html): the overview first.
 READING   := $(OVERVIEW) $(filter-out $(OVERVIEW),$(NOTEBOOKS))
-# Notebooks run JOBS at a time (make reproduce, and strict nbval in make test); the longest one (09,
-# its calibrations) starts first, so that the workers finish together.
+# Notebooks run JOBS at a time (make reproduce, and strict nbval in make test); the longest ones (09 and 10,
+# their calibrations) start first, so that the workers finish together.
 JOBS    ?= 2
-LONGEST := $(wildcard notebooks/09_*.ipynb)
+LONGEST := $(wildcard notebooks/09_*.ipynb notebooks/10_*.ipynb)
 # The numerical settings of make test-machines: each changes the last bits as another machine would
 # (one OpenBLAS thread; glibc's libm without FMA; the data moved by up to 4 ulps, FLEXPANEL_ULPS).
 MACHINES := OPENBLAS_NUM_THREADS=1 GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA FLEXPANEL_ULPS=4

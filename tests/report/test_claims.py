@@ -238,3 +238,27 @@ def test_the_workspace_extension_names_the_k(fresh, table):
 
     after = altered(fresh, {"ik_workspace_summary": worse}).loc["ik_under_2pct_workspace", "reason"]
     assert after.endswith("still reaches the bound") and "with the model's own k, 10 do" in after
+
+
+def test_the_physical_terms_claim_follows_its_targets_and_the_paired_comparison(fresh, table):
+    from flexpanel.studies.model_terms import MODELS as TERM_MODELS
+    from flexpanel.studies.model_terms import TARGETS as TERM_TARGETS
+    summary = fresh["model_terms_summary"].set_index("model")
+    position = float(summary.loc[TERM_MODELS["terms"], "position_rms_mm"])
+    before = "met" if position <= TERM_TARGETS["position_rms_mm"] else "not met"
+    assert table.loc["model_terms", "status"] == "beyond the paper"
+    assert f"{position:.2f} mm against {TERM_TARGETS['position_rms_mm']:.1f} mm ({before})" in table.loc[
+        "model_terms", "reason"]
+
+    def crossed(frame):  # the terms' held-out position rms moved to the other side of the target
+        row = frame["model"] == TERM_MODELS["terms"]
+        frame.loc[row, "position_rms_mm"] = 0.5 if before == "not met" else 5.0
+
+    def unresolved(paired):
+        rows = (paired["quantity"] == "position (mm)") & (paired["statistic"] == "rms difference")
+        paired.loc[rows, ["estimate", "low", "high", "verdict"]] = [-0.1, -0.5, 0.3, VERDICTS["unresolved"]]
+
+    after = altered(fresh, {"model_terms_summary": crossed, "model_terms_paired": unresolved})
+    flipped = "met" if before == "not met" else "not met"
+    assert f"({flipped})" in after.loc["model_terms", "reason"].split(", tip-angle")[0]
+    assert VERDICTS["unresolved"] in after.loc["model_terms", "headline"]

@@ -10,10 +10,10 @@ from flexpanel.report.results import RESULTS, save_result, stated_precision
 
 
 @pytest.fixture(scope="module")
-def written(study, tmp_path_factory):
+def written(study, terms_study, tmp_path_factory):
     """Every result table computed afresh, as the notebooks compute it (all Monte Carlo samples), and saved."""
     folder = tmp_path_factory.mktemp("results")
-    for name, frame in compute_results(study=study).items():
+    for name, frame in compute_results(study=study, terms_study=terms_study).items():
         save_result(frame, name, folder)
     return folder
 

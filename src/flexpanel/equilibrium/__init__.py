@@ -15,7 +15,9 @@
   functions :func:`.contact.contact` and :func:`.stability.stability` take a ForwardResult's arrays);
 - :mod:`.levenberg_marquardt`, :mod:`.numerical_ik`: the forward model inverted by least squares;
 - :mod:`.uniqueness`: where the inverse kinematics is not unique (the fold of the position map);
-- :mod:`.calibration`: the robot's geometry fitted to measured poses.
+- :mod:`.terms`: the measurement's terms beside the geometry (the tracker's frame, the actuators' zero
+  offsets, the tracked point): the pose the tracker sees, and the IK's target, with their derivatives;
+- :mod:`.calibration`: the robot's geometry and the measurement's terms fitted to measured poses.
 
 Each module lists its internal API (the names other modules of the room use) in its
 docstring and ``__all__``. Public inputs are checked once, at the public functions; inside

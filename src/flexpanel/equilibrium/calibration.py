@@ -43,7 +43,7 @@ from .terms import NO_TERMS, TERM_PARAMETERS, Terms, model_target, observed
 
 __all__ = ["calibrate", "identifiability", "CalibrationResult", "PARAMETER_UNITS", "pose_errors", "ik_length_errors",
            "OBJECTIVES", "pose_error_summary", "checked_poses", "fit_bounds", "linearised_leave_one_out",
-           "geometry_ranges", "ELASTIC_FRACTION", "POSE_COLUMNS"]
+           "geometry_ranges", "ELASTIC_FRACTION", "POSE_COLUMNS", "PARAMETERS"]
 
 #: What a calibration minimises: the model's pose errors at the commanded lengths ("pose"), or the percent errors
 #: of the lengths the model's numerical IK returns for the measured poses ("ik_lengths", Figure 6's measure).

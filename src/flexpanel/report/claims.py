@@ -37,6 +37,8 @@ from ..prbm.mobility import FIGURE3_LABEL, FIGURE3_PRBM
 from ..studies.k_model import (K_DATA, K_DATA_GROWTH, K_MODEL_FIT, K_MODEL_LARGEST, K_MODEL_SMALLEST,
                                K_SMALL_BEND, K_STIFFNESS, STIFFNESS_RATIOS)
 from ..studies.model_ik import METHODS
+from ..studies.model_terms import MODELS as TERM_MODELS
+from ..studies.model_terms import TARGETS as TERM_TARGETS
 from ..studies.noise import RUN_K_REFITTED
 from ..studies.paper_model import FORCE_RATIO_TOL
 from ..studies.workspace import REGION_WHOLE, REGION_WHOLE_MODEL_K
@@ -53,6 +55,7 @@ EXTENSIONS = {
     "ik_under_2pct_workspace": ("ik_under_2pct", " (over the whole workspace)"),
     "ik_under_2pct_noise": ("ik_under_2pct", " (under tracker noise)"),
     "model_ik": ("numerical_not_real_time", " (and the accuracy that an exact IK buys on the paper's data)"),
+    "model_terms": ("forward_model", " (and how near the measured poses an exact model with physical terms comes)"),
 }
 
 
@@ -405,6 +408,30 @@ def _model_ik(results, criterion):
         "09")
 
 
+def _model_terms(results, criterion):
+    summary = results["model_terms_summary"].set_index("model")
+    geometry, terms = summary.loc[TERM_MODELS["geometry"]], summary.loc[TERM_MODELS["terms"]]
+    paired = results["model_terms_paired"].set_index(["quantity", "statistic"])
+    position, angle = paired.loc[("position (mm)", "rms difference")], paired.loc[("tip angle (deg)", "rms difference")]
+    met = {name: "met" if terms[name] <= target else "not met" for name, target in TERM_TARGETS.items()
+           if name in ("position_rms_mm", "beta_rms_deg")}
+    verdict = {key: row.verdict.replace("the first", "the terms") for key, row in (("position", position),
+                                                                                  ("angle", angle))}
+    return Verdict(
+        f"Table 1, each pose predicted without itself (terms chosen and fitted without it): position rms "
+        f"{terms.position_rms_mm:.2f} mm, tip-angle rms {terms.beta_rms_deg:.2f} deg with the terms; "
+        f"{geometry.position_rms_mm:.2f} mm, {geometry.beta_rms_deg:.2f} deg with the geometry alone",
+        "beyond the paper",
+        f"an extension, against this benchmark's targets: position rms {terms.position_rms_mm:.2f} mm against "
+        f"{TERM_TARGETS['position_rms_mm']:.1f} mm ({met['position_rms_mm']}), tip-angle rms "
+        f"{terms.beta_rms_deg:.2f} deg against {TERM_TARGETS['beta_rms_deg']:.1f} deg ({met['beta_rms_deg']}); "
+        f"against the geometry alone, pose by pose, the position rms difference is {position.estimate:+.2f} mm "
+        f"(95 % interval {position.low:+.2f} to {position.high:+.2f}: {verdict['position']}), the tip angle's "
+        f"{angle.estimate:+.2f} deg ({angle.low:+.2f} to {angle.high:+.2f}: {verdict['angle']})",
+        f"position rms {terms.position_rms_mm:.2f} mm ({verdict['position']})",
+        "10")
+
+
 def _paper_value(value, unit):
     """A number with its unit, a pointer to the printed table, or a note that nothing is printed."""
     if not value:
@@ -431,6 +458,7 @@ def _verdicts(results):
         "real_time": lambda c: _real_time(results, c),
         "numerical_not_real_time": lambda c: _numerical_not_real_time(results, c),
         "model_ik": lambda c: _model_ik(results, c),
+        "model_terms": lambda c: _model_terms(results, c),
         "forward_model": lambda c: _forward_model(results, c),
         "end_force": lambda c: _end_force(results, c),
     }

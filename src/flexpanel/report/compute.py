@@ -23,6 +23,7 @@ from ..prbm.mobility import mobility_table
 from ..studies.error_sources import ik_error_sources
 from ..studies.k_model import k_model_table, model_k_at_poses
 from ..studies.model_ik import model_ik_study
+from ..studies.model_terms import model_terms_study
 from ..studies.morphing import morphing_table
 from ..studies.noise import N_SAMPLES, noise_study
 from ..studies.paper_model import paper_model_study
@@ -33,7 +34,7 @@ from .results import result_tables
 __all__ = ["compute_results"]
 
 
-def compute_results(*, n_samples=N_SAMPLES, study=None):
+def compute_results(*, n_samples=N_SAMPLES, study=None, terms_study=None):
     """The result tables of every notebook, by name (as :data:`flexpanel.report.results.RESULTS`).
 
     Parameters
@@ -44,6 +45,8 @@ def compute_results(*, n_samples=N_SAMPLES, study=None):
     study : ModelIKStudy, optional
         :func:`flexpanel.studies.model_ik.model_ik_study` of Table 1, if already computed (it is
         the longest part: a test session computes it once).
+    terms_study : ModelTermsStudy, optional
+        :func:`flexpanel.studies.model_terms.model_terms_study` of Table 1, if already computed.
 
     Returns
     -------
@@ -72,5 +75,6 @@ def compute_results(*, n_samples=N_SAMPLES, study=None):
         noise_study: noise_study(table1, L_d=L_d, n_samples=n_samples),
         morphing_table: morphing_table(table1, L_d=L_d),
         model_ik_study: model_ik_study(table1, L_d=L_d) if study is None else study,
+        model_terms_study: model_terms_study(table1, L_d=L_d) if terms_study is None else terms_study,
     }
     return result_tables(returned)

@@ -58,6 +58,7 @@ IN_METRES = 9
 
 _MODEL_IK = "flexpanel.studies.model_ik.model_ik_study"
 _NOISE = "flexpanel.studies.noise.noise_study"
+_MODEL_TERMS = "flexpanel.studies.model_terms.model_terms_study"
 
 #: name -> :class:`ResultTable`.
 RESULTS = {
@@ -93,6 +94,16 @@ RESULTS = {
     "calibration_candidates": ResultTable("09_model_ik", _MODEL_IK, part="candidate_table"),
     "calibration_folds": ResultTable("09_model_ik", _MODEL_IK, part="folds"),
     "ik_paired_comparison": ResultTable("09_model_ik", _MODEL_IK, part="paired"),
+    "model_terms_candidates": ResultTable("10_model_terms", _MODEL_TERMS, part="candidates"),
+    # The shooting model's sensitivities and its screen's fits hold to the integration's tolerance (1e-12):
+    # four decimals (mm, deg, correlations) are far above what its last bits change.
+    "model_terms_sensitivity": ResultTable("10_model_terms", _MODEL_TERMS, 4, part="sensitivity"),
+    "model_terms_pairs": ResultTable("10_model_terms", _MODEL_TERMS, 4, part="pairs"),
+    "model_terms_singular": ResultTable("10_model_terms", _MODEL_TERMS, 4, {"relative": 6}, part="singular"),
+    "model_terms_held_out": ResultTable("10_model_terms", _MODEL_TERMS, part="held_out"),
+    "model_terms_summary": ResultTable("10_model_terms", _MODEL_TERMS, part="summary"),
+    "model_terms_paired": ResultTable("10_model_terms", _MODEL_TERMS, part="paired"),
+    "model_terms_screen": ResultTable("10_model_terms", _MODEL_TERMS, 4, part="screen"),
 }
 
 

@@ -11,13 +11,18 @@
 - :mod:`.morphing`: a path tracked with the closed-form IK (notebook 08);
 - :mod:`.selection`: the stated rule that chooses which geometry parameters to fit, and the nested
   leave-one-out that repeats the choice (notebook 09);
-- :mod:`.model_ik`: the exact model calibrated on Table 1 and inverted, against the simplified IK (notebook 09).
+- :mod:`.model_ik`: the exact model calibrated on Table 1 and inverted, against the simplified IK (notebook 09);
+- :mod:`.boundary_terms`: terms at the panels' boundaries (roller tilt and compliance, weight, curvature at rest),
+  screened with an independent shooting model (notebook 10);
+- :mod:`.model_terms`: the measurement's terms chosen by the nested leave-one-out, what the poses can tell,
+  and what is left (notebook 10).
 
 Each result table of a study comes from one builder of its module, named in
 :data:`flexpanel.report.results.RESULTS`; where the notebook also shows what the builder
 computed on the way (a Monte Carlo's runs, a map's grid), the builder returns an object
 that holds the tables beside it (:func:`.noise.noise_study`, :func:`.workspace.ik_workspace`,
-:func:`.paper_model.paper_model_study`, :func:`.model_ik.model_ik_study`).
+:func:`.paper_model.paper_model_study`, :func:`.model_ik.model_ik_study`,
+:func:`.model_terms.model_terms_study`).
 
 May import: every model subpackage (:mod:`flexpanel.backbone`, :mod:`flexpanel.equilibrium`,
 :mod:`flexpanel.paper_fk`, :mod:`flexpanel.prbm`), :mod:`flexpanel.data`, :mod:`flexpanel._checks`.

@@ -32,7 +32,7 @@ from ..equilibrium.calibration import calibrate, pose_error_summary, pose_errors
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 from .selection import CANDIDATES, candidate_fits, nested_leave_one_out, select_fit
 
-__all__ = ["ik_comparison", "paired_comparison", "METHODS", "COMPARED",
+__all__ = ["ik_comparison", "paired_comparison", "paired_statistics", "METHODS", "COMPARED",
            "VERDICTS", "calibration_table", "candidate_table", "fold_table", "OBJECTIVE_LABELS", "STAGES",
            "BOOTSTRAP_SAMPLES", "BOOTSTRAP_SEED", "CONFIDENCE", "model_ik_study", "ModelIKStudy", "reading"]
 
@@ -144,6 +144,34 @@ def paired_comparison(per_pose, methods=COMPARED, *, samples=BOOTSTRAP_SAMPLES, 
         ``poses``.
     """
     first, second = (per_pose[[f"{key}_a_pct", f"{key}_b_pct"]].to_numpy(float) for key in methods)
+    return paired_statistics(first, second, labels=(METHODS[methods[0]], METHODS[methods[1]]), samples=samples,
+                             seed=seed, confidence=confidence)
+
+
+def paired_statistics(first, second, *, labels, samples=BOOTSTRAP_SAMPLES, seed=BOOTSTRAP_SEED,
+                      confidence=CONFIDENCE):
+    """Two methods' errors (n poses, m errors each) compared pose by pose, as :func:`paired_comparison` describes.
+
+    Parameters
+    ----------
+    first, second : ndarray, shape (n, m)
+        Each pose's errors under the two methods (rows are resampled together).
+    labels : (str, str)
+        The methods' names (columns ``first``, ``second``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows "rms difference", "max difference" (of |error|, first minus second, over all
+        n m errors; unit of the errors) and "poses where the first is better" (by the rms of
+        the pose's errors).
+
+    >>> table = paired_statistics(np.array([[1.0], [1.0], [1.0]]), np.array([[2.0], [2.0], [2.0]]),
+    ...                           labels=("a", "b"), samples=100)
+    >>> table[["statistic", "estimate", "verdict"]].values.tolist()[0]
+    ['rms difference', -1.0, 'smaller for the first']
+    """
+    first, second = np.asarray(first, dtype=float), np.asarray(second, dtype=float)
     n = first.shape[0]
 
     def statistics(rows):
@@ -158,13 +186,12 @@ def paired_comparison(per_pose, methods=COMPARED, *, samples=BOOTSTRAP_SAMPLES, 
     rows = []
     for k, name in enumerate(("rms difference", "max difference")):
         verdict = "smaller" if high[k] < 0 else "larger" if low[k] > 0 else "unresolved"
-        rows.append({"statistic": name, "first": METHODS[methods[0]], "second": METHODS[methods[1]],
+        rows.append({"statistic": name, "first": labels[0], "second": labels[1],
                      "estimate": float(estimate[k]), "low": float(low[k]), "high": float(high[k]),
                      "poses": n, "verdict": VERDICTS[verdict]})
     wins = int(np.sum(np.sqrt(np.mean(first**2, axis=1)) < np.sqrt(np.mean(second**2, axis=1))))
-    rows.append({"statistic": "poses where the first is better", "first": METHODS[methods[0]],
-                 "second": METHODS[methods[1]], "estimate": float(wins), "low": np.nan, "high": np.nan, "poses": n,
-                 "verdict": ""})
+    rows.append({"statistic": "poses where the first is better", "first": labels[0], "second": labels[1],
+                 "estimate": float(wins), "low": np.nan, "high": np.nan, "poses": n, "verdict": ""})
     return pd.DataFrame(rows)
 
 

@@ -16,7 +16,8 @@
 - :mod:`.morphing`, :mod:`.animation`: a tracked path, its still and its GIF, byte-identical (notebook 08);
 - :mod:`.timing`: recorded timings against real-time budgets (notebook 07);
 - :mod:`.kplot`: Eq 20's k against the bend (model, constant curvature, data) and the stiffness ratio (notebook 03);
-- :mod:`.model_ik`: every IK on Table 1 side by side, and the model's geometry drawn by :mod:`.robot` (notebook 09).
+- :mod:`.model_ik`: every IK on Table 1 side by side, and the model's geometry drawn by :mod:`.robot` (notebook 09);
+- :mod:`.model_terms`: the held-out residuals beside the tracker's noise, and each term's effect (notebook 10).
 
 May import: :mod:`flexpanel.data` (the figures folder), :mod:`flexpanel.prbm` (the model drawn),
 :mod:`flexpanel.backbone` (the arcs drawn, the names of the estimates of k).
