@@ -154,6 +154,8 @@ def test_bad_poses_are_refused_by_name_before_any_solve(poses, error, message):
     ({"start": {"base_clamp": 1e4}}, ValueError, "outside the fit's bounds"),
     ({"start": [5.0]}, TypeError, "start must be a dict"),
     ({"fixed": {"platform_clamp": "2"}}, TypeError, r"fixed\['platform_clamp'\]"),
+    ({"fixed": {"roller_gap": 2.0}}, ValueError, r"fixed must be one of .*; got 'roller_gap'"),
+    ({"start": {"roller_gap": 2.0}}, ValueError, r"start names 'roller_gap', which is not fitted"),
 ])
 def test_bad_arguments_are_refused_before_any_solve(kwargs, error, message):
     with pytest.raises(error, match=message):
@@ -229,3 +231,42 @@ def test_scale_free_identifiability_uses_the_plausible_ranges_at_any_geometry():
     np.testing.assert_allclose(doubled["singular_value"], 2 * at_fit["singular_value"])
     with pytest.raises(ValueError, match="scales must be 4 positive numbers"):
         identifiability(TABLE1, L_d=L_D, scales=[1.0, 2.0])
+
+
+@pytest.mark.parametrize("columns", [("L_a", "L_b", "x_M", "z_M"), ("x_M",), ("z_M",), ("L_b",)])
+def test_a_pose_table_in_metres_is_refused_by_its_scale_naming_the_column(columns):
+    # Tables 2-6 print metres: a column of them, with L_d in mm, is a thousand times too small.
+    metres = TABLE1.assign(**{column: TABLE1[column] / 1000 for column in columns})
+    first = next(c for c in ("L_a", "L_b", "x_M", "z_M") if c in columns)
+    with pytest.raises(ValueError, match=rf"poses column '{first}': its largest \|value\| is .* outside \[0.01, 100\] "
+                                         r"L_d \(L_d = 210 mm\); lengths are in mm, not metres"):
+        calibrate(metres, L_d=L_D, fit=("base_clamp",), leave_one_out=False)
+
+
+@pytest.mark.parametrize("rows, fit", [
+    ([6], ("base_clamp",)),  # one pose, one parameter
+    ([6, 6, 6], ("base_clamp",)),  # three copies of one pose: still one distinct pose
+    ([2, 6, 11], ("platform_width", "base_clamp", "stiffness_ratio")),  # as many poses as parameters
+])
+def test_a_fit_of_no_more_distinct_poses_than_parameters_is_not_a_success(rows, fit):
+    poses = made_poses({"base_clamp": 15.0}).iloc[rows].reset_index(drop=True)
+    result = calibrate(poses, L_d=L_D, fit=fit, leave_one_out=len(rows) > 1)
+    assert not result.success
+    assert f"{len(fit)} parameter(s) from {len(set(rows))} distinct pose(s)" in result.message
+    errors = [result.standard_errors, result.clustered_errors] + ([result.jackknife_errors] if len(rows) > 1 else [])
+    assert all(np.isnan(list(e.values())).all() for e in errors)
+    # One more distinct pose than parameters: the standard errors are defined.
+    enough = calibrate(made_poses({"base_clamp": 15.0}).iloc[[2, 6]], L_d=L_D, fit=("base_clamp",),
+                       leave_one_out=False)
+    assert enough.success and np.isfinite(enough.clustered_errors["base_clamp"])
+
+
+def test_rows_are_taken_by_position_whatever_the_index():
+    # Labels repeated, out of order and not integers: every check and every row is addressed by position.
+    poses = made_poses({"base_clamp": 15.0})
+    relabelled = poses.set_axis(["p"] * 5 + list(range(10, 0, -1)), axis=0)
+    assert calibrate(relabelled, L_d=L_D, fit=("base_clamp",), leave_one_out=False).parameters == \
+        calibrate(poses, L_d=L_D, fit=("base_clamp",), leave_one_out=False).parameters
+    relabelled.iloc[7, relabelled.columns.get_loc("x_M")] = np.nan
+    with pytest.raises(ValueError, match=r"column 'x_M', row 7 \(by position\): nan is not finite"):
+        calibrate(relabelled, L_d=L_D, fit=("base_clamp",), leave_one_out=False)

@@ -22,14 +22,14 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from .._checks import file_path, names
+from .._checks import file_path, names, positive_scalar
 from .csvgrid import read_grid
 from .numbers import cell_problem, read_cells
 from .paths import DATA_DIR
 from .perturbation import perturbed
 
 __all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TABLES2_6_COLUMNS",
-           "Poses", "pose_arrays"]
+           "Poses", "pose_arrays", "POSE_COLUMNS", "POSE_SCALE", "checked_pose_columns", "checked_poses"]
 
 TABLE1_COLUMNS = ("series", "L_b", "L_a", "x_M", "z_M", "beta_deg", "ratio_mm_per_deg")
 TABLES2_6_COLUMNS = ("table", "L_b", "delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
@@ -270,3 +270,111 @@ def pose_arrays(table):
     """
     columns = [table[name].to_numpy(dtype=float) for name in ("L_a", "L_b", "x_M", "z_M")]
     return Poses(*columns, np.radians(table["beta_deg"].to_numpy(dtype=float)))
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# A table of poses given to a function: checked once, here, before any model sees it.
+
+#: The columns of a table of poses (:func:`load_table1`): commanded lengths, measured midpoint (mm), tip angle (deg).
+POSE_COLUMNS = ("L_a", "L_b", "x_M", "z_M", "beta_deg")
+#: The commanded lengths, which must be > 0.
+_LENGTHS = ("L_a", "L_b")
+#: The columns in mm whose scale is checked against L_d.
+_IN_MM = ("L_a", "L_b", "x_M", "z_M")
+#: The largest |value| of each length column lies within these multiples of L_d: Table 1's lie between 0.5 and
+#: 2 L_d, a column in metres a thousand times lower (Tables 2-6 print metres).
+POSE_SCALE = (1e-2, 1e2)
+
+
+def checked_pose_columns(poses, columns=POSE_COLUMNS, *, name="poses", L_d=None, needs=None):
+    """The ``columns`` of a table of poses as float arrays (rows by position), each checked, before any model runs.
+
+    Parameters
+    ----------
+    poses : pandas.DataFrame
+        As :func:`load_table1` (any index: rows are taken by position, never by label).
+    columns : sequence of str
+        The columns needed (of :data:`POSE_COLUMNS`, or others: then only finite).
+    name : str
+        The argument's name, for the messages.
+    L_d : float, optional
+        Panel separation (mm): each length column's largest |value| must lie within
+        :data:`POSE_SCALE` times it (a table in metres is refused, naming the column).
+    needs : str, optional
+        What the rows are for, if at least one is needed (an empty table is refused with it);
+        default: an empty table gives empty arrays.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Each column as float64.
+
+    Raises
+    ------
+    TypeError
+        If ``poses`` is not a DataFrame, or a column does not hold numbers (text, objects, bools).
+    ValueError
+        For a missing column, no row (with ``needs``), a value that is not finite or a
+        commanded length that is not positive (naming the column, the row's position and the
+        value), or a column outside the scale of L_d.
+
+    Examples
+    --------
+    >>> table = load_table1()
+    >>> checked_pose_columns(table, ("L_a",))["L_a"][:2].tolist()
+    [200.0, 250.0]
+    >>> metres = table.assign(x_M=table["x_M"] / 1000)
+    >>> checked_pose_columns(metres, L_d=210.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: poses column 'x_M': its largest |value| is 0.37091 = 0.00177 L_d, outside [0.01, 100] L_d (L_d = 210 mm); lengths are in mm, not metres
+    """
+    if not isinstance(poses, pd.DataFrame):
+        raise TypeError(f"{name} must be a pandas DataFrame with columns {list(columns)} "
+                        f"(e.g. flexpanel.load_table1()); got {type(poses).__name__}")
+    columns = names("columns", columns)
+    missing = [c for c in columns if c not in poses.columns]
+    if missing:
+        raise ValueError(f"{name} has no column {missing[0]!r} (needed: {list(columns)}; has {list(poses.columns)})")
+    if needs is not None and len(poses) == 0:
+        raise ValueError(f"{name} has no row: {needs}")
+    if poses.columns.duplicated().any():
+        repeated = sorted({str(c) for c in poses.columns[poses.columns.duplicated()]})
+        raise ValueError(f"{name} has more than one column named {repeated}")
+    arrays = {column: _checked_column(name, poses[column], column) for column in columns}
+    if L_d is not None:
+        L_d = positive_scalar("L_d", L_d, "mm")
+        for column in (c for c in _IN_MM if c in arrays and arrays[c].size):
+            largest = float(np.max(np.abs(arrays[column])))
+            if largest and not POSE_SCALE[0] <= largest / L_d <= POSE_SCALE[1]:
+                raise ValueError(f"{name} column {column!r}: its largest |value| is {largest:.5g} = "
+                                 f"{largest / L_d:.3g} L_d, outside [{POSE_SCALE[0]:g}, {POSE_SCALE[1]:g}] L_d "
+                                 f"(L_d = {L_d:g} mm); lengths are in mm, not metres")
+    return arrays
+
+
+def _checked_column(name, values, column):
+    """One column as finite floats (> 0 for a commanded length); errors name the row's position."""
+    if values.dtype.kind not in "iuf":
+        first = values.iloc[0] if len(values) else None
+        raise TypeError(f"{name} column {column!r} holds {values.dtype} values, not numbers (first: {first!r}); "
+                        "read the file with flexpanel.read_table, which converts them")
+    array = values.to_numpy(dtype=float)
+    bad = ~np.isfinite(array) | (~(array > 0) if column in _LENGTHS else False)
+    if bad.any():
+        row = int(np.flatnonzero(bad)[0])
+        what = "positive" if column in _LENGTHS else "finite"
+        raise ValueError(f"{name} column {column!r}, row {row} (by position): {values.iloc[row].item()!r} is not "
+                         f"{what}")
+    return array
+
+
+def checked_poses(poses, *, name="poses", L_d=None, needs=None):
+    """A table of poses checked (:func:`checked_pose_columns`) and turned into :class:`Poses` (mm, rad).
+
+    :class:`Poses` themselves (made by the package) are returned as they are.
+    """
+    if isinstance(poses, Poses):
+        return poses
+    arrays = checked_pose_columns(poses, name=name, L_d=L_d, needs=needs)
+    return Poses(*(arrays[c] for c in _IN_MM), np.radians(arrays["beta_deg"]))

@@ -35,7 +35,9 @@ import pandas as pd
 from scipy.optimize import least_squares
 
 from .._checks import choice, flag, positive_scalar, real_array, real_scalar
-from ..data import DATA_DIR, Poses, pose_arrays, read_table
+from ..data import DATA_DIR, Poses, read_table
+from ..data.tables import POSE_COLUMNS
+from ..data.tables import checked_poses as data_checked_poses
 from .forward import forward_kinematics
 from .geometry import GEOMETRY_PARAMETERS, IDEALISED, Geometry, as_geometry
 from .numerical_ik import inverse_kinematics_numerical
@@ -154,7 +156,7 @@ def pose_errors(poses, geometry, *, L_d, jacobian=False, terms=NO_TERMS):
         The forward model's result in the robot's frame, at the commanded lengths plus the
         actuator offsets.
     """
-    errors, forward, _ = _observed_errors(checked_poses(poses), geometry, terms, L_d, jacobian)
+    errors, forward, _ = _observed_errors(checked_poses(poses, L_d=L_d), geometry, terms, L_d, jacobian)
     return errors, forward
 
 
@@ -194,7 +196,7 @@ def ik_length_errors(poses, geometry, *, L_d, weights=None, jacobian=False, term
         first terms alone are Gauss-Newton's, exact only where the model reaches the pose: a
         few percent off at Table 1's poses, which lie off the reachable surface.)
     """
-    p = checked_poses(poses)
+    p = checked_poses(poses, L_d=L_d)
     weights = _weights(weights, L_d)
     target, d_target = model_target(p.x_M, p.z_M, p.beta, terms)
     ik = inverse_kinematics_numerical(target[:, 0], target[:, 1], target[:, 2], L_d=L_d,
@@ -427,7 +429,7 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     15.000000 mm
     """
     L_d = positive_scalar("L_d", L_d, "mm")
-    arrays = checked_poses(poses)
+    arrays = checked_poses(poses, L_d=L_d)
     fitted, fixed = _checked_parameters(fit, fixed)
     weights = _weights(weights, L_d)
     choice("objective", objective, OBJECTIVES)
@@ -440,7 +442,8 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
     solution = _fit(arrays, fitted, fixed, start, weights, L_d, objective, bounds)
     geometry, terms = _geometry(solution.x, fitted, fixed, L_d)
     after, _ = pose_errors(arrays, geometry, L_d=L_d, terms=terms)
-    statistics = _statistics(solution, fitted, bounds)
+    distinct = len(np.unique(np.stack([arrays.L_a, arrays.L_b], axis=-1), axis=0))  # different commanded poses
+    statistics = _statistics(solution, fitted, bounds, distinct)
     rows = {"before": before, "after": after}
     loo, jackknife = None, None
     if leave_one_out:
@@ -454,11 +457,13 @@ def calibrate(poses, *, L_d, fit=("base_clamp",), fixed=None, weights=None, obje
         loo = pd.concat([_frame(predicted), pd.DataFrame(refits)], axis=1)
         rows["leave-one-out"] = predicted
         jackknife = _jackknife(np.array([[r[name] for name in fitted] for r in refits]), fitted,
-                               statistics["on_bound"] or statistics["rank"] < len(fitted))
+                               statistics["on_bound"] or statistics["rank"] < len(fitted) or distinct <= len(fitted))
     residuals = pd.concat([_frame(after), _frame(before, "_before")], axis=1)
     problems = ([f"on its bound: {', '.join(statistics['on_bound'])}"] if statistics["on_bound"] else []) + (
         [f"the Jacobian has rank {statistics['rank']} in {len(fitted)} parameters: the poses cannot tell them apart"]
-        if statistics["rank"] < len(fitted) else [])
+        if statistics["rank"] < len(fitted) else []) + (
+        [f"{len(fitted)} parameter(s) from {distinct} distinct pose(s): their standard errors need more distinct "
+         "poses than parameters"] if distinct <= len(fitted) else [])
     return CalibrationResult(
         geometry=geometry, terms=terms, parameters={**geometry.as_dict(), **terms.as_dict()}, fitted=fitted,
         standard_errors=statistics["iid"],
@@ -477,12 +482,12 @@ ELASTIC_FRACTION = 0.1
 _ON_BOUND = 1e-6
 #: Singular values below this fraction of the largest (of the Jacobian scaled by typical sizes) count as zero.
 _RANK_RTOL = 1e-8
-#: The columns a table of poses needs, and those that must be positive.
-POSE_COLUMNS = ("L_a", "L_b", "x_M", "z_M", "beta_deg")
 
 
-def checked_poses(poses):
+def checked_poses(poses, *, L_d=None):
     """A table of measured poses checked and turned into :class:`flexpanel.data.Poses` (mm, rad), rows by position.
+
+    As :func:`flexpanel.data.tables.checked_poses`, with at least one row.
 
     Raises
     ------
@@ -490,32 +495,10 @@ def checked_poses(poses):
         If ``poses`` is not a pandas DataFrame (or already Poses), or a column is not numeric.
     ValueError
         For a missing column, no row, a value that is not finite (naming the column and the
-        row's position) or a commanded length that is not positive.
+        row's position), a commanded length that is not positive, or (given ``L_d``) a column
+        outside the scale of L_d (a table in metres).
     """
-    if isinstance(poses, Poses):
-        return poses
-    if not isinstance(poses, pd.DataFrame):
-        raise TypeError(f"poses must be a pandas DataFrame with columns {list(POSE_COLUMNS)} "
-                        f"(e.g. flexpanel.load_table1()); got {type(poses).__name__}")
-    missing = [c for c in POSE_COLUMNS if c not in poses.columns]
-    if missing:
-        raise ValueError(f"poses has no column {missing[0]!r} (needed: {list(POSE_COLUMNS)}; has {list(poses.columns)})")
-    if len(poses) == 0:
-        raise ValueError("poses has no row: a calibration needs measured poses")
-    for column in POSE_COLUMNS:
-        values = poses[column]
-        if values.dtype.kind not in "iuf":
-            raise TypeError(f"poses column {column!r} holds {values.dtype} values, not numbers (first: "
-                            f"{values.iloc[0]!r}); read the file with flexpanel.read_table, which converts them")
-        bad = ~np.isfinite(values.to_numpy(dtype=float))
-        if column in ("L_a", "L_b"):
-            bad |= ~(values.to_numpy(dtype=float) > 0)
-        if bad.any():
-            row = int(np.flatnonzero(bad)[0])
-            what = "positive" if column in ("L_a", "L_b") else "finite"
-            raise ValueError(f"poses column {column!r}, row {row} (by position): {values.iloc[row].item()!r} is not "
-                             f"{what}")
-    return pose_arrays(poses)
+    return data_checked_poses(poses, L_d=L_d, needs="a calibration needs measured poses")
 
 
 def _rows(poses, which):
@@ -575,8 +558,14 @@ def _checked_start(start, fitted, defaults, bounds):
     return np.array([values[name] for name in fitted], dtype=float)
 
 
-def _statistics(solution, fitted, bounds):
-    """Standard errors (independent residuals; clustered by pose), correlation, parameters on a bound, rank."""
+def _statistics(solution, fitted, bounds, distinct):
+    """Standard errors (independent residuals; clustered by pose), correlation, parameters on a bound, rank.
+
+    ``distinct``: the number of different commanded (L_a, L_b) among the poses. At the fit the
+    poses' scores J_i^T r_i sum to zero, so that the clustered covariance has rank at most
+    distinct - 1: with no more distinct poses than parameters its standard errors are not
+    defined (NaN), nor are the textbook ones with no more residuals than parameters.
+    """
     residual, jacobian = solution.blocks
     n, p = residual.shape[0], len(fitted)
     scale = np.array([_TYPICAL[name] for name in fitted])
@@ -585,7 +574,7 @@ def _statistics(solution, fitted, bounds):
     on_bound = tuple(name for name, value, low, high, size in zip(fitted, solution.x, bounds[0], bounds[1], scale)
                      if value - low <= _ON_BOUND * size or high - value <= _ON_BOUND * size)
     nan = {name: np.nan for name in fitted}
-    if rank < p:
+    if rank < p or distinct <= p:
         return {"iid": nan, "clustered": nan, "correlation": pd.DataFrame(np.nan, index=list(fitted),
                                                                           columns=list(fitted)),
                 "on_bound": on_bound, "rank": rank}
