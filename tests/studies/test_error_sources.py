@@ -33,3 +33,26 @@ def test_each_source_against_direct_calls():
             np.hypot(model.x_M - TABLE1.x_M[i], model.z_M - TABLE1.z_M[i]), abs=1e-9)
         assert SOURCES.model_dbeta_deg[i] == pytest.approx(np.degrees(model.beta - beta[i]), abs=1e-9)
     assert list(SOURCES.L_a) == list(L_a) and len(SOURCES) == 15
+
+
+def test_no_pose_gives_an_empty_table_and_no_fit():
+    empty = ik_error_sources(TABLE1.iloc[:0], k=K, L_d=PAPER_L_D)
+    assert list(empty.columns) == list(SOURCES.columns) and len(empty) == 0
+    with pytest.raises(ValueError, match="poses has no row: k of Eq 20 is fitted to one pose or more"):
+        ik_error_sources(TABLE1.iloc[:0], L_d=PAPER_L_D)
+
+
+@pytest.mark.parametrize("arguments, error, message", [
+    (dict(table1=TABLE1.to_numpy()), TypeError, r"table1 must be a pandas DataFrame"),
+    (dict(table1=TABLE1.drop(columns="series")), ValueError, r"table1 has no column 'series'"),
+    (dict(table1=TABLE1.assign(z_M=TABLE1.z_M.where(TABLE1.index != 9, np.inf))), ValueError,
+     r"table1 column 'z_M', row 9 \(by position\): inf is not finite"),
+    (dict(table1=TABLE1.assign(x_M=TABLE1.x_M / 1000)), ValueError, r"table1 column 'x_M': its largest"),
+    (dict(k="210"), TypeError, r"k must be a real number"),
+    (dict(k=-210.0), ValueError, r"k must be > 0"),
+    (dict(L_d=np.nan), ValueError, r"L_d must be finite"),
+    (dict(geometry={"base_clamp": 5.0}), TypeError, r"geometry must be a flexpanel.Geometry"),
+])
+def test_bad_arguments_are_named_before_any_solve(arguments, error, message):
+    with pytest.raises(error, match=message):
+        ik_error_sources(**{"table1": TABLE1, "k": K, "L_d": PAPER_L_D, **arguments})

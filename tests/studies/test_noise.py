@@ -5,7 +5,8 @@ import pytest
 
 from flexpanel import PAPER_L_D, load_table1
 from flexpanel.backbone.ik import ik_percent_errors
-from flexpanel.studies.noise import noise_bands, rounding_montecarlo, tracker_noise_montecarlo
+from flexpanel.studies.noise import (noise_bands, noise_level_sweep, noise_summary, noise_table, rounding_montecarlo,
+                                    tracker_noise_montecarlo)
 
 TABLE1 = load_table1()
 
@@ -86,3 +87,65 @@ def test_rounding_stays_within_its_bound():
     # 0.005 mm and 0.005 deg move the lengths by at most a few hundredths of a mm: well under 0.02 %.
     assert np.abs(rounding.error_a - rounding.nominal_a).max() < 0.02
     assert np.abs(rounding.error_b - rounding.nominal_b).max() < 0.02
+
+
+@pytest.mark.parametrize("sigma, error, message", [
+    (1e6, ValueError, r"sigma = 1000000.0 mm is too large for these poses: Eq 10 takes z_A - z_B > 0, and its "
+                      r"smallest value here, 83.54 mm, .* so sigma <= 11.81 mm"),
+    (12.0, ValueError, r"sigma = 12.0 mm is too large"),
+    (np.inf, ValueError, r"sigma must be finite"),
+    (np.nan, ValueError, r"sigma must be finite"),
+    (-0.25, ValueError, r"sigma must be >= 0 \(mm\); got sigma = -0.25"),
+    ("0.25", TypeError, r"sigma must be a real number"),
+    ([0.25, 0.5], TypeError, r"sigma must be a single number"),
+])
+def test_sigma_is_checked_by_name_before_any_sample(sigma, error, message):
+    # Far too large a noise used to surface as an IK error about a perturbed x_M the caller never gave.
+    with pytest.raises(error, match=message):
+        run(1, n=10, sigma=sigma)
+
+
+def test_no_noise_gives_the_nominal_errors_and_the_largest_sigma_runs():
+    still = run(1, n=5, sigma=0.0)  # the end points and back (Eqs 9-10): equal to round-off
+    np.testing.assert_allclose(still.error_a, np.broadcast_to(still.nominal_a, still.error_a.shape), rtol=0, atol=1e-9)
+    assert run(1, n=50, sigma=11.8).max_error.shape == (50,)
+
+
+@pytest.mark.parametrize("table, error, message", [
+    (TABLE1.to_numpy(), TypeError, r"table1 must be a pandas DataFrame"),
+    (TABLE1.iloc[:0], ValueError, r"table1 has no row"),
+    (TABLE1.assign(x_M=TABLE1.x_M / 1000), ValueError, r"table1 column 'x_M': its largest \|value\|"),
+    (TABLE1.assign(beta_deg=TABLE1.beta_deg.where(TABLE1.index != 4, np.nan)), ValueError,
+     r"table1 column 'beta_deg', row 4 \(by position\): nan is not finite"),
+])
+def test_a_bad_table_is_named_before_any_sample(table, error, message):
+    with pytest.raises(error, match=message):
+        tracker_noise_montecarlo(table, rng=np.random.default_rng(1), n_samples=10, L_d=PAPER_L_D)
+    with pytest.raises(error, match=message):
+        rounding_montecarlo(table, rng=np.random.default_rng(1), n_samples=10, L_d=PAPER_L_D)
+
+
+def test_the_rounding_run_needs_the_printed_decimals():
+    bare = TABLE1.copy()
+    bare.attrs = {}
+    with pytest.raises(ValueError, match=r"table1.attrs\['decimals'\] must give the printed decimals"):
+        rounding_montecarlo(bare, rng=np.random.default_rng(1), n_samples=10, L_d=PAPER_L_D)
+
+
+def test_the_tables_of_runs_check_their_arguments():
+    one = run(1, n=10)
+    with pytest.raises(TypeError, match="run must be a PerturbedErrors"):
+        noise_bands({"k": 1}, TABLE1)
+    with pytest.raises(ValueError, match="quantiles must be two numbers"):
+        noise_bands(one, TABLE1, quantiles=(2.5,))
+    with pytest.raises(ValueError, match="table1 has 3 poses and run 15"):
+        noise_bands(one, TABLE1.iloc[:3])
+    with pytest.raises(TypeError, match=r"runs\['a'\] must be a PerturbedErrors"):
+        noise_summary({"a": None}, sigma=0.25, seed=1, limit=2.0)
+    with pytest.raises(ValueError, match="limit must be > 0"):
+        noise_summary({"a": one}, sigma=0.25, seed=1, limit=0.0)
+    with pytest.raises(ValueError, match=r"levels must be finite"):
+        noise_level_sweep(TABLE1, [0.25, np.nan], seed=1, n_samples=10, L_d=PAPER_L_D, limit=2.0)
+    bands = noise_bands(one, TABLE1)
+    with pytest.raises(ValueError, match="bands has 15 rows and rounding_bands 3"):
+        noise_table(bands, bands.iloc[:3])

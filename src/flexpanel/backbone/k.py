@@ -17,6 +17,7 @@ import pandas as pd
 
 from .._checks import positive_scalar, real_array
 from ..data import pose_arrays
+from ..data.tables import checked_pose_columns
 
 __all__ = [
     "fit_k",
@@ -228,7 +229,15 @@ def calibrate_k(poses):
     Parameters
     ----------
     poses : pandas.DataFrame
-        Columns ``L_a``, ``L_b`` (mm) and ``beta_deg``, as :func:`flexpanel.load_table1`.
+        Columns ``L_a``, ``L_b`` (mm) and ``beta_deg``, as :func:`flexpanel.load_table1`;
+        at least one row.
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`flexpanel.data.tables.checked_pose_columns`: a table that is not a DataFrame,
+        a missing or non-numeric column, a value that is not finite, a length that is not
+        positive (naming the column and the row), no row; and as :func:`fit_k`.
 
     Examples
     --------
@@ -236,8 +245,8 @@ def calibrate_k(poses):
     >>> print(f"{calibrate_k(load_table1()):.2f} mm/rad")
     210.41 mm/rad
     """
-    arrays = pose_arrays(poses)
-    return fit_k(arrays.L_a - arrays.L_b, arrays.beta)
+    arrays = checked_pose_columns(poses, ("L_a", "L_b", "beta_deg"), needs="k of Eq 20 is fitted to one pose or more")
+    return fit_k(arrays["L_a"] - arrays["L_b"], np.radians(arrays["beta_deg"]))
 
 
 def k_estimates(poses, *, L_d):

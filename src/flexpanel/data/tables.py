@@ -360,10 +360,11 @@ def _checked_column(name, values, column):
         raise TypeError(f"{name} column {column!r} holds {values.dtype} values, not numbers (first: {first!r}); "
                         "read the file with flexpanel.read_table, which converts them")
     array = values.to_numpy(dtype=float)
-    bad = ~np.isfinite(array) | (~(array > 0) if column in _LENGTHS else False)
+    finite = np.isfinite(array)
+    bad = ~finite | (~(array > 0) if column in _LENGTHS else False)
     if bad.any():
         row = int(np.flatnonzero(bad)[0])
-        what = "positive" if column in _LENGTHS else "finite"
+        what = "finite" if not finite[row] else "positive"
         raise ValueError(f"{name} column {column!r}, row {row} (by position): {values.iloc[row].item()!r} is not "
                          f"{what}")
     return array

@@ -13,13 +13,17 @@ error against the measurement, carried through the IK.
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pandas as pd
 
+from .._checks import positive_scalar
 from ..backbone.ik import ik_percent_errors, inverse_kinematics
 from ..backbone.k import calibrate_k
-from ..data import pose_arrays
+from ..data.tables import POSE_COLUMNS, checked_pose_columns
 from ..equilibrium.forward import forward_kinematics
+from ..equilibrium.geometry import as_geometry
 
 __all__ = ["ik_error_sources"]
 
@@ -30,7 +34,9 @@ def ik_error_sources(table1, *, L_d, k=None, geometry=None):
     Parameters
     ----------
     table1 : pandas.DataFrame
-        :func:`flexpanel.load_table1`.
+        :func:`flexpanel.load_table1` (columns ``series`` and those of a pose table, checked by
+        :func:`flexpanel.data.tables.checked_pose_columns`); no row gives an empty table
+        (given ``k``: a k fitted to no pose is refused).
     L_d : float, keyword-only
         Panel separation (mm), > 0.
     k : float, optional
@@ -55,8 +61,9 @@ def ik_error_sources(table1, *, L_d, k=None, geometry=None):
 
     Raises
     ------
-    ValueError
-        If a forward solve fails, or as :func:`flexpanel.inverse_kinematics`.
+    TypeError, ValueError
+        Before any solve, for a bad table (naming the column and the row), k or L_d; then
+        if a forward solve fails, or as :func:`flexpanel.inverse_kinematics`.
 
     Examples
     --------
@@ -66,17 +73,17 @@ def ik_error_sources(table1, *, L_d, k=None, geometry=None):
     >>> print(f"{row.ik_vs_measured_a_pct:+.2f} = {row.ik_vs_model_a_pct:+.2f} + {row.model_through_ik_a_pct:+.2f} %")
     -1.60 = -2.02 + +0.42 %
     """
-    L_a, L_b, x_M, z_M, beta = pose_arrays(table1)
-    k = calibrate_k(table1) if k is None else k
-    model = forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
-    if not np.all(model.success):
-        raise ValueError(f"forward_kinematics failed for Table 1 inputs: {model.message}")
+    L_d = positive_scalar("L_d", L_d, "mm")
+    table = checked_pose_columns(table1, ("series",) + POSE_COLUMNS, name="table1", L_d=L_d)
+    L_a, L_b, x_M, z_M, beta = (*(table[c] for c in ("L_a", "L_b", "x_M", "z_M")), np.radians(table["beta_deg"]))
+    k = calibrate_k(table1) if k is None else positive_scalar("k", k, "mm/rad")
+    model = _model_poses(L_a, L_b, L_d, as_geometry(geometry))
     measured_a, measured_b = ik_percent_errors(x_M, z_M, beta, L_a, L_b, k=k, L_d=L_d)
     model_a, model_b = ik_percent_errors(model.x_M, model.z_M, model.beta, L_a, L_b, k=k, L_d=L_d)
     ik_measured = inverse_kinematics(x_M, z_M, beta, k=k, L_d=L_d)
     ik_model = inverse_kinematics(model.x_M, model.z_M, model.beta, k=k, L_d=L_d)
     return pd.DataFrame({
-        "series": table1["series"].astype(int).to_numpy(),
+        "series": table["series"].astype(int),
         "L_b": L_b,
         "L_a": L_a,
         "ik_vs_measured_a_pct": measured_a,
@@ -90,3 +97,13 @@ def ik_error_sources(table1, *, L_d, k=None, geometry=None):
         "model_through_ik_a_pct": 100 * (ik_measured[0] - ik_model[0]) / L_a,
         "model_through_ik_b_pct": 100 * (ik_measured[1] - ik_model[1]) / L_b,
     })
+
+
+def _model_poses(L_a, L_b, L_d, geometry):
+    """The forward model at the commanded lengths (x_M, z_M, beta as ``.x_M`` ...); no pose, no solve."""
+    if not L_a.size:
+        return SimpleNamespace(x_M=L_a, z_M=L_a, beta=L_a)
+    model = forward_kinematics(L_a, L_b, L_d=L_d, geometry=geometry)
+    if not np.all(model.success):
+        raise ValueError(f"forward_kinematics failed for Table 1 inputs: {model.message}")
+    return model

@@ -25,11 +25,12 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .._checks import count, flag, positive_scalar
+from .._checks import count, flag, names, nonnegative_array, one_dimensional, positive_scalar, real_array, real_scalar
 from ..backbone.arc import platform_points
 from ..backbone.ik import ik_percent_errors
 from ..backbone.k import fit_k
-from ..data import half_unit, paper_value, pose_arrays
+from ..data import half_unit, paper_value
+from ..data.tables import checked_pose_columns, checked_poses
 
 __all__ = ["PerturbedErrors", "tracker_noise_montecarlo", "rounding_montecarlo", "noise_bands", "noise_summary",
            "noise_level_sweep", "noise_table", "noise_study", "NoiseStudy", "RUN_K_REFITTED", "RUN_K_FIXED",
@@ -38,6 +39,9 @@ __all__ = ["PerturbedErrors", "tracker_noise_montecarlo", "rounding_montecarlo",
 #: Assumed tracker noise, mm RMS per coordinate (NDI Polaris Vicra class; an
 #: assumption of this reproduction, not a number from the paper).
 TRACKER_SIGMA_MM = 0.25
+#: The noisy end points must keep their order along z (z_A - z_B > 0, which Eq 10's arctan assumes) by this many
+#: standard deviations of the noise of z_A - z_B (sqrt(2) sigma): what bounds sigma for a table of poses.
+ORDER_MARGIN_SD = 5.0
 #: The seed and the number of samples of notebook 06's runs.
 SEED = 20230104
 N_SAMPLES = 4000
@@ -74,8 +78,8 @@ class PerturbedErrors:
         return float(np.mean(self.max_error < limit))
 
 
-def _table(table1):
-    poses = pose_arrays(table1)
+def _table(table1, L_d):
+    poses = checked_poses(table1, name="table1", L_d=L_d, needs="Figure 6's errors are those of measured poses")
     return poses.L_a, poses.L_b, (poses.x_M, poses.z_M, poses.beta)
 
 
@@ -86,6 +90,27 @@ def _check(rng, n_samples, refit_k):
     flag("refit_k", refit_k)
 
 
+def _checked_sigma(sigma, z_A, z_B):
+    """sigma (mm) >= 0, and small enough that the noisy end points keep their order along z (:data:`ORDER_MARGIN_SD`)."""
+    sigma = real_scalar("sigma", nonnegative_array("sigma", sigma, "mm"))
+    gap = float(np.min(z_A - z_B))
+    largest = gap / (ORDER_MARGIN_SD * np.sqrt(2))
+    if not sigma <= largest:
+        raise ValueError(f"sigma = {sigma!r} mm is too large for these poses: Eq 10 takes z_A - z_B > 0, and its "
+                         f"smallest value here, {gap:.4g} mm, must stay {ORDER_MARGIN_SD:g} standard deviations of its "
+                         f"noise (sqrt(2) sigma) above 0, so sigma <= {largest:.4g} mm")
+    return sigma
+
+
+def _printed_decimals(table1):
+    """``table1.attrs["decimals"]`` of x_M, z_M and beta_deg (:func:`flexpanel.read_table` records them)."""
+    decimals = table1.attrs.get("decimals")
+    if not isinstance(decimals, dict) or any(c not in decimals for c in ("x_M", "z_M", "beta_deg")):
+        raise ValueError("table1.attrs['decimals'] must give the printed decimals of x_M, z_M and beta_deg "
+                         f"(as flexpanel.load_table1 and flexpanel.read_table record them); got {decimals!r}")
+    return {c: count(f"table1.attrs['decimals'][{c!r}]", decimals[c]) for c in ("x_M", "z_M", "beta_deg")}
+
+
 def _errors(x_M, z_M, beta, L_a, L_b, nominal, *, L_d, refit_k):
     """IK errors for each row of perturbed poses (n_samples, n_poses)."""
     nominal_k = fit_k(L_a - L_b, nominal[2])
@@ -94,9 +119,13 @@ def _errors(x_M, z_M, beta, L_a, L_b, nominal, *, L_d, refit_k):
     error_a, error_b = np.empty(x_M.shape), np.empty(x_M.shape)
     for sample in range(x_M.shape[0]):
         ks[sample] = fit_k(L_a - L_b, beta[sample]) if refit_k else nominal_k  # Eq 20, refitted
-        error_a[sample], error_b[sample] = ik_percent_errors(
-            x_M[sample], z_M[sample], beta[sample], L_a, L_b, k=ks[sample], L_d=L_d
-        )
+        try:
+            error_a[sample], error_b[sample] = ik_percent_errors(
+                x_M[sample], z_M[sample], beta[sample], L_a, L_b, k=ks[sample], L_d=L_d
+            )
+        except ValueError as error:
+            raise ValueError(f"perturbed sample {sample} of the poses leaves the IK's range (Eqs 19-22), a "
+                             f"perturbation too large for these poses: {error}") from None
     max_error = np.maximum(np.abs(error_a).max(axis=1), np.abs(error_b).max(axis=1))
     return PerturbedErrors(k=ks, error_a=error_a, error_b=error_b, max_error=max_error,
                            nominal_k=nominal_k, nominal_a=nominal_a, nominal_b=nominal_b)
@@ -114,7 +143,9 @@ def tracker_noise_montecarlo(table1, *, rng, n_samples=2000, sigma=TRACKER_SIGMA
     n_samples : int
         Noisy copies of the table.
     sigma : float
-        Noise, mm RMS per coordinate of A and of B (independent, zero mean), > 0.
+        Noise, mm RMS per coordinate of A and of B (independent, zero mean), >= 0, and small
+        enough that the noisy end points keep their order along z (z_A > z_B, which Eq 10
+        assumes) by :data:`ORDER_MARGIN_SD` standard deviations (11.8 mm for Table 1).
     L_d : float, keyword-only
         Platform width |AB| = panel separation (mm), > 0.
     refit_k : bool
@@ -129,7 +160,8 @@ def tracker_noise_montecarlo(table1, *, rng, n_samples=2000, sigma=TRACKER_SIGMA
     TypeError
         For an rng that is not a Generator, a non-integer n_samples or a non-bool refit_k.
     ValueError
-        For n_samples < 1, sigma <= 0 or L_d <= 0.
+        For n_samples < 1, sigma < 0 or too large for the poses, L_d <= 0, or a bad table
+        (:func:`flexpanel.data.tables.checked_pose_columns`: named by column and row).
 
     Notes
     -----
@@ -146,10 +178,10 @@ def tracker_noise_montecarlo(table1, *, rng, n_samples=2000, sigma=TRACKER_SIGMA
     (200, 15) 210.41 mm/rad
     """
     _check(rng, n_samples, refit_k)
-    sigma = positive_scalar("sigma", sigma, "mm")
     L_d = positive_scalar("L_d", L_d, "mm")
-    L_a, L_b, pose = _table(table1)
+    L_a, L_b, pose = _table(table1, L_d)
     (x_A, z_A), (x_B, z_B) = platform_points(*pose, L_d)
+    sigma = _checked_sigma(sigma, z_A, z_B)
     noise = rng.normal(0.0, sigma, size=(4, n_samples, L_a.size))
     x_A, z_A, x_B, z_B = x_A + noise[0], z_A + noise[1], x_B + noise[2], z_B + noise[3]
     x_M, z_M = (x_A + x_B) / 2, (z_A + z_B) / 2  # Eq 9
@@ -174,13 +206,20 @@ def rounding_montecarlo(table1, *, rng, n_samples=2000, L_d, refit_k=True):
     """
     _check(rng, n_samples, refit_k)
     L_d = positive_scalar("L_d", L_d, "mm")
-    decimals = table1.attrs["decimals"]
-    L_a, L_b, pose = _table(table1)
+    L_a, L_b, pose = _table(table1, L_d)
+    decimals = _printed_decimals(table1)
     shape = (n_samples, L_a.size)
     x_M = pose[0] + rng.uniform(-1, 1, shape) * half_unit(decimals["x_M"])
     z_M = pose[1] + rng.uniform(-1, 1, shape) * half_unit(decimals["z_M"])
     beta = pose[2] + np.radians(rng.uniform(-1, 1, shape) * half_unit(decimals["beta_deg"]))
     return _errors(x_M, z_M, beta, L_a, L_b, pose, L_d=L_d, refit_k=refit_k)
+
+
+def _checked_run(name, run):
+    if not isinstance(run, PerturbedErrors):
+        raise TypeError(f"{name} must be a PerturbedErrors (tracker_noise_montecarlo, rounding_montecarlo); "
+                        f"got {type(run).__name__}")
+    return run
 
 
 def noise_bands(run, table1, *, quantiles=(2.5, 97.5)):
@@ -193,11 +232,15 @@ def noise_bands(run, table1, *, quantiles=(2.5, 97.5)):
         (nominal), ``median_p_pct``, ``low_p_pct``, ``high_p_pct`` (the two quantiles),
         ``sd_p_pct`` (standard deviation over the samples).
     """
-    low, high = quantiles
+    _checked_run("run", run)
+    bounds = real_array("quantiles", quantiles)
+    low, high = bounds if bounds.shape == (2,) else (np.nan, np.nan)
     if not 0 <= low < high <= 100:
-        raise ValueError(f"quantiles must satisfy 0 <= low < high <= 100; got quantiles={quantiles!r}")
-    out = {"series": table1["series"].astype(int).to_numpy(), "L_b": table1["L_b"].to_numpy(float),
-           "L_a": table1["L_a"].to_numpy(float)}
+        raise ValueError(f"quantiles must be two numbers with 0 <= low < high <= 100; got quantiles={quantiles!r}")
+    table = checked_pose_columns(table1, ("series", "L_b", "L_a"), name="table1")
+    if table["L_a"].size != run.error_a.shape[1]:
+        raise ValueError(f"table1 has {table['L_a'].size} poses and run {run.error_a.shape[1]}: run must be of table1")
+    out = {"series": table["series"].astype(int), "L_b": table["L_b"], "L_a": table["L_a"]}
     for panel, samples, nominal in (("a", run.error_a, run.nominal_a), ("b", run.error_b, run.nominal_b)):
         out[f"error_{panel}_pct"] = nominal
         out[f"median_{panel}_pct"] = np.median(samples, axis=0)
@@ -228,6 +271,13 @@ def noise_summary(runs, *, sigma, seed, limit):
         ``max_error_p2.5_pct``, ``max_error_median_pct``, ``max_error_p97.5_pct``,
         ``p_max_under_limit``.
     """
+    if not isinstance(runs, dict) or not runs:
+        raise TypeError(f"runs must be a non-empty dict of labelled runs (PerturbedErrors); got {runs!r}")
+    names("runs", list(runs))
+    for name, run in runs.items():
+        _checked_run(f"runs[{name!r}]", run)
+    sigma = real_scalar("sigma", nonnegative_array("sigma", sigma, "mm"))
+    seed, limit = count("seed", seed), positive_scalar("limit", limit, "%")
     return pd.DataFrame([
         {"run": name, "sigma_mm": sigma, "n_samples": run.max_error.size, "seed": seed, "limit_pct": limit,
          "max_error_p2.5_pct": np.percentile(run.max_error, 2.5), "max_error_median_pct": np.median(run.max_error),
@@ -245,7 +295,8 @@ def noise_level_sweep(table1, levels, *, seed, n_samples, L_d, limit):
         Indexed by ``sigma_mm``: ``median_max_error_pct``, ``p95_max_error_pct`` and
         ``P(max < limit)``.
     """
-    levels = np.atleast_1d(np.asarray(levels, dtype=float))
+    levels = one_dimensional("levels", np.atleast_1d(nonnegative_array("levels", levels, "mm")))
+    seed, limit = count("seed", seed), positive_scalar("limit", limit, "%")
     rows = []
     for level, child in zip(levels, np.random.SeedSequence(seed).spawn(len(levels))):
         run = tracker_noise_montecarlo(table1, rng=np.random.default_rng(child), n_samples=n_samples, sigma=level,
@@ -264,6 +315,11 @@ def noise_table(bands, rounding_bands):
     bands, rounding_bands : pandas.DataFrame
         :func:`noise_bands` of a tracker-noise run and of a rounding run.
     """
+    for name, table in (("bands", bands), ("rounding_bands", rounding_bands)):
+        checked_pose_columns(table, ("L_a", "L_b", "sd_a_pct", "sd_b_pct"), name=name)
+    if len(bands) != len(rounding_bands):
+        raise ValueError(f"bands has {len(bands)} rows and rounding_bands {len(rounding_bands)}: both must be "
+                         "noise_bands of the same poses")
     out = bands.copy()
     for panel in "ab":
         out[f"rounding_sd_{panel}_pct"] = rounding_bands[f"sd_{panel}_pct"]
@@ -322,6 +378,7 @@ def noise_study(table1, *, L_d, n_samples=N_SAMPLES, seed=SEED):
     >>> study.summary["run"].tolist(), study.per_pose.shape
     (['k refitted', 'k fixed'], (15, 15))
     """
+    seed = count("seed", seed)
     runs = {RUN_K_REFITTED: tracker_noise_montecarlo(table1, rng=np.random.default_rng(seed), n_samples=n_samples,
                                                      sigma=TRACKER_SIGMA_MM, L_d=L_d),
             RUN_K_FIXED: tracker_noise_montecarlo(table1, rng=np.random.default_rng(seed), n_samples=n_samples,
