@@ -10,8 +10,10 @@ from functools import lru_cache
 
 import pandas as pd
 
+from .numbers import cell_problem
 from .paths import DATA_DIR
 from .perturbation import perturbed
+from .tables import read_text_table
 
 __all__ = ["paper_parameter", "paper_count", "paper_value", "claims", "claim_criteria", "errata_templates",
            "errata_phrases", "ERRATA_TEMPLATE_COLUMNS"]
@@ -34,14 +36,28 @@ def paper_parameter(name):
     ValueError
         If the parameter is not in the file or its unit is not a length.
     """
-    path = DATA_DIR / "parameters.csv"
-    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("name")
-    if name not in table.index:
-        raise ValueError(f"{path}: no parameter {name!r}; known: {list(table.index)}")
+    path, table = _parameters(name)
     unit = table.loc[name, "unit"]
     if unit not in _TO_MM:
         raise ValueError(f"{path}: parameter {name!r} has unit {unit!r}, not one of {list(_TO_MM)}")
-    return float(perturbed(float(table.loc[name, "value"]) * _TO_MM[unit], f"parameters.csv:{name}"))
+    return float(perturbed(_number(path, name, table.loc[name, "value"]) * _TO_MM[unit], f"parameters.csv:{name}"))
+
+
+def _parameters(name):
+    """(path, ``data/parameters.csv`` indexed by name, every cell as text); ValueError for an unknown ``name``."""
+    path = DATA_DIR / "parameters.csv"
+    table = read_text_table(path, columns=["name", "value", "unit"]).set_index("name")
+    if not isinstance(name, str) or name not in table.index:
+        raise ValueError(f"{path}: no parameter {name!r}; known: {list(table.index)}")
+    return path, table
+
+
+def _number(path, name, text, integer=False):
+    """A parameter's value by the rule of :func:`flexpanel.read_table` (ASCII digits, finite); ValueError naming it."""
+    problem = cell_problem(text.strip(), integer=integer)
+    if problem:
+        raise ValueError(f"{path}: parameter {name!r}, column 'value': {text!r} {problem}")
+    return float(text)
 
 
 def paper_count(name):
@@ -55,13 +71,10 @@ def paper_count(name):
     ValueError
         If the parameter is not in the file or is not a count.
     """
-    path = DATA_DIR / "parameters.csv"
-    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("name")
-    if name not in table.index:
-        raise ValueError(f"{path}: no parameter {name!r}; known: {list(table.index)}")
+    path, table = _parameters(name)
     if table.loc[name, "unit"] != "count":
         raise ValueError(f"{path}: parameter {name!r} has unit {table.loc[name, 'unit']!r}, not 'count'")
-    return int(table.loc[name, "value"])
+    return int(_number(path, name, table.loc[name, "value"], integer=True))
 
 
 def claim_criteria():
@@ -73,18 +86,11 @@ def claim_criteria():
     Raises
     ------
     ValueError
-        Naming the file, the row and the value, for a threshold that is not a number.
+        Naming the file, the line, the row and the cell, for a threshold that is not a number
+        written with the ASCII digits (the rule of :func:`flexpanel.read_table`).
     """
-    path = DATA_DIR / "claim_criteria.csv"
-    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("id")
-    values = []
-    for claim_id, text in table["threshold"].items():
-        try:
-            values.append(float(text) if text else float("nan"))
-        except ValueError:
-            raise ValueError(f"{path}: claim {claim_id!r}, column threshold: {text!r} is not a number") from None
-    table["threshold"] = values
-    return table
+    return read_text_table(DATA_DIR / "claim_criteria.csv", columns=["id", "short", "criterion", "unit"],
+                           numeric=["threshold"], key="id", row_name="claim").set_index("id")
 
 
 def claims():
@@ -108,10 +114,9 @@ def paper_value(claim_id):
     if claim_id not in table.index:
         raise ValueError(f"{path}: no claim {claim_id!r}; known: {list(table.index)}")
     text = table.loc[claim_id, "paper_value"]
-    try:
-        return float(text)
-    except ValueError:
-        raise ValueError(f"{path}: claim {claim_id!r} has no numeric paper_value ({text!r})") from None
+    if cell_problem(text.strip()):
+        raise ValueError(f"{path}: claim {claim_id!r} has no numeric paper_value ({text!r})")
+    return float(text)
 
 
 def errata_templates():

@@ -20,11 +20,9 @@ The constants are read when first asked for, not at import.
 from __future__ import annotations
 
 from functools import lru_cache
-from pathlib import Path
-
-import pandas as pd
-
+from .._checks import file_path
 from .paths import BENCHMARKS_DIR, DATA_DIR
+from .tables import read_text_table
 
 __all__ = ["RESULT_COLUMNS", "NUMERIC_COLUMNS", "RECORDED_IK", "read_recorded", "benchmark_targets",
            "real_time_budgets", "BENCHMARK_TARGETS", "FORWARD_SOLVE_TARGETS", "REAL_TIME_BUDGETS"]
@@ -58,7 +56,9 @@ def read_recorded(path=RECORDED_IK):
     Raises
     ------
     ValueError
-        If the file is missing or lacks a column.
+        If the file is missing or lacks a column, or for a number that is not written with
+        the ASCII digits (the rule of :func:`flexpanel.read_table`), naming the file, the line,
+        the row, the column and the cell.
 
     Examples
     --------
@@ -66,36 +66,20 @@ def read_recorded(path=RECORDED_IK):
     >>> recorded.set_index("quantity").loc["closed_form_single", "unit"]
     'us'
     """
-    path = Path(path)
+    path = file_path("path", path)
     if not path.is_file():
         raise ValueError(f"{path}: no such file (run `make bench-record` to record it)")
-    table = pd.read_csv(path, keep_default_na=False, dtype={"met": str, "target": str})
-    missing = [column for column in RESULT_COLUMNS if column not in table.columns]
-    if missing:
-        raise ValueError(f"{path}: missing column(s) {missing}")
-    for column in NUMERIC_COLUMNS:  # numbers; an empty cell (not a timing) is nan
-        table[column] = pd.to_numeric(table[column].replace("", float("nan")), errors="raise")
-    return table
-
-
-def _numbers(path, table, columns):
-    """``table`` with ``columns`` as floats (nan for an empty cell); ValueError naming the file, row and value."""
-    for column in columns:
-        values = []
-        for key, text in table[column].items():
-            try:
-                values.append(float(text) if text else float("nan"))
-            except ValueError:
-                raise ValueError(f"{path}: {key!r}, column {column}: {text!r} is not a number") from None
-        table[column] = values
-    return table
+    numeric = set(NUMERIC_COLUMNS)
+    return read_text_table(path, columns=[c for c in RESULT_COLUMNS if c not in numeric], numeric=NUMERIC_COLUMNS,
+                           key="quantity", row_name="quantity")
 
 
 @lru_cache(maxsize=None)
 def _targets():
     path = BENCHMARKS_DIR / "targets.csv"
-    table = pd.read_csv(path, dtype=str, keep_default_na=False).set_index("quantity")
-    return _numbers(path, table, ("seconds_per_pose", "forward_solves"))
+    return read_text_table(path, columns=["quantity", "basis"],
+                           numeric=["seconds_per_pose", "forward_solves"], key="quantity",
+                           row_name="quantity").set_index("quantity")
 
 
 def benchmark_targets():
@@ -119,9 +103,8 @@ def benchmark_targets():
 
 @lru_cache(maxsize=None)
 def _budgets():
-    path = DATA_DIR / "realtime_budgets.csv"
-    table = _numbers(path, pd.read_csv(path, dtype=str, keep_default_na=False).set_index("label"), ("seconds",))
-    return tuple(table["seconds"].items())
+    table = read_text_table(DATA_DIR / "realtime_budgets.csv", numeric=["seconds"], key="label", row_name="budget")
+    return tuple(table.set_index("label")["seconds"].items())
 
 
 def real_time_budgets():

@@ -16,6 +16,7 @@ pandas takes; a bad file is refused with the first offending cell in file order.
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 from typing import NamedTuple
 
@@ -29,7 +30,8 @@ from .paths import DATA_DIR
 from .perturbation import perturbed
 
 __all__ = ["read_table", "load_table1", "load_tables2_6", "TABLE1_COLUMNS", "TABLES2_6_COLUMNS",
-           "Poses", "pose_arrays", "POSE_COLUMNS", "POSE_SCALE", "checked_pose_columns", "checked_poses"]
+           "Poses", "pose_arrays", "POSE_COLUMNS", "POSE_SCALE", "checked_pose_columns", "checked_poses",
+           "read_text_table"]
 
 TABLE1_COLUMNS = ("series", "L_b", "L_a", "x_M", "z_M", "beta_deg", "ratio_mm_per_deg")
 TABLES2_6_COLUMNS = ("table", "L_b", "delta_L", "X_m", "Z_m", "L_m", "mean_length", "e_L")
@@ -168,6 +170,64 @@ def _refuse_duplicated_key(path, grid, table, key):
     combination = {c: float(table[c].iloc[row]) for c in key}
     raise ValueError(f"{path}: row {row + 1} (line {grid.lines[row]}), columns {list(key)}: {combination} "
                      f"duplicates row {int(np.argmax(same)) + 1}")
+
+
+def read_text_table(path, *, columns=(), numeric=(), integer=(), key=None, row_name="row"):
+    """A small CSV of text and numbers (this project's own data and records), every cell as text but the numbers.
+
+    The cells of ``numeric`` and ``integer`` columns are read by the rule of
+    :func:`read_table` (:func:`flexpanel.data.numbers.cell_problem`: ASCII digits, no ``_``,
+    finite); an empty cell is nan. Quoted cells may hold commas and line breaks.
+
+    Parameters
+    ----------
+    path : str or path-like
+    columns : sequence of str
+        Columns that must be present (besides ``numeric`` and ``integer``).
+    numeric, integer : sequence of str
+        Columns read as floats, and as integers (``3``, not ``3.0``; as float, nan where empty).
+    key, row_name : str, optional
+        A column that names each row, and what a row is (``key="id", row_name="claim"``): a
+        bad cell's row is then named by it too.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows in file order; the other columns as text ("" where empty).
+
+    Raises
+    ------
+    ValueError
+        For a missing or unreadable file, a missing column, or a cell that is not a number,
+        naming the file, the line, the row, the column and the cell as written.
+
+    Examples
+    --------
+    >>> table = read_text_table(DATA_DIR / "realtime_budgets.csv", columns=["label"], numeric=["seconds"])
+    >>> table["seconds"].tolist()
+    [0.001, 0.01]
+    """
+    path = file_path("path", path)
+    columns, numeric, integer = names("columns", columns), names("numeric", numeric), names("integer", integer)
+    raw = _read_bytes(path, path)
+    grid = read_grid(path, raw)  # also refuses what is not UTF-8 or not CSV, naming the line
+    table = pd.read_csv(io.BytesIO(raw), dtype=str, keep_default_na=False, encoding="utf-8-sig")
+    missing = [c for c in (*columns, *numeric, *integer, *names("key", key or ())) if c not in table.columns]
+    if missing:
+        raise ValueError(f"{path}: missing column(s) {missing}; found {list(table.columns)}")
+    for column in (*numeric, *integer):
+        values = np.full(len(table), np.nan)
+        for row, text in enumerate(table[column].str.strip()):
+            if not text:
+                continue
+            problem = cell_problem(text, integer=column in integer)
+            if problem:
+                where = f"row {row + 1}" + (f", line {grid.lines[row]}" if len(grid.lines) == len(table) else "")
+                named = f"{row_name} {table[key].iloc[row]!r}" if key else where
+                raise ValueError(f"{path}: {named}, column {column}: {text!r} {problem}" + (f" ({where})" if key else ""))
+            values[row] = float(text)
+        table[column] = values
+    return table
 
 
 def load_table1(path=None):
