@@ -190,5 +190,9 @@ def test_bad_inputs_are_refused_by_name():
         fit_k_growth([50.0, 100.0], [0.25, 0.5])
     with pytest.raises(ValueError, match="one length"):
         fit_k_growth([50.0, 100.0, 150.0], [0.25, 0.5, 0.7, 0.9])
-    with pytest.raises(KeyError, match="beta_deg"):
+    with pytest.raises(ValueError, match="poses has no column 'beta_deg'"):  # named, not a bare KeyError
         k_model.model_k_fit(TABLE1.drop(columns="beta_deg"), L_d=L_D)
+    with pytest.raises(ValueError, match=r"poses column 'x_M': its largest \|value\|"):
+        k_model.model_k_at_poses(TABLE1.assign(x_M=TABLE1.x_M / 1000), L_d=L_D)
+    with pytest.raises(TypeError, match="poses must be a pandas DataFrame"):
+        k_model.k_model_table(TABLE1.to_numpy(), L_d=L_D)

@@ -36,7 +36,7 @@ from .._checks import (broadcast_shape, count, flag, one_dimensional, positive_a
                        refuse_where, unwrap)
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.k import MM_PER_RAD_TO_MM_PER_DEG, fit_k, fit_k_beta, k_by_series, k_standard_error
-from ..data import pose_arrays
+from ..data.tables import checked_poses
 from ..equilibrium.forward import forward_kinematics
 from ..equilibrium.geometry import IDEALISED, Geometry, as_geometry
 
@@ -92,8 +92,9 @@ def _solve(L_a, L_b, L_d, geometry, *, jacobian=False):
 
 def _commanded(poses, L_d):
     """The poses' columns (:class:`flexpanel.data.Poses`), L_d checked, and their commanded L_a, L_b checked."""
-    p = pose_arrays(poses)
-    return p, positive_scalar("L_d", L_d, "mm"), positive_array("L_a", p.L_a, "mm"), positive_array("L_b", p.L_b, "mm")
+    L_d = positive_scalar("L_d", L_d, "mm")
+    p = checked_poses(poses, L_d=L_d)
+    return p, L_d, p.L_a, p.L_b
 
 
 def _slope(L, L_d, geometry):

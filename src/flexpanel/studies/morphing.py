@@ -174,7 +174,13 @@ def straight_midpoint_path(start_lengths, end_lengths, n_points, *, k, L_d, shap
     ValueError
         If the numerical IK fails at a point of the line.
     """
-    ends = forward_kinematics(*np.transpose([start_lengths, end_lengths]), L_d=L_d, geometry=geometry)
+    ends = [positive_array(name, value, "mm") for name, value in (("start_lengths", start_lengths),
+                                                                  ("end_lengths", end_lengths))]
+    for name, value in zip(("start_lengths", "end_lengths"), ends):
+        if value.shape != (2,):
+            raise ValueError(f"{name} must be two lengths (L_a, L_b) in mm; got shape {value.shape}")
+    count("n_points", n_points, 2)
+    ends = forward_kinematics(*np.transpose(ends), L_d=L_d, geometry=geometry)
     line_x, line_z = line_points((ends.x_M[0], ends.z_M[0]), (ends.x_M[1], ends.z_M[1]), n_points)
     solved = inverse_kinematics_numerical(line_x, line_z, None, L_d=L_d, geometry=geometry)
     if not np.all(solved.success):

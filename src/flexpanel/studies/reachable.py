@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import one_dimensional, positive_array
+from .._checks import one_dimensional, positive_array, positive_scalar
 from ..backbone.ik import inverse_kinematics
-from ..data import pose_arrays
+from ..data.tables import checked_pose_columns, checked_poses
 from ..equilibrium.forward import forward_kinematics
 from ..equilibrium.numerical_ik import inverse_kinematics_numerical
 
@@ -76,7 +76,8 @@ def off_surface(poses, *, L_d, geometry=None):
         ``lengths_moved_mm`` (distance of the fitted from the commanded lengths); and
         the numerical IK's result.
     """
-    p = pose_arrays(poses)
+    L_d = positive_scalar("L_d", L_d, "mm")
+    p = checked_poses(poses, L_d=L_d)
     fit = inverse_kinematics_numerical(p.x_M, p.z_M, None, L_d=L_d, geometry=geometry)
     table = pd.DataFrame({
         "L_a": p.L_a, "L_b": p.L_b, "L_a_fit": fit.L_a, "L_b_fit": fit.L_b,
@@ -108,7 +109,11 @@ def ik_requests(poses, off, *, k, L_d, geometry=None):
         ``position_IK_dpos_mm``, ``position_IK_dbeta_deg`` (reached minus requested),
         ``reached_ok`` (the forward model converged at the paper IK's lengths).
     """
-    p = pose_arrays(poses)
+    L_d, k = positive_scalar("L_d", L_d, "mm"), positive_scalar("k", k, "mm/rad")
+    p = checked_poses(poses, L_d=L_d)
+    checked_pose_columns(off, ("fit_position_mm", "beta_off_surface_deg"), name="off")
+    if len(off) != p.L_a.size:
+        raise ValueError(f"off has {len(off)} rows and poses {p.L_a.size}: off must be off_surface(poses)")
     L_a_ik, L_b_ik = inverse_kinematics(p.x_M, p.z_M, p.beta, k=k, L_d=L_d)
     reached = forward_kinematics(L_a_ik, L_b_ik, L_d=L_d, geometry=geometry)
     return pd.DataFrame({

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import count, positive_scalar, real_array
+from .._checks import count, one_dimensional, positive_scalar, real_array
 from ..formatting import below
 from ..backbone.arc import constant_curvature_pose
 from ..backbone.ik import ik_error_parts, inverse_kinematics
@@ -54,7 +54,7 @@ def sample_poses(n, *, L_d, seed=6):
     -------
     x_M, z_M, beta : ndarray, shape (n,)
     """
-    lengths = np.random.default_rng(seed).uniform(150.0, 400.0, size=(2, n))
+    lengths = np.random.default_rng(count("seed", seed)).uniform(150.0, 400.0, size=(2, count("n", n)))
     return constant_curvature_pose(lengths[0], lengths[1], L_d=L_d)
 
 
@@ -172,6 +172,10 @@ def solve_path(x_M, z_M, beta, *, L_d, xtol=1e-9, geometry=None):
     -------
     list of NumericalIKResult
     """
+    shape = one_dimensional("x_M", real_array("x_M", x_M), 0).shape  # checked; the poses are passed on as given
+    for name, value in (("z_M", z_M), ("beta", beta)):
+        if value is not None and real_array(name, value).shape != shape:
+            raise ValueError(f"{name} must have the shape of x_M {shape}; got {np.shape(value)}")
     results, previous = [], None
     for i, target in enumerate(zip(x_M, z_M)):
         angle = None if beta is None else beta[i]
@@ -317,6 +321,12 @@ def timing_reading(recorded, *, budgets=None):
         budget (the margin, which is what carries over); the recording machine.
     """
     budgets = real_time_budgets() if budgets is None else budgets
+    if not isinstance(budgets, dict) or not budgets:
+        raise TypeError(f"budgets must be a non-empty dict of label -> seconds; got {budgets!r}")
+    budgets = {label: positive_scalar(f"budgets[{label!r}]", seconds, "s") for label, seconds in budgets.items()}
+    if not isinstance(recorded, pd.DataFrame) or "quantity" not in recorded.columns:
+        raise TypeError("recorded must be a DataFrame with a column 'quantity' (flexpanel.data.recorded.read_recorded); "
+                        f"got {type(recorded).__name__}")
     rows = recorded.set_index("quantity")
     per_pose = rows["seconds_per_pose"]
     (fast_label, fast), *others = budgets.items()

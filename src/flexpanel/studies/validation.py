@@ -13,9 +13,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import positive_scalar, real_array
+from .._checks import (broadcast, count, nonnegative_array, one_dimensional, positive_array, positive_scalar,
+                       real_array)
 from ..backbone.arc import constant_curvature_pose
-from ..data import pose_arrays
+from ..data.tables import checked_poses
 from ..equilibrium.elastica import cantilever_tip_load_exact, end_moment_arc, solve_cantilever
 from ..equilibrium.forward import DEFAULT_NODES, forward_kinematics
 
@@ -33,8 +34,10 @@ def cantilever_checks(alphas=(0.5, 1.0, 2.0, 5.0), *, length=300.0, n_nodes=DEFA
         ``δ / L`` and the collocation's ``tip error (mm)`` (distance of the tips) and
         ``slope error (rad)`` (collocation minus exact).
     """
+    alphas = one_dimensional("alphas", np.atleast_1d(positive_array("alphas", alphas)))
+    length, n_nodes = positive_scalar("length", length, "mm"), count("n_nodes", n_nodes, 2)
     rows = []
-    for alpha in alphas:
+    for alpha in alphas.tolist():
         tip_slope, x_ratio, deflection = cantilever_tip_load_exact(alpha)
         beam = solve_cantilever(length, force=(0.0, -alpha / length**2), n_nodes=n_nodes)
         rows.append({
@@ -48,8 +51,10 @@ def cantilever_checks(alphas=(0.5, 1.0, 2.0, 5.0), *, length=300.0, n_nodes=DEFA
 
 def end_moment_checks(curvatures=(-0.01, 0.002, 0.006), *, length=300.0, n_nodes=DEFAULT_NODES):
     """Largest tip error (mm) of the collocation against the exact arc of a pure end moment, over ``curvatures``."""
+    curvatures = one_dimensional("curvatures", np.atleast_1d(real_array("curvatures", curvatures)))
+    length, n_nodes = positive_scalar("length", length, "mm"), count("n_nodes", n_nodes, 2)
     errors = []
-    for curvature in curvatures:
+    for curvature in curvatures.tolist():
         beam = solve_cantilever(length, moment=curvature, n_nodes=n_nodes)
         exact = end_moment_arc(length, curvature)
         errors.append(np.abs(np.array([beam.x_tip, beam.z_tip]) - exact[:2]).max())
@@ -66,7 +71,9 @@ def symmetry_checks(L_a, L_b, *, L_d, straight=(150.0, 250.0, 400.0)):
         ``straight`` lengths; ``mirror_x``, ``mirror_z`` (z_M + L_d + mirrored z_M),
         ``mirror_beta`` for the pairs (L_a, L_b) against (L_b, L_a): mm and rad.
     """
-    straight = real_array("straight", straight)
+    straight = positive_array("straight", straight, "mm")
+    L_a, L_b = broadcast(L_a=positive_array("L_a", L_a, "mm"), L_b=positive_array("L_b", L_b, "mm"))
+    L_d = positive_scalar("L_d", L_d, "mm")
     flat = forward_kinematics(straight, straight, L_d=L_d)
     forward = forward_kinematics(L_a, L_b, L_d=L_d)
     mirrored = forward_kinematics(L_b, L_a, L_d=L_d)
@@ -90,7 +97,11 @@ def convergence_study(L_a, L_b, *, L_d, node_counts=tuple(range(5, 34, 2)), refe
         a ``reference_nodes`` solution) and ``cantilever_error_mm`` (tip of the
         cantilever with load ``alpha`` against Bisshopp-Drucker).
     """
-    reference = forward_kinematics(L_a, L_b, L_d=L_d, n_nodes=reference_nodes)
+    L_a, L_b = broadcast(L_a=positive_array("L_a", L_a, "mm"), L_b=positive_array("L_b", L_b, "mm"))
+    L_d, alpha, length = (positive_scalar(name, value) for name, value in (("L_d", L_d), ("alpha", alpha),
+                                                                            ("length", length)))
+    node_counts = [count("node_counts", n, 2) for n in np.atleast_1d(np.asarray(node_counts, dtype=object))]
+    reference = forward_kinematics(L_a, L_b, L_d=L_d, n_nodes=count("reference_nodes", reference_nodes, 2))
     _, x_ratio, deflection = cantilever_tip_load_exact(alpha)
     rows = []
     for n in node_counts:
@@ -158,7 +169,8 @@ def fk_vs_table1(poses, *, L_d, geometry=None):
         model's ``fk_curvature_ratio_A`` and ``fk_curvature_ratio_B``
         (:func:`curvature_ratios`: 1 where the panel is a circular arc).
     """
-    p = pose_arrays(poses)
+    L_d = positive_scalar("L_d", L_d, "mm")
+    p = checked_poses(poses, L_d=L_d)
     forward = forward_kinematics(p.L_a, p.L_b, L_d=L_d, shapes=True, geometry=geometry)
     ratio_A, ratio_B = curvature_ratios(forward)
     cc_x, cc_z, cc_beta = constant_curvature_pose(p.L_a, p.L_b, L_d=L_d)
@@ -198,8 +210,11 @@ def residual_what_if(poses, *, L_d, straight_lengths=np.arange(0.0, 40.1, 2.5), 
         Indexed by ``straight_length_mm`` and ``width_mm``: ``position_rms_mm``,
         ``beta_rms_deg``, ``beta_mean_deg`` over the poses.
     """
-    p = pose_arrays(poses)
     L_d = positive_scalar("L_d", L_d, "mm")
+    p = checked_poses(poses, L_d=L_d, needs="the what-if's rms errors are over poses")
+    straight_lengths = one_dimensional("straight_lengths", np.atleast_1d(nonnegative_array("straight_lengths",
+                                                                                           straight_lengths, "mm")))
+    widths = one_dimensional("widths", np.atleast_1d(positive_array("widths", widths, "mm")))
 
     def errors(straight_length, width):
         r = forward_kinematics(p.L_a - straight_length, p.L_b - straight_length, L_d=width)

@@ -22,6 +22,7 @@ from .._checks import broadcast, one_dimensional, positive_array, positive_scala
 from ..backbone.ik import ik_error_parts, inverse_kinematics
 from ..backbone.k import calibrate_k
 from ..data import paper_value
+from ..data.tables import checked_pose_columns
 from ..equilibrium.forward import forward_kinematics
 from .k_model import model_k_fit
 
@@ -213,7 +214,7 @@ def table1_hull(L_a, L_b, table1):
     [True, False, True]
     """
     hull = table1_hull_vertices(table1)
-    L_a, L_b = np.broadcast_arrays(np.asarray(L_a, float), np.asarray(L_b, float))
+    L_a, L_b = broadcast(L_a=real_array("L_a", L_a), L_b=real_array("L_b", L_b))
     inside = np.ones(L_a.shape, dtype=bool)
     for start, end in zip(hull, np.roll(hull, -1, axis=0)):
         edge = end - start
@@ -231,8 +232,8 @@ def table1_hull_vertices(table1):
     >>> print(table1_hull_vertices(load_table1()).tolist())
     [[200.0, 150.0], [400.0, 150.0], [400.0, 350.0]]
     """
-    points = np.column_stack([table1["L_a"].to_numpy(float), table1["L_b"].to_numpy(float)])
-    return _convex_hull(points)
+    lengths = checked_pose_columns(table1, ("L_a", "L_b"), name="table1", needs="a hull needs commanded lengths")
+    return _convex_hull(np.column_stack([lengths["L_a"], lengths["L_b"]]))
 
 
 def _convex_hull(points):
