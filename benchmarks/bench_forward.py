@@ -25,6 +25,7 @@ import numpy as np
 
 from flexpanel import PAPER_L_D, forward_kinematics
 from flexpanel.data.recorded import BENCHMARK_TARGETS as TARGETS
+from flexpanel.formatting import below
 from flexpanel.studies.realtime import line_in_lengths
 from timing import BENCHMARKS_DIR, machine, median_time, result_row, shooting, with_forward_solves, write_results
 
@@ -95,7 +96,7 @@ def measure(quick=False):
     shot, shot_cpu = median_time(lambda: shooting(300.0, 200.0), repeats)
     gap = abs(solution.x[2] - reference.beta)
     rows.append(result_row("shooting_reference", f"scipy shooting (solve_ivp in least_squares), one pose, the "
-                           f"yardstick of this machine (|beta - forward model| = {gap:.0e} rad)", shot, shot_cpu, "s",
+                           f"yardstick of this machine (|beta - forward model| {below(gap, 1e-9, 'rad')})", shot, shot_cpu, "s",
                            1.0, shot, repeats=repeats))
     return with_forward_solves(rows, cold)
 

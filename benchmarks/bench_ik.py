@@ -39,6 +39,7 @@ import numpy as np
 from flexpanel import PAPER_L_D, calibrate_k, forward_kinematics, inverse_kinematics
 from flexpanel import inverse_kinematics_numerical, load_table1
 from flexpanel.data import pose_arrays
+from flexpanel.formatting import below
 from flexpanel.data.recorded import BENCHMARK_TARGETS as TARGETS
 from flexpanel.data.recorded import FORWARD_SOLVE_TARGETS, read_recorded
 from flexpanel.backbone.ik import closed_form_k_beta
@@ -119,10 +120,10 @@ def measure_timings(quick=False, L_d=PAPER_L_D):
         evaluations = np.mean([r.nfev for r in solved[1:]])
         if tb is not None:
             error = max(max(abs(r.L_a - a), abs(r.L_b - b)) for r, a, b in zip(solved, L_a, L_b))
-            exact = f"max |L - L_true| = {error:.0e} mm"
+            exact = f"max |L - L_true| {below(error, 1e-9, 'mm')}"
         else:
             error = max(np.hypot(r.x_M - x, r.z_M - z) for r, x, z in zip(solved, tx, tz))
-            exact = f"max position error {error:.0e} mm"
+            exact = f"max position error {below(error, 1e-9, 'mm')}"
         text, met = _time_target(quantity, wall)
         rows.append(result_row(quantity, f"numerical IK, warm start along a trajectory in 1 mm steps, {label} "
                          f"({n} poses; {exact})", wall, cpu, "ms", 1e3, wall, target=text, met=met,
@@ -151,7 +152,7 @@ def measure_timings(quick=False, L_d=PAPER_L_D):
     error = max(np.abs(solved.L_a - lengths[0]).max(), np.abs(solved.L_b - lengths[1]).max())
     wall, cpu = median_time(lambda: inverse_kinematics_numerical(model.x_M, model.z_M, model.beta, L_d=L_d), repeats)
     rows.append(result_row("numerical_batch", f"numerical IK, batch of {n_batch:,} model poses in one call, full pose "
-                     f"({int(solved.success.sum()):,} converged; max |L - L_true| = {error:.0e} mm)",
+                     f"({int(solved.success.sum()):,} converged; max |L - L_true| {below(error, 1e-9, 'mm')})",
                      n_batch / wall, n_batch / cpu, "poses/s", 1.0, wall / n_batch,
                      target=f">= {1 / TARGETS['numerical_batch']:,.0f} poses/s",
                      met=wall / n_batch <= TARGETS["numerical_batch"], repeats=repeats,

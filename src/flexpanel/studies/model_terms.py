@@ -115,7 +115,9 @@ def sensitivity_tables(result, poses, *, L_d):
         ``position_max_mm``, ``beta_max_deg`` (largest position and tip-angle change),
         ``unique_effect_mm`` (the rms of the part of its effect that no combination of the
         calibration's parameters, :data:`~flexpanel.equilibrium.calibration.PARAMETERS`, the
-        others for one of them, makes: zero for a term they mimic exactly), ``max_correlation`` and ``most_correlated`` (the term whose pair fit correlates most);
+        others for one of them, makes: zero for a term they mimic exactly), ``max_correlation``
+        and ``most_correlated`` (the terms whose pair fit correlates most, all of
+        those within :data:`_TIE` of the largest: terms with the same sensitivities tie exactly);
         ``pairs`` (``figures/model_terms_pairs.csv``): every pair's ``correlation`` (of the two
         values fitted together, to first order) and ``separable`` (|correlation| below
         :data:`~.selection.MAX_CORRELATION`); ``singular`` (``figures/model_terms_singular.csv``):
@@ -147,7 +149,8 @@ def sensitivity_tables(result, poses, *, L_d):
         "effect_rms_mm": np.sqrt(np.sum(scaled**2, axis=(0, 1)) / n),
         "position_max_mm": np.max(np.hypot(scaled[:, 0], scaled[:, 1]), axis=0),
         "beta_max_deg": np.degrees(np.max(np.abs(scaled[:, 2]), axis=0) / _weights(L_d)[2]),
-        "unique_effect_mm": unique, "max_correlation": np.max(off, axis=1), "most_correlated": [names[j] for j in np.argmax(off, axis=1)]})
+        "unique_effect_mm": unique, "max_correlation": np.max(off, axis=1),
+        "most_correlated": [", ".join(names[j] for j in np.flatnonzero(row >= row.max() - _TIE)) for row in off]})
     first, second = np.triu_indices(len(names), k=1)
     pairs = pd.DataFrame({"first": [names[i] for i in first], "second": [names[j] for j in second],
                           "correlation": correlation[first, second]})
@@ -255,7 +258,7 @@ def summary_table(poses, held_out, fits, *, L_d):
 
 
 def paired_table(held_out):
-    """The terms' model against notebook 09's, pose by pose, on held-out position and tip angle; its exact IK against the simplified IK.
+    """The terms' model against notebook 09's, pose by pose (held-out position, tip angle); its exact IK against the simplified IK.
 
     Returns
     -------
@@ -376,7 +379,8 @@ def reading(study, *, L_d):
 
     lines.append(f"Held-out position rms: {geometry.position_rms_mm:.2f} mm with the geometry's candidates, "
                  f"{terms.position_rms_mm:.2f} mm with the terms' ({compared('position (mm)', 'mm', 2)}); this "
-                 f"benchmark's target {TARGETS['position_rms_mm']:.1f} mm: {_met(terms.position_rms_mm, TARGETS['position_rms_mm'])}; "
+                 f"benchmark's target {TARGETS['position_rms_mm']:.1f} mm: "
+                 f"{_met(terms.position_rms_mm, TARGETS['position_rms_mm'])}; "
                  f"the tracker's floor {floor_position:.2f} mm.")
     lines.append(f"Held-out tip-angle rms: {geometry.beta_rms_deg:.2f} deg, {terms.beta_rms_deg:.2f} deg with the terms "
                  f"({compared('tip angle (deg)', 'deg', 2)}); target {TARGETS['beta_rms_deg']:.1f} deg: "
@@ -398,6 +402,7 @@ def reading(study, *, L_d):
     below = sensitivity[(sensitivity["unique_effect_mm"] >= _MIMICKED_MM)
                         & (sensitivity["unique_effect_mm"] <= floor_position)]
     pairs = study.pairs[~study.pairs["separable"]]
+    strongest = pairs["correlation"].abs().round(6).sort_values(ascending=False, kind="stable").index
     lines.append(f"What the poses can tell, each term over its plausible range: the sensitivities have rank "
                  + " and ".join(f"{r} of {k} ({label})" for label, (r, k) in ranks.items())
                  + "; mimicked exactly by (the other of) the calibration's parameters: "
@@ -406,8 +411,7 @@ def reading(study, *, L_d):
                  + (", ".join(f"{r.term} ({r.unique_effect_mm:.2f} mm)" for r in below.itertuples()) or "none")
                  + f"; {len(pairs)} of {len(study.pairs)} pairs correlate by {MAX_CORRELATION} or more, e.g. "
                  + ", ".join(f"{r.first} and {r.second} ({r.correlation:+.2f})"
-                             for r in pairs.reindex(pairs["correlation"].abs().sort_values(ascending=False).index)
-                             .head(3).itertuples()) + ".")
+                             for r in pairs.reindex(strongest).head(3).itertuples()) + ".")
     screen_rows = study.screen[study.screen["bounds"] != ""]
     base = study.screen.iloc[0]
     best = screen_rows.loc[screen_rows["beta_rms_deg"].idxmin()]
@@ -435,5 +439,7 @@ def reading(study, *, L_d):
     return lines
 
 
+#: Correlations this close count as a tie (the curvatures at rest have one sensitivity: their ties are exact).
+_TIE = 1e-9
 #: Singular values above this fraction of the largest count in the rank; unique effects below this (mm) are zero.
 _RANK_TOL, _MIMICKED_MM = 1e-9, 1e-3
