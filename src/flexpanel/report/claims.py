@@ -415,7 +415,7 @@ def _model_terms(results, criterion):
     position, angle = paired.loc[("position (mm)", "rms difference")], paired.loc[("tip angle (deg)", "rms difference")]
     met = {name: "met" if terms[name] <= target else "not met" for name, target in TERM_TARGETS.items()
            if name in ("position_rms_mm", "beta_rms_deg")}
-    verdict = {key: row.verdict.replace("the first", "the terms") for key, row in (("position", position),
+    verdict = {key: row.verdict.replace("for the first", "with the terms") for key, row in (("position", position),
                                                                                   ("angle", angle))}
     return Verdict(
         f"Table 1, each pose predicted without itself (terms chosen and fitted without it): position rms "
