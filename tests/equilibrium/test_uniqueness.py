@@ -65,8 +65,8 @@ def test_two_length_pairs_reach_the_same_pose(beta):
 
 
 def test_the_paper_range_is_unique():
-    """No two pairs of the paper's box reach one pose; two of its most bent poses have a partner far outside it
-    (the longer panel over 2 m), which the IK names, and the rest are decided unique (the far-side table, or
+    """No two pairs of the paper's box reach one pose; three of its most bent poses, (350, 150), (400, 150) and
+    (400, 200) mm, have a partner far outside it (the longer panel over 2 m), which the IK names, and the rest are decided unique (the far-side table, or
     the ray along which the far side ends before coming back down to their tip angle)."""
     poses = forward_kinematics(T1_A, T1_B, L_d=L_D)
     r = inverse_kinematics_numerical(poses.x_M, poses.z_M, None, L_d=L_D)
@@ -74,7 +74,7 @@ def test_the_paper_range_is_unique():
     np.testing.assert_allclose(r.L_a, T1_A, atol=1e-6)
     assert r.position_det.min() > 0.4
     found = np.isfinite(r.partner[:, 0])
-    np.testing.assert_allclose(r.partner[found], [[2664.1, 150.1], [2034.5, 150.2]], atol=0.1)  # (350|400, 150)
+    np.testing.assert_allclose(r.partner[found], [[2664.1, 150.1], [2034.5, 150.2], [3415.1, 200.3]], atol=0.1)
     assert all(r.ambiguous[found]) and not any(r.ambiguous[~found]) and None not in list(r.ambiguous)
     assert set(r.uniqueness[~found]) <= {"table", "ended"}
     other = forward_kinematics(r.partner[found, 0], r.partner[found, 1], L_d=L_D)

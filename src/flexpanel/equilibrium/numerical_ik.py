@@ -222,8 +222,9 @@ def inverse_kinematics_numerical(
         Look for a second length pair where one is possible (on the other side of the fold of
         the position map): ``ambiguous``, ``partner`` and ``uniqueness``. Where the far-side
         table rules a partner out (the paper's range but for its most bent poses) this costs
-        nothing; a search along the ray costs about 50 forward solves, continued out to
-        |theta| = 64 (tens of milliseconds per pose).
+        nothing; a search along the ray costs 32 forward solves, continued out to the far
+        side's end (tens of milliseconds per pose; a batch of 1,000 poses in the paper's range
+        spends most of its time there).
 
     Returns
     -------
@@ -749,7 +750,8 @@ def _uniqueness(problem, converged, lam, det, reached, residual, lengths, beta):
         ray = np.flatnonzero((beyond & ~np.isfinite(partner[:, 0])) | (near & ~excluded & (hint | table)))
         if ray.size:
             geometry = np.tile(np.asarray(problem.geometry, dtype=float), (ray.size, 1))
-            starts, code = partner_rays(lam[ray], beta[ray], det[ray], L_d, geometry, problem.grid)
+            starts, code = partner_rays(lam[ray], beta[ray], det[ray], L_d, geometry, problem.grid,
+                                        np.full(ray.size, table))
             key[ray] = np.where(code == 1, "ended", np.where(code == 2, "open", "missed"))
             started = ray[code == 0]
             partner[started] = _partners(problem, started, starts[code == 0], lengths, residual)

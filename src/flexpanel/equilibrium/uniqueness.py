@@ -56,7 +56,7 @@ _SHORT_SLACK = 0.01
 #: The ray search looks this far in |theta| (beyond the longest far side of FAR_SIDE_TABLE).
 RAY_THETA_CAP = 64.0
 #: Samples along a ray.
-_RAY_SAMPLES = 48
+_RAY_SAMPLES = 32
 #: A solution with det > 0 and |theta| > PARTNER_BAND theta_f may have a partner beyond the
 #: fold (in [50, 800] mm^2 every partner of a det > 0 solution had |theta| >= 0.71 theta_f).
 PARTNER_BAND = 0.6
@@ -148,48 +148,79 @@ def far_partner_excluded(lam, beta, table_geometry):
     return covered & (np.abs(beta) < beta_end)
 
 
-def partner_rays(lam, beta, det, L_d, geometry, grid):
+def partner_rays(lam, beta, det, L_d, geometry, grid, table_geometry=None):
     """Starts for a partner along the ray of fixed shorter length, on the other side of the fold.
 
     For each solution (``lam`` (M, 2) elastic lengths in units of L_d, ``beta`` (M,), ``det`` (M,)
     the sign of its side, ``L_d`` mm, ``geometry`` (M, 4) as in :class:`.geometry.ModelInputs`), the
     forward model on :data:`_RAY_SAMPLES` poses of the same shorter length: beyond the solution out to
-    |theta| = :data:`RAY_THETA_CAP` for det > 0, between it and equal lengths for det < 0. Where the
+    |theta| = :data:`RAY_THETA_CAP` for det > 0 (where ``table_geometry`` (M,) bool says the tables apply,
+    from the fold to just beyond the far side's end in :data:`FAR_SIDE_TABLE`, read at the row at or above
+    1.01 lambda_s), between it and equal lengths for det < 0. Where the
     other side's |beta| comes back down to the solution's, the start interpolates the lengths there.
 
     Returns (start (M, 2) in units of L_d, nan where none; code (M,): 0 a start, 1 no partner (the
-    far side ends, not physical, before its |beta| comes down to the solution's), 2 not decided
+    far side ends, not physical, with |beta| above the solution's up to the first pose past its end),
+    2 not decided
     (physical up to the cap, or a near-side pose not physical)).
     """
     n_poses = lam.shape[0]
     short = lam.min(axis=1)
     theta = np.abs(lam[:, 0] - lam[:, 1])
     far = det > 0
+    begin, cap = theta.copy(), np.full(n_poses, RAY_THETA_CAP)
+    if table_geometry is not None:
+        row = np.searchsorted(FAR_SIDE_TABLE[:, 0], short * (1 + _SHORT_SLACK))
+        known = far & table_geometry & (row < FAR_SIDE_TABLE.shape[0]) & (short >= FAR_SIDE_TABLE[0, 0])
+        cap[known] = 1.05 * FAR_SIDE_TABLE[row[known], 1]
+        fold = position_fold_theta(short[known])
+        begin[known] = np.maximum(theta[known], 0.9 * np.where(np.isfinite(fold), fold, 0.0))
     fraction = np.geomspace(0.02 / RAY_THETA_CAP, 1.0, _RAY_SAMPLES)
-    thetas = np.where(far[:, None], theta[:, None] + (RAY_THETA_CAP - theta)[:, None] * fraction,
+    thetas = np.where(far[:, None], begin[:, None] + (cap - begin)[:, None] * fraction,
                       theta[:, None] * (1.0 - 0.999 * fraction))
-    a_longer = (lam[:, 0] >= lam[:, 1])[:, None]
+    ray = (short, theta, lam[:, 0] >= lam[:, 1], np.abs(beta), far, L_d, geometry, grid)
+    start, code, gap = _walk(ray, thetas)
+    # Where the far side's end falls between two samples with the crossing maybe in between: that gap, finer.
+    again = np.flatnonzero((code == 2) & np.isfinite(gap[:, 0]))
+    if again.size:
+        finer = gap[again, :1] + (gap[again, 1:] - gap[again, :1]) * np.linspace(0.0, 1.0, _RAY_SAMPLES)
+        start[again], code[again], _ = _walk(tuple(part[again] if np.ndim(part) else part for part in ray), finer)
+    return start, code
+
+
+def _walk(ray, thetas):
+    """:func:`partner_rays` on the samples ``thetas`` (M, K) of each ray; also the gap (M, 2) where its far side ends
+    (the last physical |theta| and the next, nan where the end is decided or not in the samples)."""
+    short, theta, a_longer, target, far, L_d, geometry, grid = ray
+    n_poses, n_samples = thetas.shape
+    a_longer = a_longer[:, None]
     longer = short[:, None] + np.maximum(thetas, 0.0)
     samples = np.stack([np.where(a_longer, longer, short[:, None]), np.where(a_longer, short[:, None], longer)], -1)
-    rows = np.repeat(np.arange(n_poses), _RAY_SAMPLES)
+    rows = np.repeat(np.arange(n_poses), n_samples)
     geo = np.column_stack([geometry[:, 0] / L_d, np.ones(n_poses), geometry[:, 3]])
-    ray = fk.solve(ModelInputs((rows.size,), np.full(rows.size, L_d), samples.reshape(-1, 2), geo[rows],
-                               geometry[rows]), grid)
-    physical = np.logical_and.accumulate(np.reshape(ray.success, thetas.shape), axis=1)
-    tip = np.abs(np.reshape(ray.beta, thetas.shape))
-    target = np.abs(beta)[:, None]
-    crossing = physical & (tip < target)
+    solved = fk.solve(ModelInputs((rows.size,), np.full(rows.size, L_d), samples.reshape(-1, 2), geo[rows],
+                                  geometry[rows]), grid)
+    physical = np.logical_and.accumulate(np.reshape(solved.success, thetas.shape), axis=1)
+    tip = np.abs(np.reshape(solved.beta, thetas.shape))
+    crossing = physical & (tip < target[:, None])
     found = crossing.any(axis=1)
     first = np.argmax(crossing, axis=1)
     index = np.arange(n_poses)
     before = np.maximum(first - 1, 0)
     theta_before = np.where(first > 0, thetas[index, before], theta)
-    tip_before = np.where(first > 0, tip[index, before], target[:, 0])
+    tip_before = np.where(first > 0, tip[index, before], target)
     with np.errstate(divide="ignore", invalid="ignore"):
-        weight = np.clip((tip_before - target[:, 0]) / (tip_before - tip[index, first]), 0.0, 1.0)
+        weight = np.clip((tip_before - target) / (tip_before - tip[index, first]), 0.0, 1.0)
     at = theta_before + weight * (thetas[index, first] - theta_before)
     start = np.stack([np.where(a_longer[:, 0], short + at, short), np.where(a_longer[:, 0], short, short + at)], -1)
     start[~found] = np.nan
-    ended = far & ~physical[:, -1]
-    code = np.where(found, 0, np.where(ended, 1, 2))
-    return start, code
+    # Decided only where the first pose past the end (converged, its value kept) still has the larger |beta|:
+    # |beta| falls along the far side, so no pose before it comes down to the solution's.
+    past = np.argmin(physical, axis=1)
+    converged = np.reshape(solved.converged, thetas.shape)[index, past]
+    gone = far & ~physical[:, -1] & ~found
+    ended = gone & converged & (tip[index, past] >= target)
+    gap = np.full((n_poses, 2), np.nan)
+    open_gap = gone & ~ended & (past > 0)
+    gap[open_gap, 0], gap[open_gap, 1] = thetas[index, past - 1][open_gap], thetas[index, past][open_gap]
+    return start, np.where(found, 0, np.where(ended, 1, 2)), gap
