@@ -131,7 +131,7 @@ class NumericalIKResult:
         not rule a partner out: along the ray of the solution's shorter length, where the far
         side's tip angle comes back down to the solution's
         (:func:`flexpanel.equilibrium.uniqueness.partner_rays`). A partner may lie far outside
-        the lengths asked about: Table 1's (400, 150) mm has one near (2035, 150) mm. A partner
+        the solution's own lengths: Table 1's (400, 150) mm has one near (2035, 150) mm. A partner
         counts if it converges with a residual within ``reach_tol`` of the solution's and
         lengths at least 1e-3 L_d away.
     uniqueness : ndarray of str
